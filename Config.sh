@@ -1,0 +1,23 @@
+# mfmsph compile-time configuration: the template that lists every flag.
+# Copy it, uncomment what a scene needs, build with
+#     make CONFIG=path/Config.sh EXEC=path/mfmsph
+# One flag per line; "#" starts a comment. FLAG=value sets a value.
+# Physics that is not switched on here is not compiled at all.
+
+# ---- hydrodynamics: exactly one of these two ----
+HYDRO_SPH                       # weakly-compressible SPH of Wicker et al., eqs. (15)-(17)
+#HYDRO_MESHLESS_FINITE_MASS    # Meshless Finite Mass (Hopkins 2015), HLLC fluxes, zero mass flux
+
+# ---- geometry ----
+BOX_SPATIAL_DIMENSION=2         # 2 or 3 (default 3); in 2D the z coordinate is zero
+BOX_PERIODIC                    # periodic box of side BoxSize (without it the box is open)
+
+# ---- kernel (GIZMO's numbering) ----
+KERNEL_FUNCTION=7               # 3 cubic spline, 6 Wendland C2, 7 Wendland C4 (default), 9 Wendland C6
+
+# ---- optional physics ----
+VISCOSITY                       # Newtonian viscosity, PhaseDynamicViscosity per phase
+#SURFACE_TENSION                # Adami et al. (2010) surface tension, SurfaceTensionCoeff
+
+# ---- diagnostics ----
+#DEBUG_CHECKS                   # extra invariant checks in the step (slower)

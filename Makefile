@@ -1,0 +1,90 @@
+# mfmsph build, GIZMO style:
+#     make CONFIG=path/Config.sh EXEC=path/mfmsph
+# Each Config.sh gets a build folder of its own (build/<id of its path>), so two
+# configurations build side by side. `make test` and `make compare` first install
+# what is missing (Debian packages, the .venv from requirements.txt).
+
+CONFIG ?= Config.sh
+EXEC   ?= mfmsph
+CONFIG_ID := $(shell printf '%s' "$(abspath $(CONFIG))" | md5sum | cut -c1-12)
+BUILD  ?= build/$(CONFIG_ID)
+SANITIZE ?=
+
+CC      := mpicc
+PKGS    := hdf5-openmpi gsl
+OPT     ?= -O3 -march=x86-64-v2
+CFLAGS  := -std=c11 -D_DEFAULT_SOURCE $(OPT) -g -Wall -Wextra -Werror=implicit-function-declaration \
+           -I$(BUILD) -Isrc -I. $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm
+ifneq ($(SANITIZE),)
+CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer
+LDFLAGS += -fsanitize=address,undefined
+endif
+
+# The method folder and optional modules follow from the flags of CONFIG.
+FLAGS := $(shell sed -e 's/\#.*//' -e 's/[[:space:]]//g' $(CONFIG) 2>/dev/null | grep -v '^$$')
+NMETHOD := $(words $(filter HYDRO_SPH HYDRO_MESHLESS_FINITE_MASS,$(FLAGS)))
+SRC := $(wildcard src/*.c)
+ifneq ($(filter HYDRO_MESHLESS_FINITE_MASS,$(FLAGS)),)
+SRC += $(wildcard hydro/mfm/*.c)
+endif
+ifneq ($(filter HYDRO_SPH,$(FLAGS)),)
+SRC += $(wildcard hydro/sph/*.c)
+endif
+ifneq ($(filter SURFACE_TENSION,$(FLAGS)),)
+SRC += $(wildcard surface_tension/*.c)
+endif
+OBJ := $(patsubst %.c,$(BUILD)/%.o,$(SRC))
+LIBOBJ := $(filter-out $(BUILD)/src/main.o,$(OBJ))
+UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(wildcard tests/unit/*.c))
+
+VENV := .venv
+PY   := $(VENV)/bin/python
+
+.PHONY: all check-config unit-tests deps venv test test-c compare clean
+all: $(EXEC)
+
+check-config:
+	@test -f "$(CONFIG)" || { echo "make: CONFIG=$(CONFIG): no such file" >&2; exit 1; }
+	@test "$(NMETHOD)" = 1 || { echo "make: $(CONFIG) must set exactly one of HYDRO_SPH and HYDRO_MESHLESS_FINITE_MASS (it sets $(NMETHOD))" >&2; exit 1; }
+	@pkg-config --exists $(PKGS) || { echo "make: pkg-config finds no $(PKGS); run 'make deps'" >&2; exit 1; }
+
+# config.h is rewritten only when the flags change, so unchanged configs do not rebuild.
+$(BUILD)/config.h: $(CONFIG) src/make_config.sh | check-config
+	@mkdir -p $(BUILD)
+	@sh src/make_config.sh $(CONFIG) > $@.tmp
+	@if cmp -s $@.tmp $@; then rm $@.tmp; else mv $@.tmp $@; fi
+
+$(BUILD)/%.o: %.c $(BUILD)/config.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
+
+$(EXEC): $(OBJ)
+	@mkdir -p $(dir $(abspath $@))
+	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS)
+
+$(BUILD)/tests/%: tests/unit/%.c $(LIBOBJ) $(BUILD)/config.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(LDFLAGS) $< $(LIBOBJ) -o $@ $(LDLIBS)
+
+# C unit tests of one configuration, built into its build folder.
+unit-tests: $(UNIT_TESTS)
+
+-include $(OBJ:.o=.d)
+
+# ---- set-up and the two commands ----
+deps:
+	@sh .ci/install-deps
+
+$(PY): requirements.txt
+	python3 -m venv $(VENV)
+	$(VENV)/bin/pip install -q -r requirements.txt
+	@touch $(PY)
+
+venv: deps $(PY)
+
+test: venv
+	$(PY) -m pytest -q tests
+
+clean:
+	rm -rf build

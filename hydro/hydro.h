@@ -1,0 +1,35 @@
+/* The hydro method interface, and the one place that picks the compiled-in method.
+ *
+ * Each method folder (hydro/sph, hydro/mfm) provides, as static inline functions
+ * with exactly these names:
+ *
+ *   struct hydro_part                      method data per particle (opaque to src/)
+ *   HYDRO_NAME                             printable name of the method
+ *   HYDRO_HAS_GRADIENT_LOOP                1 if the method needs a loop between
+ *                                          density and force (MFM gradients), else 0
+ *   hydro_init_density(P, rp, i)           zero the method's density-loop sums
+ *   hydro_density_pair(P, rp, i, j, g, both)   density-loop terms of pair (i, j)
+ *   hydro_end_density(P, rp, i)            density, pressure, sound speed, ... of i
+ *   hydro_init_gradient / hydro_gradient_pair / hydro_end_gradient   (empty without the loop)
+ *   hydro_init_force(P, rp, i)             zero the force sums
+ *   hydro_force_pair(P, rp, i, j, g, both) accelerations from pair (i, j)
+ *   hydro_end_force(P, rp, i)              finish i's acceleration
+ *
+ * Pair functions add i's share and, when `both` is 1, j's share too (when j is a
+ * ghost, `both` is 0 and j's owner computes j's share itself). The engine has
+ * already summed wsum = sum_j W(r, H_i) (self included) before hydro_end_density.
+ * The time step is the engine's (src/timestep.c), the same for every method. */
+#ifndef MFMSPH_HYDRO_H
+#define MFMSPH_HYDRO_H
+
+#if defined(HYDRO_SPH) && defined(HYDRO_MESHLESS_FINITE_MASS)
+#error "Config.sh sets both HYDRO_SPH and HYDRO_MESHLESS_FINITE_MASS: keep exactly one"
+#elif defined(HYDRO_SPH)
+#include "hydro/sph/hydro_sph.h"
+#elif defined(HYDRO_MESHLESS_FINITE_MASS)
+#include "hydro/mfm/hydro_mfm.h"
+#else
+#error "Config.sh must set one hydro method: HYDRO_SPH or HYDRO_MESHLESS_FINITE_MASS"
+#endif
+
+#endif

@@ -1,0 +1,109 @@
+/* Weakly-compressible SPH as in Wicker et al., eqs. (15)-(17):
+ *   density      rho_i = m_i sum_j W_ij                          (Hu & Adams 2006)
+ *   pressure     F_i = -V_i sum_j V_j (p_i + p_j) grad_i W_ij     (Colagrossi & Landrini 2003)
+ *   viscosity    a_i = sum_j 2 (d+2) m_j (nu_i+nu_j)/(rho_i+rho_j)
+ *                      (u_ij . r_ij)/(r_ij^2 + 0.01 h_ij^2) grad_i W_ij   (Szewc et al. 2012)
+ * with V = m / rho. The paper's "0.01h" regulariser is taken as 0.01 h^2 (dimensions).
+ * grad_i W_ij is the mean of the gradients with H_i and H_j, so every pair term is
+ * antisymmetric and momentum is conserved to round-off. */
+#ifndef MFMSPH_HYDRO_SPH_H
+#define MFMSPH_HYDRO_SPH_H
+
+#include "common.h"
+#include "eos.h"
+#include "kernel.h"
+#include "pair.h"
+#include "particles.h"
+#include "runparams.h"
+
+#define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17)"
+#define HYDRO_HAS_GRADIENT_LOOP 0
+
+/* SPH's data per particle. */
+struct hydro_part {
+    double div_v; /* SPH estimate of the velocity divergence [1/time] (a diagnostic) */
+};
+
+/* Nothing to add to the engine's kernel sum. */
+static inline void hydro_init_density(struct particles *P, const struct run_params *rp, size_t i)
+{
+    (void)P, (void)rp, (void)i;
+}
+
+static inline void hydro_density_pair(struct particles *P, const struct run_params *rp, size_t i, size_t j,
+                                      const struct pair_geom *g, int both)
+{
+    (void)P, (void)rp, (void)i, (void)j, (void)g, (void)both;
+}
+
+/* rho = m omega (number-density form), then the phase's EOS. */
+static inline void hydro_end_density(struct particles *P, const struct run_params *rp, size_t i)
+{
+    const struct eos_phase *e = &rp->eos[P->phase[i]];
+    P->rho[i] = P->mass[i] * P->wsum[i];
+    P->pressure[i] = eos_pressure_from_density(e, P->rho[i]);
+    P->csound[i] = eos_soundspeed_from_density(e, P->rho[i]);
+}
+
+/* SPH has no gradient loop. */
+static inline void hydro_init_gradient(struct particles *P, const struct run_params *rp, size_t i)
+{
+    (void)P, (void)rp, (void)i;
+}
+
+static inline void hydro_gradient_pair(struct particles *P, const struct run_params *rp, size_t i, size_t j,
+                                       const struct pair_geom *g, int both)
+{
+    (void)P, (void)rp, (void)i, (void)j, (void)g, (void)both;
+}
+
+static inline void hydro_end_gradient(struct particles *P, const struct run_params *rp, size_t i)
+{
+    (void)P, (void)rp, (void)i;
+}
+
+static inline void hydro_init_force(struct particles *P, const struct run_params *rp, size_t i)
+{
+    (void)rp;
+    P->acc[i][0] = P->acc[i][1] = P->acc[i][2] = 0.0;
+    ((struct hydro_part *)P->hydro)[i].div_v = 0.0;
+}
+
+/* Pressure (16) and viscous (17) accelerations of pair (i, j). */
+static inline void hydro_force_pair(struct particles *P, const struct run_params *rp, size_t i, size_t j,
+                                    const struct pair_geom *g, int both)
+{
+    struct hydro_part *hp = P->hydro;
+    const double Vi = P->mass[i] / P->rho[i], Vj = P->mass[j] / P->rho[j];
+    /* grad_i W_ij = gbar * (x_i - x_j): mean of the two kernels' gradients */
+    const double gbar = 0.5 * (g->dWi + g->dWj) * g->r_inv;
+    /* pressure force on i per unit dx, eq. (16) times -V_i */
+    const double fp = -Vi * Vj * (P->pressure[i] + P->pressure[j]) * gbar;
+    double ai = fp / P->mass[i], aj = fp / P->mass[j];
+    double udotr = 0.0;
+    for (int k = 0; k < DIM; k++) udotr += (P->vel_pred[i][k] - P->vel_pred[j][k]) * g->dx[k];
+#ifdef VISCOSITY
+    /* eq. (17): acceleration of i per unit m_j and dx */
+    const double h_ij = 0.5 * (P->H[i] + P->H[j]) / kernel_gamma(KERNEL_FUNCTION, DIM);
+    const double nu_sum = rp->nu[P->phase[i]] + rp->nu[P->phase[j]];
+    const double visc = 2.0 * (DIM + 2) * nu_sum / (P->rho[i] + P->rho[j]) * udotr /
+                        (g->r * g->r + 0.01 * h_ij * h_ij) * gbar;
+    ai += P->mass[j] * visc;
+    aj += P->mass[i] * visc;
+#else
+    (void)rp;
+#endif
+    for (int k = 0; k < DIM; k++) P->acc[i][k] += ai * g->dx[k];
+    hp[i].div_v -= Vj * udotr * gbar;
+    if (both) {
+        for (int k = 0; k < DIM; k++) P->acc[j][k] -= aj * g->dx[k];
+        hp[j].div_v -= Vi * udotr * gbar;
+    }
+}
+
+static inline void hydro_end_force(struct particles *P, const struct run_params *rp, size_t i)
+{
+    (void)P, (void)rp, (void)i;
+}
+
+#endif

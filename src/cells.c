@@ -1,0 +1,90 @@
+/* Cell grid; see cells.h. */
+#include "cells.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "common.h"
+
+void cells_setup(struct cell_grid *G, const double lo[3], const double hi[3], double min_size)
+{
+    double size = min_size;
+    size_t ncells = 1;
+    for (int k = 0; k < 3; k++) {
+        G->lo[k] = lo[k];
+        G->n[k] = 1;
+        if (k < DIM) {
+            const double ext = hi[k] - lo[k];
+            G->n[k] = ext > min_size ? (int)floor(ext / min_size) : 1;
+            if (G->n[k] > 4096) G->n[k] = 4096; /* keep the grid's memory bounded */
+        }
+        ncells *= (size_t)G->n[k];
+    }
+    /* equal width in every dimension: the widest one needed */
+    for (int k = 0; k < DIM; k++) {
+        const double w = (hi[k] - lo[k]) / G->n[k];
+        if (w > size) size = w;
+    }
+    G->size_inv = 1.0 / size;
+    if (ncells != G->ncells) {
+        G->lstart = realloc(G->lstart, (ncells + 1) * sizeof(size_t));
+        G->gstart = realloc(G->gstart, (ncells + 1) * sizeof(size_t));
+        G->ncells = ncells;
+    }
+    G->nstencil = 0;
+    for (int dz = (DIM == 3 ? -1 : 0); dz <= (DIM == 3 ? 1 : 0); dz++)
+        for (int dy = -1; dy <= 1; dy++)
+            for (int dx = -1; dx <= 1; dx++)
+                if (dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)))) {
+                    G->stencil[G->nstencil][0] = dx;
+                    G->stencil[G->nstencil][1] = dy;
+                    G->stencil[G->nstencil][2] = dz;
+                    G->nstencil++;
+                }
+}
+
+/* Counting sort of slots [first, first + n) by cell; fills start[] and returns the order. */
+static size_t *sort_range(struct cell_grid *G, struct particles *P, size_t first, size_t n, size_t *start)
+{
+    if (G->cap < n + 1) {
+        G->cap = n + 1;
+        G->cell_of = realloc(G->cell_of, G->cap * sizeof(size_t));
+    }
+    memset(start, 0, (G->ncells + 1) * sizeof(size_t));
+    for (size_t k = 0; k < n; k++) {
+        G->cell_of[k] = cells_index(G, P->pos[first + k]);
+        start[G->cell_of[k] + 1]++;
+    }
+    for (size_t c = 0; c < G->ncells; c++) start[c + 1] += start[c];
+    size_t *order = malloc((n + 1) * sizeof(size_t));
+    size_t *fill = malloc((G->ncells + 1) * sizeof(size_t));
+    memcpy(fill, start, (G->ncells + 1) * sizeof(size_t));
+    for (size_t k = 0; k < n; k++) order[fill[G->cell_of[k]]++] = k;
+    free(fill);
+    particles_permute(P, first, n, order);
+    for (size_t c = 0; c <= G->ncells; c++) start[c] += first;
+    return order;
+}
+
+void cells_sort_local(struct cell_grid *G, struct particles *P)
+{
+    free(sort_range(G, P, 0, P->n_local, G->lstart));
+}
+
+void cells_sort_ghosts(struct cell_grid *G, struct particles *P, size_t *ghost_order)
+{
+    size_t *order = sort_range(G, P, P->n_local, P->n_ghost, G->gstart);
+    size_t *tmp = malloc((P->n_ghost + 1) * sizeof(size_t));
+    for (size_t k = 0; k < P->n_ghost; k++) tmp[k] = ghost_order[order[k]];
+    memcpy(ghost_order, tmp, P->n_ghost * sizeof(size_t));
+    free(tmp);
+    free(order);
+}
+
+void cells_free(struct cell_grid *G)
+{
+    free(G->lstart);
+    free(G->gstart);
+    free(G->cell_of);
+    memset(G, 0, sizeof *G);
+}

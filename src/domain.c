@@ -1,0 +1,413 @@
+/* Domain decomposition, migration and ghosts; see domain.h. */
+#include "domain.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "common.h"
+
+/* Bisection steps per ORB cut: the cut is placed to 2^-48 of the region. */
+#define ORB_BISECTION_STEPS 48
+
+static void *xrealloc(void *p, size_t n)
+{
+    void *q = realloc(p, n ? n : 1);
+    if (!q) {
+        fprintf(stderr, "domain: out of memory (%zu bytes)\n", n);
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    return q;
+}
+
+void domain_init(struct domain *D, MPI_Comm comm, int periodic, double box, const struct particles *P)
+{
+    memset(D, 0, sizeof *D);
+    D->comm = comm;
+    MPI_Comm_rank(comm, &D->rank);
+    MPI_Comm_size(comm, &D->nranks);
+    D->periodic = periodic;
+    D->box = box;
+    D->node = xrealloc(NULL, (size_t)(2 * D->nranks) * sizeof *D->node);
+    D->leaf = xrealloc(NULL, (size_t)D->nranks * sizeof *D->leaf);
+    D->send_count = calloc((size_t)D->nranks, sizeof(int));
+    D->recv_count = calloc((size_t)D->nranks, sizeof(int));
+    D->record_size = P->record_size;
+    MPI_Type_contiguous((int)P->record_size, MPI_BYTE, &D->record);
+    MPI_Type_commit(&D->record);
+}
+
+void domain_free(struct domain *D)
+{
+    MPI_Type_free(&D->record);
+    free(D->node);
+    free(D->leaf);
+    free(D->send_count);
+    free(D->recv_count);
+    free(D->send_idx);
+    free(D->send_shift);
+    free(D->ghost_order);
+    free(D->sendbuf);
+    free(D->recvbuf);
+    memset(D, 0, sizeof *D);
+}
+
+/* Global bounding box of the local particles of all ranks. */
+static void global_bbox(const struct domain *D, const struct particles *P, double lo[3], double hi[3])
+{
+    double l[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, h[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
+    for (size_t i = 0; i < P->n_local; i++)
+        for (int k = 0; k < 3; k++) {
+            if (P->pos[i][k] < l[k]) l[k] = P->pos[i][k];
+            if (P->pos[i][k] > h[k]) h[k] = P->pos[i][k];
+        }
+    MPI_Allreduce(l, lo, 3, MPI_DOUBLE, MPI_MIN, D->comm);
+    MPI_Allreduce(h, hi, 3, MPI_DOUBLE, MPI_MAX, D->comm);
+}
+
+void domain_decompose(struct domain *D, const struct particles *P)
+{
+    /* Root region: the periodic box, or all of space for an open box. The cuts are
+     * searched inside the particles' bounding box. */
+    double blo[3], bhi[3];
+    global_bbox(D, P, blo, bhi);
+    struct orb_node *root = &D->node[0];
+    for (int k = 0; k < 3; k++) {
+        root->lo[k] = D->periodic ? 0.0 : -DBL_MAX;
+        root->hi[k] = D->periodic ? D->box : DBL_MAX;
+    }
+    root->r0 = 0;
+    root->r1 = D->nranks;
+    root->left = root->right = -1;
+    D->nnodes = 1;
+
+    int *pnode = calloc(P->n_local + 1, sizeof(int)); /* node each local particle is in */
+    int *active = xrealloc(NULL, (size_t)D->nranks * sizeof(int));
+    int *slot = xrealloc(NULL, (size_t)(2 * D->nranks) * sizeof(int));
+    double *cl = xrealloc(NULL, (size_t)D->nranks * sizeof(double)), *ch = xrealloc(NULL, (size_t)D->nranks * sizeof(double));
+    double *target = xrealloc(NULL, (size_t)D->nranks * sizeof(double));
+    long long *cnt = xrealloc(NULL, (size_t)D->nranks * sizeof(long long));
+    long long *tot = xrealloc(NULL, (size_t)D->nranks * sizeof(long long));
+    int nactive = D->nranks > 1 ? 1 : 0;
+    active[0] = 0;
+
+    while (nactive > 0) {
+        for (int n = 0; n < D->nnodes; n++) slot[n] = -1;
+        for (int a = 0; a < nactive; a++) {
+            struct orb_node *nd = &D->node[active[a]];
+            slot[active[a]] = a;
+            /* cut the longest extent of the region's occupied part */
+            double best = -1.0;
+            for (int k = 0; k < DIM; k++) {
+                const double l = fmax(nd->lo[k], blo[k]), h = fmin(nd->hi[k], bhi[k]);
+                if (h - l > best) {
+                    best = h - l;
+                    nd->axis = k;
+                    cl[a] = l;
+                    ch[a] = h;
+                }
+            }
+            cnt[a] = 0;
+        }
+        for (size_t i = 0; i < P->n_local; i++)
+            if (slot[pnode[i]] >= 0) cnt[slot[pnode[i]]]++;
+        MPI_Allreduce(cnt, tot, nactive, MPI_LONG_LONG, MPI_SUM, D->comm);
+        for (int a = 0; a < nactive; a++) {
+            const struct orb_node *nd = &D->node[active[a]];
+            const int nleft = (nd->r1 - nd->r0) / 2;
+            target[a] = (double)tot[a] * nleft / (nd->r1 - nd->r0);
+        }
+        for (int it = 0; it < ORB_BISECTION_STEPS; it++) {
+            for (int a = 0; a < nactive; a++) cnt[a] = 0;
+            for (size_t i = 0; i < P->n_local; i++) {
+                const int a = slot[pnode[i]];
+                if (a < 0) continue;
+                const int ax = D->node[pnode[i]].axis;
+                if (P->pos[i][ax] < 0.5 * (cl[a] + ch[a])) cnt[a]++;
+            }
+            MPI_Allreduce(cnt, tot, nactive, MPI_LONG_LONG, MPI_SUM, D->comm);
+            for (int a = 0; a < nactive; a++) {
+                const double mid = 0.5 * (cl[a] + ch[a]);
+                if ((double)tot[a] < target[a])
+                    cl[a] = mid;
+                else
+                    ch[a] = mid;
+            }
+        }
+        int nnext = 0;
+        for (int a = 0; a < nactive; a++) {
+            const int id = active[a];
+            struct orb_node *nd = &D->node[id];
+            nd->cut = 0.5 * (cl[a] + ch[a]);
+            const int rm = nd->r0 + (nd->r1 - nd->r0) / 2;
+            const int L = D->nnodes++, R = D->nnodes++;
+            D->node[L] = *nd;
+            D->node[R] = *nd;
+            D->node[L].hi[nd->axis] = nd->cut;
+            D->node[L].r1 = rm;
+            D->node[R].lo[nd->axis] = nd->cut;
+            D->node[R].r0 = rm;
+            D->node[L].left = D->node[L].right = D->node[R].left = D->node[R].right = -1;
+            nd->left = L;
+            nd->right = R;
+            if (rm - nd->r0 > 1) active[nnext++] = L;
+            if (nd->r1 - rm > 1) active[nnext++] = R;
+        }
+        for (size_t i = 0; i < P->n_local; i++) {
+            const struct orb_node *nd = &D->node[pnode[i]];
+            if (nd->left >= 0) pnode[i] = P->pos[i][nd->axis] < nd->cut ? nd->left : nd->right;
+        }
+        nactive = nnext;
+    }
+    for (int n = 0; n < D->nnodes; n++)
+        if (D->node[n].left < 0) D->leaf[D->node[n].r0] = n;
+    free(pnode);
+    free(active);
+    free(slot);
+    free(cl);
+    free(ch);
+    free(target);
+    free(cnt);
+    free(tot);
+}
+
+int domain_owner(const struct domain *D, const double x[3])
+{
+    int n = 0;
+    while (D->node[n].left >= 0) n = x[D->node[n].axis] < D->node[n].cut ? D->node[n].left : D->node[n].right;
+    return D->node[n].r0;
+}
+
+void domain_region(const struct domain *D, double lo[3], double hi[3])
+{
+    const struct orb_node *nd = &D->node[D->leaf[D->rank]];
+    memcpy(lo, nd->lo, sizeof nd->lo);
+    memcpy(hi, nd->hi, sizeof nd->hi);
+}
+
+void domain_wrap(const struct domain *D, struct particles *P)
+{
+    if (!D->periodic) return;
+    const double L = D->box;
+    for (size_t i = 0; i < P->n_local; i++)
+        for (int k = 0; k < DIM; k++) {
+            double x = P->pos[i][k];
+            if (x < 0.0 || x >= L) {
+                x -= L * floor(x / L);
+                if (x >= L) x -= L; /* round-off of the line above */
+                P->pos[i][k] = x;
+            }
+        }
+}
+
+/* Exchange D->sendbuf (records grouped by destination, D->send_count each) for
+ * D->recvbuf; returns the number of records received. */
+static size_t exchange(struct domain *D)
+{
+    MPI_Alltoall(D->send_count, 1, MPI_INT, D->recv_count, 1, MPI_INT, D->comm);
+    int *sdispl = malloc(sizeof(int) * (size_t)D->nranks), *rdispl = malloc(sizeof(int) * (size_t)D->nranks);
+    size_t nrecv = 0, nsent = 0;
+    for (int r = 0; r < D->nranks; r++) {
+        sdispl[r] = (int)nsent;
+        rdispl[r] = (int)nrecv;
+        nsent += (size_t)D->send_count[r];
+        nrecv += (size_t)D->recv_count[r];
+    }
+    if (nrecv * D->record_size > D->recvcap) {
+        D->recvcap = nrecv * D->record_size;
+        D->recvbuf = xrealloc(D->recvbuf, D->recvcap);
+    }
+    MPI_Alltoallv(D->sendbuf, D->send_count, sdispl, D->record, D->recvbuf, D->recv_count, rdispl, D->record,
+                  D->comm);
+    free(sdispl);
+    free(rdispl);
+    return nrecv;
+}
+
+static void reserve_send(struct domain *D, size_t n)
+{
+    if (n * D->record_size > D->sendcap) {
+        D->sendcap = n * D->record_size;
+        D->sendbuf = xrealloc(D->sendbuf, D->sendcap);
+    }
+}
+
+void domain_migrate(struct domain *D, struct particles *P)
+{
+    P->n_ghost = 0;
+    D->nsend = 0;
+    int *dest = malloc(sizeof(int) * (P->n_local + 1));
+    memset(D->send_count, 0, sizeof(int) * (size_t)D->nranks);
+    size_t nleave = 0;
+    for (size_t i = 0; i < P->n_local; i++) {
+        dest[i] = domain_owner(D, P->pos[i]);
+        if (dest[i] != D->rank) {
+            D->send_count[dest[i]]++;
+            nleave++;
+        }
+    }
+    reserve_send(D, nleave);
+    size_t *offset = malloc(sizeof(size_t) * (size_t)D->nranks);
+    size_t o = 0;
+    for (int r = 0; r < D->nranks; r++) {
+        offset[r] = o;
+        o += (size_t)D->send_count[r];
+    }
+    size_t keep = 0;
+    for (size_t i = 0; i < P->n_local; i++) {
+        if (dest[i] != D->rank) {
+            particles_pack(P, i, D->sendbuf + (offset[dest[i]]++) * D->record_size);
+        } else {
+            if (keep != i) particles_copy(P, keep, i);
+            keep++;
+        }
+    }
+    const size_t nrecv = exchange(D);
+    particles_reserve(P, keep + nrecv);
+    for (size_t k = 0; k < nrecv; k++) particles_unpack(P, keep + k, D->recvbuf + k * D->record_size);
+    P->n_local = keep + nrecv;
+    free(dest);
+    free(offset);
+}
+
+double domain_imbalance(const struct domain *D, const struct particles *P)
+{
+    long long n = (long long)P->n_local, nmax, nsum;
+    MPI_Allreduce(&n, &nmax, 1, MPI_LONG_LONG, MPI_MAX, D->comm);
+    MPI_Allreduce(&n, &nsum, 1, MPI_LONG_LONG, MPI_SUM, D->comm);
+    return nsum > 0 ? (double)nmax * D->nranks / (double)nsum : 1.0;
+}
+
+/* Squared distance from point y to the box [lo, hi]. */
+static double box_dist2(const double y[3], const double lo[3], const double hi[3])
+{
+    double d2 = 0.0;
+    for (int k = 0; k < DIM; k++) {
+        const double d = y[k] < lo[k] ? lo[k] - y[k] : (y[k] > hi[k] ? y[k] - hi[k] : 0.0);
+        d2 += d * d;
+    }
+    return d2;
+}
+
+/* One pending ghost: local slot, destination rank and periodic shift. */
+struct ghost_req {
+    size_t idx;
+    int rank;
+    double shift[3];
+};
+
+struct ghost_list {
+    struct ghost_req *v;
+    size_t n, cap;
+};
+
+/* Append every rank whose region lies within sqrt(w2) of y (except `skip`) to the list. */
+static void query_ranks(const struct domain *D, int n, const double y[3], double w2, int skip, size_t idx,
+                        const double shift[3], struct ghost_list *gl)
+{
+    const struct orb_node *nd = &D->node[n];
+    if (box_dist2(y, nd->lo, nd->hi) >= w2) return;
+    if (nd->left >= 0) {
+        query_ranks(D, nd->left, y, w2, skip, idx, shift, gl);
+        query_ranks(D, nd->right, y, w2, skip, idx, shift, gl);
+        return;
+    }
+    if (nd->r0 == skip) return;
+    if (gl->n == gl->cap) {
+        gl->cap = gl->cap ? 2 * gl->cap : 1024;
+        gl->v = xrealloc(gl->v, gl->cap * sizeof *gl->v);
+    }
+    gl->v[gl->n++] = (struct ghost_req){idx, nd->r0, {shift[0], shift[1], shift[2]}};
+}
+
+/* Pack the ghost records listed in D->send_idx with their shifts applied. */
+static void pack_ghosts(struct domain *D, const struct particles *P)
+{
+    reserve_send(D, D->nsend);
+    for (size_t s = 0; s < D->nsend; s++) {
+        char *rec = D->sendbuf + s * D->record_size;
+        particles_pack(P, D->send_idx[s], rec);
+        double x[3]; /* the position is the first field of a record */
+        memcpy(x, rec, sizeof x);
+        for (int k = 0; k < 3; k++) x[k] += D->send_shift[s][k];
+        memcpy(rec, x, sizeof x);
+    }
+}
+
+void domain_build_ghosts(struct domain *D, struct particles *P, double width)
+{
+    if (D->periodic && 2.0 * width > D->box) {
+        if (D->rank == 0)
+            fprintf(stderr, "error: the box (BoxSize %g) is smaller than two kernel supports (2 x %g); "
+                            "use more particles or smaller smoothing lengths\n", D->box, width);
+        MPI_Abort(D->comm, 1);
+    }
+    P->n_ghost = 0;
+    double lo[3], hi[3];
+    domain_region(D, lo, hi);
+    const double w2 = width * width;
+    struct ghost_list gl = {0};
+    for (size_t i = 0; i < P->n_local; i++) {
+        const double *x = P->pos[i];
+        int interior = 1;
+        for (int k = 0; k < DIM; k++)
+            if (x[k] - lo[k] < width || hi[k] - x[k] < width) interior = 0;
+        if (interior) continue;
+        /* periodic images that can lie within `width` of the box */
+        int smin[3] = {0, 0, 0}, smax[3] = {0, 0, 0};
+        if (D->periodic)
+            for (int k = 0; k < DIM; k++) {
+                if (x[k] < width) smax[k] = 1;
+                if (x[k] > D->box - width) smin[k] = -1;
+            }
+        for (int sx = smin[0]; sx <= smax[0]; sx++)
+            for (int sy = smin[1]; sy <= smax[1]; sy++)
+                for (int sz = smin[2]; sz <= smax[2]; sz++) {
+                    const double shift[3] = {sx * D->box, sy * D->box, sz * D->box};
+                    const double y[3] = {x[0] + shift[0], x[1] + shift[1], x[2] + shift[2]};
+                    const int self = (sx == 0 && sy == 0 && sz == 0) ? D->rank : -1;
+                    query_ranks(D, 0, y, w2, self, i, shift, &gl);
+                }
+    }
+    /* group by destination rank, keeping the order within each */
+    memset(D->send_count, 0, sizeof(int) * (size_t)D->nranks);
+    for (size_t g = 0; g < gl.n; g++) D->send_count[gl.v[g].rank]++;
+    size_t *offset = malloc(sizeof(size_t) * (size_t)D->nranks);
+    size_t o = 0;
+    for (int r = 0; r < D->nranks; r++) {
+        offset[r] = o;
+        o += (size_t)D->send_count[r];
+    }
+    D->nsend = gl.n;
+    D->send_idx = xrealloc(D->send_idx, (gl.n + 1) * sizeof *D->send_idx);
+    D->send_shift = xrealloc(D->send_shift, (gl.n + 1) * sizeof *D->send_shift);
+    for (size_t g = 0; g < gl.n; g++) {
+        const size_t s = offset[gl.v[g].rank]++;
+        D->send_idx[s] = gl.v[g].idx;
+        memcpy(D->send_shift[s], gl.v[g].shift, sizeof gl.v[g].shift);
+    }
+    free(offset);
+    free(gl.v);
+    pack_ghosts(D, P);
+    const size_t nrecv = exchange(D);
+    particles_reserve(P, P->n_local + nrecv);
+    D->ghost_order = xrealloc(D->ghost_order, (nrecv + 1) * sizeof *D->ghost_order);
+    for (size_t k = 0; k < nrecv; k++) {
+        particles_unpack(P, P->n_local + k, D->recvbuf + k * D->record_size);
+        D->ghost_order[k] = k;
+    }
+    P->n_ghost = nrecv;
+}
+
+void domain_refresh_ghosts(struct domain *D, struct particles *P)
+{
+    pack_ghosts(D, P);
+    const size_t nrecv = exchange(D);
+    if (nrecv != P->n_ghost) {
+        fprintf(stderr, "domain: ghost refresh received %zu records for %zu ghosts\n", nrecv, P->n_ghost);
+        MPI_Abort(D->comm, 1);
+    }
+    for (size_t k = 0; k < nrecv; k++)
+        particles_unpack(P, P->n_local + k, D->recvbuf + D->ghost_order[k] * D->record_size);
+}

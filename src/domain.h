@@ -1,0 +1,76 @@
+/* Domain decomposition over MPI ranks by orthogonal recursive bisection (ORB) of
+ * particle counts, migration of particles between ranks, and ghost copies.
+ *
+ * Ghosts are copies of particles (other ranks', or periodic images of this rank's
+ * own) that lie within `width` of this rank's domain, with the periodic shift
+ * already applied to their positions, so that the neighbour search never has to
+ * think about periodicity. */
+#ifndef MFMSPH_DOMAIN_H
+#define MFMSPH_DOMAIN_H
+
+#include <mpi.h>
+#include <stddef.h>
+#include "particles.h"
+
+/* One node of the ORB tree: a region and the ranks [r0, r1) that share it. */
+struct orb_node {
+    double lo[3], hi[3]; /* region */
+    int r0, r1;          /* ranks of this region */
+    int axis;            /* cut axis (inner nodes) */
+    double cut;          /* cut position: x[axis] < cut goes left */
+    int left, right;     /* children (-1 at leaves) */
+};
+
+struct domain {
+    MPI_Comm comm;        /* communicator */
+    int rank, nranks;     /* this rank, number of ranks */
+    int periodic;         /* 1 for a periodic box */
+    double box;           /* box side [length] */
+    struct orb_node *node;/* ORB tree, node 0 the root, 2 nranks - 1 nodes */
+    int nnodes;           /* nodes in use */
+    int *leaf;            /* leaf node of each rank */
+    MPI_Datatype record;  /* one packed particle */
+    size_t record_size;   /* its bytes */
+
+    /* ghost bookkeeping, valid from domain_build_ghosts until the next migration */
+    size_t nsend;          /* ghost records sent */
+    size_t *send_idx;      /* local slot of each record sent, grouped by destination */
+    double (*send_shift)[3]; /* periodic shift added to its position */
+    int *send_count, *recv_count; /* records per rank */
+    size_t *ghost_order;   /* ghost slot k holds received record ghost_order[k] */
+    char *sendbuf, *recvbuf; /* packing buffers */
+    size_t sendcap, recvcap; /* their sizes [bytes] */
+};
+
+/* Set up for communicator comm and a box of side `box`. */
+void domain_init(struct domain *D, MPI_Comm comm, int periodic, double box, const struct particles *P);
+
+/* Free the domain's memory. */
+void domain_free(struct domain *D);
+
+/* Recompute the ORB cuts from the current particles (all ranks call it). */
+void domain_decompose(struct domain *D, const struct particles *P);
+
+/* Rank that owns position x. */
+int domain_owner(const struct domain *D, const double x[3]);
+
+/* Wrap local positions into the periodic box (no-op for open boxes). */
+void domain_wrap(const struct domain *D, struct particles *P);
+
+/* Send every local particle to the rank owning its position; drops ghosts first. */
+void domain_migrate(struct domain *D, struct particles *P);
+
+/* Ratio of the largest local particle count to the mean. */
+double domain_imbalance(const struct domain *D, const struct particles *P);
+
+/* Create ghosts of all particles within `width` of this rank's region (appended after
+ * the local particles, in received order). Requires box >= 2 width when periodic. */
+void domain_build_ghosts(struct domain *D, struct particles *P, double width);
+
+/* Copy the current fields of every ghost's original into the ghost again. */
+void domain_refresh_ghosts(struct domain *D, struct particles *P);
+
+/* Bounds of this rank's region. */
+void domain_region(const struct domain *D, double lo[3], double hi[3]);
+
+#endif

@@ -1,0 +1,635 @@
+/* The simulation driver; see driver.h.
+ *
+ * A step is kick-drift-kick leapfrog with one global time step:
+ *   v += a dt/2;  x += v dt;  (v_pred = v + a dt/2)
+ *   forces at the new positions (density, [gradients], force loops);  v += a dt/2.
+ * Each loop runs over the cell grid once; the per-pair physics are the inline
+ * functions of the compiled-in method (hydro/hydro.h) and modules
+ * (surface_tension/surface_tension.h). */
+#include "driver.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+
+#include "cells.h"
+#include "common.h"
+#include "domain.h"
+#include "hydro/hydro.h"
+#include "io.h"
+#include "kernel.h"
+#include "log.h"
+#include "pair.h"
+#include "params.h"
+#include "particles.h"
+#include "runparams.h"
+#include "surface_tension/surface_tension.h"
+#include "timestep.h"
+
+#define HAS_GRADIENT_LOOP (HYDRO_HAS_GRADIENT_LOOP || SURFTEN_HAS_GRADIENT_LOOP)
+#define ERRLEN 2048
+/* Smoothing-length iteration: relative tolerance on the neighbour number, and passes. */
+#define H_ITER_TOL 1e-4
+#define H_ITER_MAX 40
+/* Ghost layer margin over the largest support when smoothing lengths adapt. */
+#define GHOST_MARGIN_ADAPTIVE 1.15
+/* Re-balance the domains when the largest rank holds this much more than the mean. */
+#define REBALANCE_THRESHOLD 1.10
+
+/* Everything one run holds. */
+struct sim {
+    MPI_Comm comm;              /* communicator */
+    int rank, nranks;           /* this rank, number of ranks */
+    struct run_params rp;       /* engine parameters and phase table */
+    struct surften_params st;   /* surface-tension parameters */
+    struct particles P;         /* particles */
+    struct domain D;            /* decomposition and ghosts */
+    struct cell_grid G;         /* neighbour cells */
+    struct runlog L;            /* logs */
+    double width;               /* current ghost layer / cell width [length] */
+    long long ntot;             /* particles in all ranks */
+    double t;                   /* time */
+    long step;                  /* steps done */
+};
+
+static void timer_add(struct sim *S, enum timer_phase p, double t0) { S->L.t_phase[p] += MPI_Wtime() - t0; }
+
+/* ------------------------------------------------------------- neighbour loops */
+
+enum loop_kind { LOOP_DENSITY, LOOP_GRADIENT, LOOP_FORCE };
+
+/* The per-pair work of each loop; `kind` is a constant at every call, so the
+ * switch folds away when the loop is inlined. */
+static inline __attribute__((always_inline)) void pair_interact(struct sim *S, enum loop_kind kind, size_t i,
+                                                                size_t j, const double dx[3], double r2, int both)
+{
+    struct particles *P = &S->P;
+    struct pair_geom g;
+    pair_geom_make(P, i, j, dx, r2, &g);
+    switch (kind) {
+    case LOOP_DENSITY:
+        P->wsum[i] += g.Wi;
+        P->dwsum_dH[i] += kernel_dW_dH(g.r, 1.0 / P->H[i]);
+        if (both) {
+            P->wsum[j] += g.Wj;
+            P->dwsum_dH[j] += kernel_dW_dH(g.r, 1.0 / P->H[j]);
+        }
+        hydro_density_pair(P, &S->rp, i, j, &g, both);
+        break;
+    case LOOP_GRADIENT:
+        hydro_gradient_pair(P, &S->rp, i, j, &g, both);
+        surften_gradient_pair(P, &S->rp, &S->st, i, j, &g, both);
+        break;
+    case LOOP_FORCE:
+        hydro_force_pair(P, &S->rp, i, j, &g, both);
+        surften_force_pair(P, &S->rp, &S->st, i, j, &g, both);
+        break;
+    }
+}
+
+/* Pairs between local slots [a0, a1) and slots [b0, b1); `both` updates the second too.
+ * With same = 1 the ranges are one cell's locals and each pair is met once. */
+static inline __attribute__((always_inline)) void cell_pairs(struct sim *S, enum loop_kind kind, size_t a0,
+                                                             size_t a1, size_t b0, size_t b1, int both, int same)
+{
+    const struct particles *P = &S->P;
+    for (size_t i = a0; i < a1; i++) {
+        const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
+        const double Hi = P->H[i];
+        for (size_t j = same ? i + 1 : b0; j < b1; j++) {
+            const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
+            const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+            const double Hm = Hi > P->H[j] ? Hi : P->H[j];
+            if (r2 < Hm * Hm) pair_interact(S, kind, i, j, dx, r2, both);
+        }
+    }
+}
+
+/* Visit every interacting pair once: each cell with itself and its half stencil.
+ * Local-local pairs update both particles; local-ghost pairs only the local one. */
+static inline __attribute__((always_inline)) void neighbour_loop(struct sim *S, enum loop_kind kind)
+{
+    const struct cell_grid *G = &S->G;
+    for (int cz = 0; cz < G->n[2]; cz++)
+        for (int cy = 0; cy < G->n[1]; cy++)
+            for (int cx = 0; cx < G->n[0]; cx++) {
+                const size_t c = ((size_t)cz * G->n[1] + cy) * G->n[0] + cx;
+                const size_t l0 = G->lstart[c], l1 = G->lstart[c + 1];
+                const size_t g0 = G->gstart[c], g1 = G->gstart[c + 1];
+                cell_pairs(S, kind, l0, l1, l0, l1, 1, 1);
+                cell_pairs(S, kind, l0, l1, g0, g1, 0, 0);
+                for (int s = 0; s < G->nstencil; s++) {
+                    const int nx = cx + G->stencil[s][0], ny = cy + G->stencil[s][1], nz = cz + G->stencil[s][2];
+                    if (nx < 0 || ny < 0 || nz < 0 || nx >= G->n[0] || ny >= G->n[1] || nz >= G->n[2]) continue;
+                    const size_t d = ((size_t)nz * G->n[1] + ny) * G->n[0] + nx;
+                    const size_t m0 = G->lstart[d], m1 = G->lstart[d + 1];
+                    cell_pairs(S, kind, l0, l1, m0, m1, 1, 0);
+                    cell_pairs(S, kind, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0);
+                    cell_pairs(S, kind, m0, m1, g0, g1, 0, 0);
+                }
+            }
+}
+
+/* ------------------------------------------------------------- the step's parts */
+
+/* Largest support radius of all particles. */
+static double global_max_H(struct sim *S)
+{
+    double h = 0.0, hmax;
+    for (size_t i = 0; i < S->P.n_local; i++) h = fmax(h, S->P.H[i]);
+    MPI_Allreduce(&h, &hmax, 1, MPI_DOUBLE, MPI_MAX, S->comm);
+    return hmax;
+}
+
+/* Cell grid over this rank's particles and ghosts within S->width, locals and ghosts sorted. */
+static void prepare_neighbours(struct sim *S)
+{
+    struct particles *P = &S->P;
+    double t0 = MPI_Wtime();
+    P->n_ghost = 0;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < P->n_local; i++)
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fmin(lo[k], P->pos[i][k]);
+            hi[k] = fmax(hi[k], P->pos[i][k]);
+        }
+    if (P->n_local == 0)
+        for (int k = 0; k < 3; k++) lo[k] = hi[k] = 0.0;
+    for (int k = 0; k < DIM; k++) {
+        lo[k] -= S->width;
+        hi[k] += S->width;
+    }
+    cells_setup(&S->G, lo, hi, S->width);
+    cells_sort_local(&S->G, P);
+    timer_add(S, T_CELLS, t0);
+    t0 = MPI_Wtime();
+    domain_build_ghosts(&S->D, P, S->width);
+    timer_add(S, T_GHOSTS, t0);
+    t0 = MPI_Wtime();
+    cells_sort_ghosts(&S->G, P, S->D.ghost_order);
+    timer_add(S, T_CELLS, t0);
+}
+
+/* Neighbour number of particle i from its kernel sum: N = c_d H^d omega. */
+static double neighbour_number(const struct particles *P, size_t i)
+{
+    return kernel_support_volume_factor() * pow(P->H[i], DIM) * P->wsum[i];
+}
+
+/* One density pass: kernel sums of every local particle. */
+static void density_pass(struct sim *S)
+{
+    struct particles *P = &S->P;
+    double W0, dW0;
+    for (size_t i = 0; i < P->n_local; i++) {
+        kernel_eval(0.0, 1.0 / P->H[i], &W0, &dW0);
+        P->wsum[i] = W0; /* self contribution */
+        P->dwsum_dH[i] = kernel_dW_dH(0.0, 1.0 / P->H[i]);
+        hydro_init_density(P, &S->rp, i);
+    }
+    neighbour_loop(S, LOOP_DENSITY);
+}
+
+/* Newton step on H_i towards DesNumNgb neighbours; returns 1 once converged. */
+static int update_smoothing_length(struct sim *S, size_t i)
+{
+    struct particles *P = &S->P;
+    const double target = S->rp.DesNumNgb, N = neighbour_number(P, i);
+    if (fabs(N - target) < H_ITER_TOL * target) return 1;
+    const double H = P->H[i];
+    const double dN = kernel_support_volume_factor() * pow(H, DIM) * (DIM * P->wsum[i] / H + P->dwsum_dH[i]);
+    double Hnew = dN > 0.0 ? H - (N - target) / dN : H * pow(target / N, 1.0 / DIM);
+    /* keep each step modest: Newton overshoots where the kernel sum is lumpy */
+    Hnew = fmin(fmax(Hnew, 0.7 * H), 1.3 * H);
+    P->H[i] = Hnew;
+    return 0;
+}
+
+/* Density loop; with DesNumNgb > 0 it iterates the smoothing lengths first. */
+static void density(struct sim *S)
+{
+    struct particles *P = &S->P;
+    double t0 = MPI_Wtime();
+    density_pass(S);
+    if (S->rp.DesNumNgb > 0.0) {
+        for (int it = 0;; it++) {
+            long long open = 0, open_all;
+            for (size_t i = 0; i < P->n_local; i++) open += !update_smoothing_length(S, i);
+            MPI_Allreduce(&open, &open_all, 1, MPI_LONG_LONG, MPI_SUM, S->comm);
+            if (open_all == 0) break;
+            if (it == H_ITER_MAX) {
+                if (S->rank == 0)
+                    fprintf(stderr, "warning: step %ld: %lld smoothing lengths not converged after %d passes\n",
+                            S->step, open_all, H_ITER_MAX);
+                break;
+            }
+            const double hmax = global_max_H(S);
+            if (hmax > S->width) { /* supports outgrew the ghost layer: lay it out again */
+                timer_add(S, T_DENSITY, t0);
+                S->width = GHOST_MARGIN_ADAPTIVE * hmax;
+                prepare_neighbours(S);
+                t0 = MPI_Wtime();
+            } else {
+                double tg = MPI_Wtime();
+                domain_refresh_ghosts(&S->D, P); /* ghosts need their new H for the pair test */
+                timer_add(S, T_GHOSTS, tg);
+            }
+            density_pass(S);
+        }
+    }
+    for (size_t i = 0; i < P->n_local; i++) hydro_end_density(P, &S->rp, i);
+    timer_add(S, T_DENSITY, t0);
+}
+
+/* Gradient loop (MFM gradients, colour gradients), when the build has one. */
+static void gradients(struct sim *S)
+{
+    if (!HAS_GRADIENT_LOOP) return;
+    struct particles *P = &S->P;
+    const double t0 = MPI_Wtime();
+    for (size_t i = 0; i < P->n_local; i++) {
+        hydro_init_gradient(P, &S->rp, i);
+        surften_init_gradient(P, &S->rp, &S->st, i);
+    }
+    neighbour_loop(S, LOOP_GRADIENT);
+    for (size_t i = 0; i < P->n_local; i++) {
+        hydro_end_gradient(P, &S->rp, i);
+        surften_end_gradient(P, &S->rp, &S->st, i);
+    }
+    timer_add(S, T_GRADIENT, t0);
+    const double tg = MPI_Wtime();
+    domain_refresh_ghosts(&S->D, P);
+    timer_add(S, T_GHOSTS, tg);
+}
+
+/* Force loop: accelerations of every local particle. */
+static void forces(struct sim *S)
+{
+    struct particles *P = &S->P;
+    const double t0 = MPI_Wtime();
+    for (size_t i = 0; i < P->n_local; i++) {
+        hydro_init_force(P, &S->rp, i);
+        surften_init_force(P, &S->rp, &S->st, i);
+    }
+    neighbour_loop(S, LOOP_FORCE);
+    for (size_t i = 0; i < P->n_local; i++) {
+        hydro_end_force(P, &S->rp, i);
+        surften_end_force(P, &S->rp, &S->st, i);
+    }
+    timer_add(S, T_FORCE, t0);
+}
+
+/* First non-finite quantity of particle i, or NULL. */
+static const char *nonfinite_quantity(const struct particles *P, size_t i)
+{
+    for (int k = 0; k < 3; k++) {
+        if (!isfinite(P->pos[i][k])) return "position";
+        if (!isfinite(P->vel[i][k])) return "velocity";
+        if (!isfinite(P->acc[i][k])) return "acceleration";
+    }
+    if (!isfinite(P->rho[i]) || !(P->rho[i] > 0.0)) return "density";
+    if (!isfinite(P->pressure[i])) return "pressure";
+    if (!isfinite(P->H[i])) return "smoothing length";
+    return NULL;
+}
+
+/* Stop the run cleanly: report on the first rank that saw the problem, write a
+ * diagnostic snapshot under its own name (earlier snapshots stay as they are). */
+static int fail_run(struct sim *S, int mine, const char *msg)
+{
+    int rank_failed = mine ? S->rank : S->nranks, first;
+    MPI_Allreduce(&rank_failed, &first, 1, MPI_INT, MPI_MIN, S->comm);
+    char buf[ERRLEN];
+    snprintf(buf, sizeof buf, "%s", mine ? msg : "");
+    MPI_Bcast(buf, ERRLEN, MPI_CHAR, first, S->comm);
+    if (S->rank == 0) fprintf(stderr, "error: %s\n", buf);
+    char path[PARAM_STRLEN + 64], err[ERRLEN];
+    snprintf(path, sizeof path, "%s/snapshot_failed_step%ld.hdf5", S->rp.OutputDir, S->step);
+    if (io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, err, sizeof err) == 0) {
+        if (S->rank == 0) fprintf(stderr, "the state at failure is in %s\n", path);
+    } else if (S->rank == 0) {
+        fprintf(stderr, "error: %s\n", err);
+    }
+    return 3;
+}
+
+/* Any non-finite value among the local particles stops the run, naming step, particle and quantity. */
+static int check_finite(struct sim *S)
+{
+    const struct particles *P = &S->P;
+    char msg[ERRLEN] = "";
+    int bad = 0;
+    for (size_t i = 0; i < P->n_local && !bad; i++) {
+        const char *q = nonfinite_quantity(P, i);
+        if (!q) continue;
+        bad = 1;
+        /* a summary of the neighbours, by brute force: this is the failure path */
+        int nngb = 0, nother = 0;
+        double rmin = INFINITY;
+        for (size_t j = 0; j < P->n_local + P->n_ghost; j++) {
+            if (j == i) continue;
+            double r2 = 0.0;
+            for (int k = 0; k < 3; k++) r2 += (P->pos[i][k] - P->pos[j][k]) * (P->pos[i][k] - P->pos[j][k]);
+            if (r2 < P->H[i] * P->H[i]) {
+                nngb++;
+                nother += P->phase[j] != P->phase[i];
+                rmin = fmin(rmin, sqrt(r2));
+            }
+        }
+        snprintf(msg, sizeof msg,
+                 "step %ld, t = %.9g: particle ID %llu has a non-finite %s (x = %g %g %g, v = %g %g %g, a = %g %g %g, "
+                 "rho = %g, p = %g, H = %g, phase %d; %d neighbours, %d of another phase, nearest at %g)",
+                 S->step, S->t, (unsigned long long)P->id[i], q, P->pos[i][0], P->pos[i][1], P->pos[i][2],
+                 P->vel[i][0], P->vel[i][1], P->vel[i][2], P->acc[i][0], P->acc[i][1], P->acc[i][2], P->rho[i],
+                 P->pressure[i], P->H[i], P->phase[i], nngb, nother, rmin);
+    }
+    int any;
+    MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, S->comm);
+    return any ? fail_run(S, bad, msg) : 0;
+}
+
+/* Density, gradients and forces at the current positions; 0 or the exit status of a failure. */
+static int compute_forces(struct sim *S)
+{
+    prepare_neighbours(S);
+    density(S);
+    double tg = MPI_Wtime();
+    domain_refresh_ghosts(&S->D, &S->P);
+    timer_add(S, T_GHOSTS, tg);
+    gradients(S);
+    forces(S);
+    return check_finite(S);
+}
+
+/* Global time step: the smallest limit of all particles. */
+static double global_timestep(struct sim *S)
+{
+    const double t0 = MPI_Wtime();
+    double dt = S->rp.MaxSizeTimestep, dtg;
+    for (size_t i = 0; i < S->P.n_local; i++) {
+        dt = fmin(dt, timestep_particle(&S->P, &S->rp, i));
+        dt = fmin(dt, surften_timestep(&S->P, &S->rp, &S->st, i));
+    }
+    MPI_Allreduce(&dt, &dtg, 1, MPI_DOUBLE, MPI_MIN, S->comm);
+    timer_add(S, T_TIMESTEP, t0);
+    return dtg;
+}
+
+/* Half kick v += a dt/2 of the local particles. */
+static void kick(struct particles *P, double half_dt)
+{
+    for (size_t i = 0; i < P->n_local; i++)
+        for (int k = 0; k < DIM; k++) P->vel[i][k] += P->acc[i][k] * half_dt;
+}
+
+/* Drift x += v dt, and predict the velocity at the end of the step for the forces. */
+static void drift(struct particles *P, double dt)
+{
+    for (size_t i = 0; i < P->n_local; i++)
+        for (int k = 0; k < DIM; k++) {
+            P->pos[i][k] += P->vel[i][k] * dt;
+            P->vel_pred[i][k] = P->vel[i][k] + 0.5 * dt * P->acc[i][k];
+        }
+}
+
+/* Global sums for conservation.txt. */
+static void conserved_sums(const struct sim *S, struct conserved *c)
+{
+    double loc[6] = {0}, glob[6];
+    for (size_t i = 0; i < S->P.n_local; i++) {
+        const double m = S->P.mass[i], *v = S->P.vel[i];
+        const double u2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        loc[0] += m;
+        loc[1] += m * v[0];
+        loc[2] += m * v[1];
+        loc[3] += m * v[2];
+        loc[4] += 0.5 * m * u2;
+        loc[5] += m * sqrt(u2);
+    }
+    MPI_Allreduce(loc, glob, 6, MPI_DOUBLE, MPI_SUM, S->comm);
+    c->mass = glob[0];
+    c->mom[0] = glob[1];
+    c->mom[1] = glob[2];
+    c->mom[2] = glob[3];
+    c->ekin = glob[4];
+    c->sum_m_abs_u = glob[5];
+}
+
+/* ------------------------------------------------------------- set-up */
+
+/* Parse the parameter file (rank 0 reads, all parse the same text). */
+static int read_parameters(struct sim *S, const char *paramfile, char *err)
+{
+    struct param_def defs[64];
+    int n = runparams_defs(&S->rp, defs);
+    n += surften_param_defs(&S->st, defs + n);
+    int nforeign;
+    const struct param_foreign *foreign = runparams_foreign(&nforeign);
+    char *text = NULL;
+    long len = 0;
+    if (S->rank == 0) {
+        text = params_read_file(paramfile, err, ERRLEN);
+        len = text ? (long)strlen(text) : -1;
+    }
+    MPI_Bcast(&len, 1, MPI_LONG, 0, S->comm);
+    if (len < 0) {
+        MPI_Bcast(err, ERRLEN, MPI_CHAR, 0, S->comm);
+        return -1;
+    }
+    if (S->rank != 0) text = malloc((size_t)len + 1);
+    MPI_Bcast(text, (int)len + 1, MPI_CHAR, 0, S->comm);
+    int status = params_parse(text, paramfile, defs, n, foreign, nforeign, err, ERRLEN);
+    free(text);
+    if (status == 0) status = runparams_finish(&S->rp, paramfile, err, ERRLEN);
+    if (status == 0) status = surften_finish(&S->st, &S->rp, paramfile, err, ERRLEN);
+    if (status == 0 && S->rank == 0) {
+        printf("mfmsph %s: %s, %dD, kernel %d, %d rank(s)\ncompiled with Config.sh flags:\n", MFMSPH_VERSION,
+               HYDRO_NAME, DIM, KERNEL_FUNCTION, S->nranks);
+        for (const char *s = MFMSPH_CONFIG_LINES; *s;) {
+            const char *e = strchr(s, '\n');
+            printf("  %.*s\n", (int)(e - s), s);
+            s = e + 1;
+        }
+        printf("parameters in force (%s):\n", paramfile);
+        params_print(stdout, defs, n);
+        fflush(stdout);
+    }
+    return status;
+}
+
+/* mkdir -p for the output folder. */
+static int make_dir(const char *path)
+{
+    char tmp[PARAM_STRLEN];
+    snprintf(tmp, sizeof tmp, "%s", path);
+    for (char *p = tmp + 1; *p; p++)
+        if (*p == '/') {
+            *p = '\0';
+            mkdir(tmp, 0755);
+            *p = '/';
+        }
+    if (mkdir(tmp, 0755) != 0 && errno != EEXIST) return -1;
+    return 0;
+}
+
+static int write_snapshot(struct sim *S, int num)
+{
+    const double t0 = MPI_Wtime();
+    char path[PARAM_STRLEN + 32], err[ERRLEN];
+    snprintf(path, sizeof path, "%s/snapshot_%03d.hdf5", S->rp.OutputDir, num);
+    const int e = io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, err, sizeof err);
+    if (e && S->rank == 0) fprintf(stderr, "error: %s\n", err);
+    timer_add(S, T_IO, t0);
+    return e;
+}
+
+/* CPU seconds and peak memory of all ranks. */
+static void resource_totals(const struct sim *S, double *cpu, double *rss)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    double loc[2] = {ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + ru.ru_stime.tv_sec +
+                         1e-6 * ru.ru_stime.tv_usec,
+                     1024.0 * (double)ru.ru_maxrss};
+    double glob[2];
+    MPI_Allreduce(loc, glob, 2, MPI_DOUBLE, MPI_SUM, S->comm);
+    *cpu = glob[0];
+    *rss = glob[1];
+}
+
+static int setup(struct sim *S, const char *paramfile)
+{
+    char err[ERRLEN] = "";
+    if (read_parameters(S, paramfile, err)) {
+        if (S->rank == 0) fprintf(stderr, "error: %s\n", err);
+        return 1;
+    }
+    int ok = S->rank == 0 ? make_dir(S->rp.OutputDir) == 0 : 1;
+    MPI_Bcast(&ok, 1, MPI_INT, 0, S->comm);
+    if (!ok) {
+        if (S->rank == 0) fprintf(stderr, "error: cannot create OutputDir '%s': %s\n", S->rp.OutputDir, strerror(errno));
+        return 1;
+    }
+    particles_init(&S->P, sizeof(struct hydro_part), SURFTEN_PART_SIZE);
+#ifdef BOX_PERIODIC
+    const int periodic = 1;
+#else
+    const int periodic = 0;
+#endif
+    const struct ic_spec spec = {S->rp.nphases, S->rp.DesNumNgb == 0.0, periodic, S->rp.BoxSize};
+    double ic_time;
+    if (io_read_ic(S->rp.InitCondFile, S->comm, &spec, &S->P, &ic_time, err, sizeof err)) {
+        if (S->rank == 0) fprintf(stderr, "error: %s\n", err);
+        return 1;
+    }
+    if (S->rp.DesNumNgb > 0.0) { /* an IC without smoothing lengths starts from the lattice guess */
+        for (size_t i = 0; i < S->P.n_local; i++)
+            if (!(S->P.H[i] > 0.0)) {
+                const double dx = pow(S->P.mass[i] / S->rp.eos[S->P.phase[i]].rho0, 1.0 / DIM);
+                S->P.H[i] = pow(S->rp.DesNumNgb / kernel_support_volume_factor(), 1.0 / DIM) * dx;
+            }
+    }
+    long long n = (long long)S->P.n_local;
+    MPI_Allreduce(&n, &S->ntot, 1, MPI_LONG_LONG, MPI_SUM, S->comm);
+    domain_init(&S->D, S->comm, periodic, S->rp.BoxSize, &S->P);
+    domain_wrap(&S->D, &S->P);
+    domain_decompose(&S->D, &S->P);
+    domain_migrate(&S->D, &S->P);
+    if (log_open(&S->L, S->rp.OutputDir, S->rank)) {
+        fprintf(stderr, "error: cannot write the logs in OutputDir '%s'\n", S->rp.OutputDir);
+        return 1;
+    }
+    S->t = S->rp.TimeBegin;
+    S->step = 0;
+    const double hmax = global_max_H(S);
+    S->width = S->rp.DesNumNgb > 0.0 ? GHOST_MARGIN_ADAPTIVE * hmax : hmax * (1.0 + 1e-9);
+    if (S->rank == 0)
+        printf("read %lld particles from %s (IC time %g); run from t = %g to %g\n", S->ntot, S->rp.InitCondFile,
+               ic_time, S->rp.TimeBegin, S->rp.TimeMax);
+    return 0;
+}
+
+/* ------------------------------------------------------------- the run */
+
+static int run(struct sim *S)
+{
+    struct conserved c;
+    int status = compute_forces(S);
+    if (status) return status;
+    conserved_sums(S, &c);
+    log_step(&S->L, 0, S->t, 0.0, &c);
+    int snap = 0;
+    if (write_snapshot(S, snap++)) return 1;
+    double next_out = S->rp.TimeBegin + S->rp.TimeBetSnapshot;
+    const double t_end = S->rp.TimeMax, eps = 1e-12 * fmax(fabs(t_end), S->rp.TimeBetSnapshot);
+    double dt = 0.0;
+    while (S->t < t_end - eps) {
+        const double dt_phys = global_timestep(S);
+        if (dt_phys < S->rp.MinSizeTimestep) {
+            char msg[ERRLEN];
+            snprintf(msg, sizeof msg, "step %ld, t = %.9g: the time step %.4g fell below MinSizeTimestep %.4g",
+                     S->step, S->t, dt_phys, S->rp.MinSizeTimestep);
+            return fail_run(S, S->rank == 0, msg);
+        }
+        const double t_stop = fmin(next_out, t_end);
+        dt = fmin(dt_phys, t_stop - S->t);
+        double t0 = MPI_Wtime();
+        kick(&S->P, 0.5 * dt);
+        drift(&S->P, dt);
+        timer_add(S, T_INTEGRATE, t0);
+        S->t = (dt == t_stop - S->t) ? t_stop : S->t + dt;
+        S->step++;
+        t0 = MPI_Wtime();
+        domain_wrap(&S->D, &S->P);
+        if (domain_imbalance(&S->D, &S->P) > REBALANCE_THRESHOLD) domain_decompose(&S->D, &S->P);
+        domain_migrate(&S->D, &S->P);
+        timer_add(S, T_DOMAIN, t0);
+        if ((status = compute_forces(S))) return status;
+        t0 = MPI_Wtime();
+        kick(&S->P, 0.5 * dt);
+        timer_add(S, T_INTEGRATE, t0);
+        conserved_sums(S, &c);
+        if (S->t >= next_out - eps) {
+            if (write_snapshot(S, snap++)) return 1;
+            next_out += S->rp.TimeBetSnapshot;
+        }
+        log_step(&S->L, S->step, S->t, dt, &c);
+        log_progress(&S->L, S->step, S->t, dt, S->rp.TimeBegin, t_end, 0);
+    }
+    if (S->t < t_end + eps && snap > 0 && next_out - S->rp.TimeBetSnapshot < t_end - eps) {
+        if (write_snapshot(S, snap++)) return 1; /* the final state, when TimeMax is not an output time */
+    }
+    log_progress(&S->L, S->step, S->t, dt, S->rp.TimeBegin, t_end, 1);
+    return 0;
+}
+
+int driver_run(const char *paramfile, MPI_Comm comm)
+{
+    struct sim *S = calloc(1, sizeof *S);
+    S->comm = comm;
+    MPI_Comm_rank(comm, &S->rank);
+    MPI_Comm_size(comm, &S->nranks);
+    int status = setup(S, paramfile);
+    if (status) {
+        free(S);
+        return status;
+    }
+    status = run(S);
+    double cpu, rss;
+    resource_totals(S, &cpu, &rss);
+    log_summary(&S->L, S->rp.OutputDir, status == 0 ? "ok" : "failed (see the run's stderr)", S->step, S->ntot,
+                S->nranks, S->ntot * (long long)S->step, cpu, rss);
+    log_close(&S->L);
+    if (S->rank == 0 && status == 0)
+        printf("done: %ld steps, %lld particle updates, %.2f CPU s, %.3g updates per CPU second\n", S->step,
+               S->ntot * (long long)S->step, cpu, cpu > 0 ? S->ntot * (double)S->step / cpu : 0.0);
+    domain_free(&S->D);
+    cells_free(&S->G);
+    particles_free(&S->P);
+    free(S);
+    return status;
+}

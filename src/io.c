@@ -1,0 +1,371 @@
+/* GIZMO-format HDF5 I/O; see io.h. */
+#include "io.h"
+
+#include <hdf5.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "common.h"
+
+/* The first rank with an error shares its message, so every rank returns the same. */
+static int agree_on_error(MPI_Comm comm, int failed, char *err, size_t errlen)
+{
+    int rank, nranks, first;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &nranks);
+    int mine = failed ? rank : nranks;
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+    if (first == nranks) return 0;
+    MPI_Bcast(err, (int)errlen, MPI_CHAR, first, comm);
+    return -1;
+}
+
+/* ---------------------------------------------------------------- reading */
+
+/* Check a dataset's presence, rank, shape and type class; 0 or -1 with err. */
+static int check_dataset(hid_t grp, const char *file, const char *name, long long n, int ncomp,
+                         H5T_class_t cls, char *err, size_t errlen)
+{
+    if (H5Lexists(grp, name, H5P_DEFAULT) <= 0) {
+        snprintf(err, errlen, "IC file '%s': dataset PartType0/%s is missing", file, name);
+        return -1;
+    }
+    hid_t ds = H5Dopen2(grp, name, H5P_DEFAULT);
+    if (ds < 0) {
+        snprintf(err, errlen, "IC file '%s': dataset PartType0/%s cannot be opened", file, name);
+        return -1;
+    }
+    hid_t sp = H5Dget_space(ds), ty = H5Dget_type(ds);
+    hsize_t dims[3] = {0, 0, 0};
+    const int rank = H5Sget_simple_extent_ndims(sp);
+    if (rank >= 1 && rank <= 2) H5Sget_simple_extent_dims(sp, dims, NULL);
+    const H5T_class_t c = H5Tget_class(ty);
+    int status = 0;
+    const int want_rank = ncomp > 1 ? 2 : 1;
+    if (rank != want_rank || (long long)dims[0] != n || (ncomp > 1 && (int)dims[1] != ncomp)) {
+        if (ncomp > 1)
+            snprintf(err, errlen, "IC file '%s': dataset PartType0/%s must have shape (%lld, %d), it has rank %d "
+                                  "and shape (%llu, %llu)", file, name, n, ncomp, rank,
+                     (unsigned long long)dims[0], (unsigned long long)dims[1]);
+        else
+            snprintf(err, errlen, "IC file '%s': dataset PartType0/%s must have shape (%lld,), it has rank %d "
+                                  "and shape (%llu, ...)", file, name, n, rank, (unsigned long long)dims[0]);
+        status = -1;
+    } else if (c != cls) {
+        snprintf(err, errlen, "IC file '%s': dataset PartType0/%s must hold %s, it holds another type", file, name,
+                 cls == H5T_FLOAT ? "floating-point numbers" : "integers");
+        status = -1;
+    }
+    H5Tclose(ty);
+    H5Sclose(sp);
+    H5Dclose(ds);
+    return status;
+}
+
+/* Read rows [start, start + count) of a dataset into buf as type mem_type. */
+static int read_rows(hid_t grp, const char *name, hid_t mem_type, long long start, long long count, int ncomp,
+                     void *buf)
+{
+    hid_t ds = H5Dopen2(grp, name, H5P_DEFAULT);
+    hid_t fsp = H5Dget_space(ds);
+    hsize_t off[2] = {(hsize_t)start, 0}, cnt[2] = {(hsize_t)count, (hsize_t)ncomp};
+    const int rank = ncomp > 1 ? 2 : 1;
+    H5Sselect_hyperslab(fsp, H5S_SELECT_SET, off, NULL, cnt, NULL);
+    hid_t msp = H5Screate_simple(rank, cnt, NULL);
+    if (count == 0) {
+        H5Sselect_none(fsp);
+        H5Sselect_none(msp);
+    }
+    hid_t xfer = H5Pcreate(H5P_DATASET_XFER);
+    H5Pset_dxpl_mpio(xfer, H5FD_MPIO_COLLECTIVE);
+    const herr_t e = H5Dread(ds, mem_type, msp, fsp, xfer, buf);
+    H5Pclose(xfer);
+    H5Sclose(msp);
+    H5Sclose(fsp);
+    H5Dclose(ds);
+    return e < 0 ? -1 : 0;
+}
+
+/* Read one header attribute as doubles (count values); 0 or -1. */
+static int read_attr(hid_t hdr, const char *name, hid_t mem_type, void *buf)
+{
+    if (H5Aexists(hdr, name) <= 0) return -1;
+    hid_t a = H5Aopen(hdr, name, H5P_DEFAULT);
+    const herr_t e = H5Aread(a, mem_type, buf);
+    H5Aclose(a);
+    return e < 0 ? -1 : 0;
+}
+
+/* Validate this rank's part of the IC; 0 or -1 with err naming dataset and particle. */
+static int validate_ic(const char *file, const struct ic_spec *spec, const struct particles *P, long long start,
+                       char *err, size_t errlen)
+{
+    for (size_t i = 0; i < P->n_local; i++) {
+        const long long row = start + (long long)i;
+        for (int k = 0; k < 3; k++) {
+            if (!isfinite(P->pos[i][k]) || !isfinite(P->vel[i][k])) {
+                snprintf(err, errlen, "IC file '%s': dataset PartType0/%s has a non-finite value at row %lld "
+                                      "(ParticleID %llu)", file, isfinite(P->pos[i][k]) ? "Velocities" : "Coordinates",
+                         row, (unsigned long long)P->id[i]);
+                return -1;
+            }
+        }
+        if (DIM == 2 && (P->pos[i][2] != 0.0 || P->vel[i][2] != 0.0)) {
+            snprintf(err, errlen, "IC file '%s': row %lld (ParticleID %llu) has a non-zero z in PartType0/%s, but this "
+                                  "is a 2D build (BOX_SPATIAL_DIMENSION=2); build with BOX_SPATIAL_DIMENSION=3 for 3D "
+                                  "ICs", file, row, (unsigned long long)P->id[i],
+                     P->pos[i][2] != 0.0 ? "Coordinates" : "Velocities");
+            return -1;
+        }
+        if (spec->periodic)
+            for (int k = 0; k < DIM; k++)
+                if (P->pos[i][k] < 0.0 || P->pos[i][k] >= spec->box) {
+                    snprintf(err, errlen, "IC file '%s': dataset PartType0/Coordinates row %lld (ParticleID %llu) "
+                                          "lies outside the periodic box [0, %g)", file, row,
+                             (unsigned long long)P->id[i], spec->box);
+                    return -1;
+                }
+        if (!(P->mass[i] > 0.0) || !isfinite(P->mass[i])) {
+            snprintf(err, errlen, "IC file '%s': dataset PartType0/Masses row %lld (ParticleID %llu) is %g; masses "
+                                  "must be positive and finite", file, row, (unsigned long long)P->id[i], P->mass[i]);
+            return -1;
+        }
+        if (P->phase[i] < 0 || P->phase[i] >= spec->nphases) {
+            snprintf(err, errlen, "IC file '%s': dataset PartType0/CompositionType row %lld (ParticleID %llu) is %d, "
+                                  "but the parameter file defines phases 0..%d", file, row,
+                     (unsigned long long)P->id[i], P->phase[i], spec->nphases - 1);
+            return -1;
+        }
+        if (spec->need_H && (!(P->H[i] > 0.0) || !isfinite(P->H[i]))) {
+            snprintf(err, errlen, "IC file '%s': dataset PartType0/SmoothingLength row %lld (ParticleID %llu) is %g; "
+                                  "it must be positive", file, row, (unsigned long long)P->id[i], P->H[i]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, struct particles *P, double *time,
+               char *err, size_t errlen)
+{
+    int rank, nranks, failed = 0;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &nranks);
+    err[0] = '\0';
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+
+    FILE *probe = fopen(file, "rb");
+    if (!probe) {
+        snprintf(err, errlen, "IC file '%s' cannot be opened (missing or unreadable)", file);
+        return agree_on_error(comm, 1, err, errlen);
+    }
+    fclose(probe);
+    if (H5Fis_hdf5(file) <= 0) {
+        snprintf(err, errlen, "IC file '%s' is not an HDF5 file (or is truncated)", file);
+        return agree_on_error(comm, 1, err, errlen);
+    }
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
+    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, fapl);
+    H5Pclose(fapl);
+    if (f < 0) {
+        snprintf(err, errlen, "IC file '%s' cannot be opened as HDF5 (truncated or damaged?)", file);
+        return agree_on_error(comm, 1, err, errlen);
+    }
+    hid_t hdr = -1, grp = -1;
+    unsigned long long ntot[6] = {0}, nhigh[6] = {0};
+    double box = 0.0;
+    if (H5Lexists(f, "Header", H5P_DEFAULT) <= 0 || (hdr = H5Gopen2(f, "Header", H5P_DEFAULT)) < 0) {
+        snprintf(err, errlen, "IC file '%s': group Header is missing", file);
+        failed = 1;
+    } else if (read_attr(hdr, "NumPart_Total", H5T_NATIVE_ULLONG, ntot)) {
+        snprintf(err, errlen, "IC file '%s': attribute Header/NumPart_Total is missing or unreadable", file);
+        failed = 1;
+    } else if (read_attr(hdr, "BoxSize", H5T_NATIVE_DOUBLE, &box)) {
+        snprintf(err, errlen, "IC file '%s': attribute Header/BoxSize is missing or unreadable", file);
+        failed = 1;
+    } else if (spec->periodic && fabs(box - spec->box) > 1e-12 * spec->box) {
+        snprintf(err, errlen, "IC file '%s': Header/BoxSize is %.15g but the parameter file's BoxSize is %.15g", file,
+                 box, spec->box);
+        failed = 1;
+    } else if (read_attr(hdr, "Time", H5T_NATIVE_DOUBLE, time)) {
+        snprintf(err, errlen, "IC file '%s': attribute Header/Time is missing or unreadable", file);
+        failed = 1;
+    } else if (H5Lexists(f, "PartType0", H5P_DEFAULT) <= 0 || (grp = H5Gopen2(f, "PartType0", H5P_DEFAULT)) < 0) {
+        snprintf(err, errlen, "IC file '%s': group PartType0 is missing", file);
+        failed = 1;
+    }
+    read_attr(hdr, "NumPart_Total_HighWord", H5T_NATIVE_ULLONG, nhigh);
+    const long long n = (long long)(ntot[0] + (nhigh[0] << 32));
+    if (!failed && n <= 0) {
+        snprintf(err, errlen, "IC file '%s': Header/NumPart_Total[0] is 0: no gas particles", file);
+        failed = 1;
+    }
+    static const struct { const char *name; int ncomp; H5T_class_t cls; } want[] = {
+        {"Coordinates", 3, H5T_FLOAT}, {"Velocities", 3, H5T_FLOAT}, {"ParticleIDs", 1, H5T_INTEGER},
+        {"Masses", 1, H5T_FLOAT}, {"CompositionType", 1, H5T_INTEGER}, {"SmoothingLength", 1, H5T_FLOAT},
+    };
+    const int nwant = sizeof want / sizeof want[0];
+    int have_H = 0;
+    for (int w = 0; w < nwant && !failed; w++) {
+        if (w == nwant - 1 && !spec->need_H && H5Lexists(grp, want[w].name, H5P_DEFAULT) <= 0) break;
+        if (check_dataset(grp, file, want[w].name, n, want[w].ncomp, want[w].cls, err, errlen)) failed = 1;
+        else if (w == nwant - 1) have_H = 1;
+    }
+    if (!failed) {
+        const long long start = n * rank / nranks, count = n * (rank + 1) / nranks - start;
+        particles_reserve(P, (size_t)count + 1);
+        P->n_local = (size_t)count;
+        P->n_ghost = 0;
+        int e = 0;
+        e |= read_rows(grp, "Coordinates", H5T_NATIVE_DOUBLE, start, count, 3, P->pos);
+        e |= read_rows(grp, "Velocities", H5T_NATIVE_DOUBLE, start, count, 3, P->vel);
+        e |= read_rows(grp, "ParticleIDs", H5T_NATIVE_UINT64, start, count, 1, P->id);
+        e |= read_rows(grp, "Masses", H5T_NATIVE_DOUBLE, start, count, 1, P->mass);
+        e |= read_rows(grp, "CompositionType", H5T_NATIVE_INT, start, count, 1, P->phase);
+        if (have_H) e |= read_rows(grp, "SmoothingLength", H5T_NATIVE_DOUBLE, start, count, 1, P->H);
+        if (e) {
+            snprintf(err, errlen, "IC file '%s': reading PartType0 failed (truncated file?)", file);
+            failed = 1;
+        } else {
+            for (size_t i = 0; i < P->n_local; i++) memcpy(P->vel_pred[i], P->vel[i], sizeof P->vel[i]);
+            failed = validate_ic(file, spec, P, start, err, errlen) != 0;
+        }
+    }
+    if (grp >= 0) H5Gclose(grp);
+    if (hdr >= 0) H5Gclose(hdr);
+    H5Fclose(f);
+    return agree_on_error(comm, failed, err, errlen);
+}
+
+/* ---------------------------------------------------------------- writing */
+
+static void write_attr(hid_t loc, const char *name, hid_t mem_type, hid_t file_type, int count, const void *v)
+{
+    hsize_t d = (hsize_t)count;
+    hid_t sp = count == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &d, NULL);
+    hid_t a = H5Acreate2(loc, name, file_type, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, mem_type, v);
+    H5Aclose(a);
+    H5Sclose(sp);
+}
+
+static void write_string_attr(hid_t loc, const char *name, const char *s)
+{
+    hid_t ty = H5Tcopy(H5T_C_S1);
+    H5Tset_size(ty, strlen(s) + 1);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(loc, name, ty, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, ty, s);
+    H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(ty);
+}
+
+/* Create dataset `name` of ntot rows and write this rank's rows at `offset`. */
+static int write_rows(hid_t grp, const char *name, hid_t mem_type, hid_t file_type, long long ntot,
+                      long long offset, long long count, int ncomp, const void *buf)
+{
+    const int rank = ncomp > 1 ? 2 : 1;
+    hsize_t dims[2] = {(hsize_t)ntot, (hsize_t)ncomp};
+    hid_t fsp = H5Screate_simple(rank, dims, NULL);
+    hid_t ds = H5Dcreate2(grp, name, file_type, fsp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hsize_t off[2] = {(hsize_t)offset, 0}, cnt[2] = {(hsize_t)count, (hsize_t)ncomp};
+    hid_t msp = H5Screate_simple(rank, cnt, NULL);
+    if (count > 0) {
+        H5Sselect_hyperslab(fsp, H5S_SELECT_SET, off, NULL, cnt, NULL);
+    } else {
+        H5Sselect_none(fsp);
+        H5Sselect_none(msp);
+    }
+    hid_t xfer = H5Pcreate(H5P_DATASET_XFER);
+    H5Pset_dxpl_mpio(xfer, H5FD_MPIO_COLLECTIVE);
+    const herr_t e = H5Dwrite(ds, mem_type, msp, fsp, xfer, buf);
+    H5Pclose(xfer);
+    H5Sclose(msp);
+    H5Sclose(fsp);
+    H5Dclose(ds);
+    return e < 0 ? -1 : 0;
+}
+
+int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P, double time, double box,
+                      char *err, size_t errlen)
+{
+    int rank;
+    MPI_Comm_rank(comm, &rank);
+    err[0] = '\0';
+    long long n = (long long)P->n_local, ntot = 0, offset = 0;
+    MPI_Allreduce(&n, &ntot, 1, MPI_LONG_LONG, MPI_SUM, comm);
+    MPI_Exscan(&n, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm);
+    if (rank == 0) offset = 0;
+    char tmp[4200];
+    snprintf(tmp, sizeof tmp, "%s.tmp", file);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
+    hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
+    if (f < 0) {
+        snprintf(err, errlen, "cannot create snapshot file '%s'", tmp);
+        return agree_on_error(comm, 1, err, errlen);
+    }
+    hid_t hdr = H5Gcreate2(f, "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const int npart_file[6] = {(int)ntot, 0, 0, 0, 0, 0};
+    const unsigned npart_tot[6] = {(unsigned)(ntot & 0xffffffffu), 0, 0, 0, 0, 0};
+    const unsigned npart_high[6] = {(unsigned)(ntot >> 32), 0, 0, 0, 0, 0};
+    const double masstab[6] = {0}, zero = 0.0, one = 1.0;
+    const int ione = 1, izero = 0, version = MFMSPH_GIZMO_VERSION, dim = DIM;
+    write_attr(hdr, "NumPart_ThisFile", H5T_NATIVE_INT, H5T_STD_I32LE, 6, npart_file);
+    write_attr(hdr, "NumPart_Total", H5T_NATIVE_UINT, H5T_STD_U32LE, 6, npart_tot);
+    write_attr(hdr, "NumPart_Total_HighWord", H5T_NATIVE_UINT, H5T_STD_U32LE, 6, npart_high);
+    write_attr(hdr, "MassTable", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 6, masstab);
+    write_attr(hdr, "Time", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &time);
+    write_attr(hdr, "Redshift", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &zero);
+    write_attr(hdr, "BoxSize", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &box);
+    write_attr(hdr, "NumFilesPerSnapshot", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &ione);
+    write_attr(hdr, "Omega0", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &zero);
+    write_attr(hdr, "OmegaLambda", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &zero);
+    write_attr(hdr, "HubbleParam", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &one);
+    write_attr(hdr, "Flag_Sfr", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &izero);
+    write_attr(hdr, "Flag_Cooling", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &izero);
+    write_attr(hdr, "Flag_StellarAge", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &izero);
+    write_attr(hdr, "Flag_Metals", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &izero);
+    write_attr(hdr, "Flag_Feedback", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &izero);
+    write_attr(hdr, "Flag_DoublePrecision", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &ione);
+    write_attr(hdr, "GIZMO_version", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &version);
+    write_attr(hdr, "UnitLength_In_CGS", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &one);
+    write_attr(hdr, "UnitMass_In_CGS", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &one);
+    write_attr(hdr, "UnitVelocity_In_CGS", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &one);
+    write_attr(hdr, "Spatial_Dimension", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &dim);
+    write_string_attr(hdr, "Compile_Flags", MFMSPH_CONFIG_LINES);
+    write_string_attr(hdr, "Code", "mfmsph " MFMSPH_VERSION);
+    H5Gclose(hdr);
+
+    hid_t g = H5Gcreate2(f, "PartType0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const long long c = n;
+    int e = 0;
+    e |= write_rows(g, "Coordinates", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 3, P->pos);
+    e |= write_rows(g, "Velocities", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 3, P->vel);
+    e |= write_rows(g, "ParticleIDs", H5T_NATIVE_UINT64, H5T_STD_U64LE, ntot, offset, c, 1, P->id);
+    e |= write_rows(g, "Masses", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 1, P->mass);
+    e |= write_rows(g, "CompositionType", H5T_NATIVE_INT, H5T_STD_I32LE, ntot, offset, c, 1, P->phase);
+    e |= write_rows(g, "SmoothingLength", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 1, P->H);
+    e |= write_rows(g, "Density", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 1, P->rho);
+    e |= write_rows(g, "Pressure", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 1, P->pressure);
+    e |= write_rows(g, "Acceleration", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 3, P->acc);
+    H5Gclose(g);
+    if (H5Fclose(f) < 0) e = 1;
+    int any = 0;
+    MPI_Allreduce(&e, &any, 1, MPI_INT, MPI_MAX, comm);
+    if (any) {
+        snprintf(err, errlen, "writing snapshot '%s' failed (disk full?); '%s' is left as it was", tmp, file);
+        return -1;
+    }
+    int status = 0;
+    if (rank == 0 && rename(tmp, file) != 0) {
+        snprintf(err, errlen, "cannot rename '%s' to '%s'", tmp, file);
+        status = 1;
+    }
+    return agree_on_error(comm, status, err, errlen);
+}

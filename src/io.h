@@ -1,0 +1,30 @@
+/* GIZMO-format HDF5 initial conditions and snapshots, read and written
+ * collectively with parallel HDF5 (one file per output). */
+#ifndef MFMSPH_IO_H
+#define MFMSPH_IO_H
+
+#include <mpi.h>
+#include <stddef.h>
+#include "particles.h"
+
+/* What the IC reader needs to know to validate a file. */
+struct ic_spec {
+    int nphases;     /* CompositionType must lie in [0, nphases) */
+    int need_H;      /* SmoothingLength is required (fixed smoothing lengths) */
+    int periodic;    /* positions must lie inside [0, box) */
+    double box;      /* BoxSize the header must carry */
+};
+
+/* Read an IC file into P's local slots (each rank a contiguous part of the file).
+ * Returns 0, or -1 with err naming the file and the dataset (and the first bad
+ * particle where that applies); all ranks return the same. *time receives the
+ * header's Time. */
+int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, struct particles *P, double *time,
+               char *err, size_t errlen);
+
+/* Write P's local particles to `file` (written under file.tmp, renamed when complete).
+ * Returns 0 or -1 with err set. */
+int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P, double time, double box,
+                      char *err, size_t errlen);
+
+#endif

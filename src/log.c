@@ -1,0 +1,82 @@
+/* Run logs; see log.h. */
+#include "log.h"
+
+#include <mpi.h>
+#include <string.h>
+
+static const char *phase_name[T_NPHASES] = {"domain", "ghosts", "cells", "density", "gradient",
+                                            "force", "timestep", "integrate", "io"};
+
+int log_open(struct runlog *L, const char *outdir, int rank)
+{
+    memset(L, 0, sizeof *L);
+    L->wall_start = L->last_print = MPI_Wtime();
+    if (rank != 0) return 0;
+    char path[4200];
+    snprintf(path, sizeof path, "%s/conservation.txt", outdir);
+    L->cons = fopen(path, "w");
+    snprintf(path, sizeof path, "%s/timings.txt", outdir);
+    L->timing = fopen(path, "w");
+    if (!L->cons || !L->timing) return -1;
+    fprintf(L->cons, "# step time dt mass momentum_x momentum_y momentum_z kinetic_energy sum_m_abs_u\n");
+    fprintf(L->timing, "# wall seconds per phase of each step (rank 0)\n# step");
+    for (int p = 0; p < T_NPHASES; p++) fprintf(L->timing, " %s", phase_name[p]);
+    fprintf(L->timing, "\n");
+    return 0;
+}
+
+void log_step(struct runlog *L, long step, double t, double dt, const struct conserved *c)
+{
+    if (L->cons) {
+        fprintf(L->cons, "%ld %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", step, t, dt, c->mass, c->mom[0],
+                c->mom[1], c->mom[2], c->ekin, c->sum_m_abs_u);
+        fprintf(L->timing, "%ld", step);
+        for (int p = 0; p < T_NPHASES; p++) fprintf(L->timing, " %.6e", L->t_phase[p]);
+        fprintf(L->timing, "\n");
+    }
+    for (int p = 0; p < T_NPHASES; p++) {
+        L->t_total[p] += L->t_phase[p];
+        L->t_phase[p] = 0.0;
+    }
+}
+
+void log_progress(struct runlog *L, long step, double t, double dt, double t0, double t1, int force)
+{
+    const double now = MPI_Wtime();
+    if (!L->cons || (!force && now - L->last_print < 0.5)) return;
+    L->last_print = now;
+    const double done = (t - t0) / (t1 - t0);
+    const double eta = done > 0.0 ? (now - L->wall_start) * (1.0 - done) / done : 0.0;
+    printf("step %8ld  t = %.6e  dt = %.4e  %5.1f%%  ETA %.0f s\n", step, t, dt, 100.0 * done, eta);
+    fflush(stdout);
+}
+
+void log_summary(const struct runlog *L, const char *outdir, const char *status, long steps, long long nparts,
+                 int nranks, long long updates, double cpu_seconds, double max_rss_bytes)
+{
+    if (!L->cons) return;
+    char path[4200];
+    snprintf(path, sizeof path, "%s/run_summary.json", outdir);
+    FILE *f = fopen(path, "w");
+    if (!f) return;
+    fprintf(f, "{\n  \"status\": \"");
+    for (const char *s = status; *s; s++) {
+        if (*s == '"' || *s == '\\') fputc('\\', f);
+        if (*s == '\n') { fputs("\\n", f); continue; }
+        fputc(*s, f);
+    }
+    fprintf(f, "\",\n  \"steps\": %ld,\n  \"n_particles\": %lld,\n  \"nranks\": %d,\n", steps, nparts, nranks);
+    fprintf(f, "  \"particle_updates\": %lld,\n  \"wall_seconds\": %.6f,\n  \"cpu_seconds\": %.6f,\n", updates,
+            MPI_Wtime() - L->wall_start, cpu_seconds);
+    fprintf(f, "  \"max_rss_bytes\": %.0f,\n  \"phase_seconds\": {", max_rss_bytes);
+    for (int p = 0; p < T_NPHASES; p++) fprintf(f, "%s\"%s\": %.6f", p ? ", " : "", phase_name[p], L->t_total[p]);
+    fprintf(f, "}\n}\n");
+    fclose(f);
+}
+
+void log_close(struct runlog *L)
+{
+    if (L->cons) fclose(L->cons);
+    if (L->timing) fclose(L->timing);
+    L->cons = L->timing = NULL;
+}

@@ -1,0 +1,56 @@
+/* Run logs that scripts read: conservation.txt (one row per step), timings.txt
+ * (seconds per phase of each step), run_summary.json, and the progress line on
+ * stdout. Only rank 0 writes; the values passed in are already global. */
+#ifndef MFMSPH_LOG_H
+#define MFMSPH_LOG_H
+
+#include <stdio.h>
+
+/* Phases of a step whose wall time is recorded. */
+enum timer_phase {
+    T_DOMAIN,    /* wrapping, migration, re-balancing */
+    T_GHOSTS,    /* ghost creation and refreshes */
+    T_CELLS,     /* cell sorting */
+    T_DENSITY,   /* density loop (and smoothing-length iteration) */
+    T_GRADIENT,  /* gradient loop */
+    T_FORCE,     /* force loop */
+    T_TIMESTEP,  /* time-step criterion */
+    T_INTEGRATE, /* kicks and drift */
+    T_IO,        /* snapshots and logs */
+    T_NPHASES
+};
+
+/* Global sums written each step. */
+struct conserved {
+    double mass;         /* total mass */
+    double mom[3];       /* total momentum */
+    double ekin;         /* kinetic energy */
+    double sum_m_abs_u;  /* sum of m |u|, the scale for momentum errors */
+};
+
+struct runlog {
+    FILE *cons;                /* conservation.txt */
+    FILE *timing;              /* timings.txt */
+    double t_phase[T_NPHASES]; /* wall seconds per phase in the current step */
+    double t_total[T_NPHASES]; /* summed over the run */
+    double wall_start;         /* MPI_Wtime at start */
+    double last_print;         /* MPI_Wtime of the last progress line */
+};
+
+/* Open the logs in outdir (rank 0 only; the others get an inert log). Returns 0 or -1. */
+int log_open(struct runlog *L, const char *outdir, int rank);
+
+/* Append step's row to conservation.txt and timings.txt, and reset the phase timers. */
+void log_step(struct runlog *L, long step, double t, double dt, const struct conserved *c);
+
+/* Print the progress line (throttled to a few per second; `force` prints anyway). */
+void log_progress(struct runlog *L, long step, double t, double dt, double t0, double t1, int force);
+
+/* Write run_summary.json; status is "ok" or an error message. */
+void log_summary(const struct runlog *L, const char *outdir, const char *status, long steps, long long nparts,
+                 int nranks, long long updates, double cpu_seconds, double max_rss_bytes);
+
+/* Close the log files. */
+void log_close(struct runlog *L);
+
+#endif

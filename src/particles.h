@@ -1,0 +1,71 @@
+/* Particle storage: one array per field (structure of arrays).
+ *
+ * Slots [0, n_local) hold this rank's particles, [n_local, n_local + n_ghost) the
+ * ghost copies of other ranks' (or periodic images of its own) particles within
+ * one kernel support of its domain. The method and the optional modules keep their
+ * own per-particle data as one opaque block each (hydro, surften); the engine only
+ * knows their sizes. Every field is registered, so sorting, migration and ghost
+ * copies move all of them without knowing what they are. */
+#ifndef MFMSPH_PARTICLES_H
+#define MFMSPH_PARTICLES_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define PARTICLES_MAX_FIELDS 32
+
+/* One registered field: the address of its array pointer and the bytes per particle. */
+struct particle_field {
+    void **array;     /* address of the array pointer in struct particles */
+    size_t elem_size; /* bytes per particle */
+};
+
+struct particles {
+    size_t n_local;   /* particles owned by this rank */
+    size_t n_ghost;   /* ghost copies after the owned ones */
+    size_t capacity;  /* slots allocated in every array */
+
+    double (*pos)[3];      /* position [length]; z = 0 in 2D */
+    double (*vel)[3];      /* velocity at the last full step [length/time] */
+    double (*vel_pred)[3]; /* velocity predicted to the current time, used by forces */
+    double (*acc)[3];      /* acceleration [length/time^2] */
+    double *mass;          /* mass [mass], constant */
+    double *H;             /* kernel support radius [length] (the snapshot's SmoothingLength) */
+    double *wsum;          /* kernel-weighted number density omega = sum_j W(x_i - x_j, H_i) [1/length^d] */
+    double *dwsum_dH;      /* d omega / dH, for the smoothing-length iteration */
+    double *rho;           /* density [mass/length^d] */
+    double *pressure;      /* pressure [pressure] */
+    double *csound;        /* sound speed [length/time] */
+    uint64_t *id;          /* particle ID, unique and constant */
+    int *phase;            /* phase index (CompositionType) */
+    void *hydro;           /* the method's per-particle block (struct hydro_part) */
+    void *surften;         /* the surface-tension block (struct surften_part), or NULL */
+
+    int nfields;                                      /* registered fields */
+    struct particle_field field[PARTICLES_MAX_FIELDS]; /* all of them */
+    size_t record_size;                               /* sum of elem_size: bytes of one packed particle */
+};
+
+/* Set up empty storage; hydro_size and surften_size are the bytes of the method's and
+ * the module's blocks per particle (0 for none). */
+void particles_init(struct particles *P, size_t hydro_size, size_t surften_size);
+
+/* Make room for at least n slots in every field (keeps contents). */
+void particles_reserve(struct particles *P, size_t n);
+
+/* Free every array. */
+void particles_free(struct particles *P);
+
+/* Copy particle `from` to slot `to`, all fields. */
+void particles_copy(struct particles *P, size_t to, size_t from);
+
+/* Pack particle i into buf (record_size bytes). */
+void particles_pack(const struct particles *P, size_t i, char *buf);
+
+/* Unpack a record into slot i. */
+void particles_unpack(struct particles *P, size_t i, const char *buf);
+
+/* Reorder slots [first, first + n): slot first + k receives old slot first + order[k]. */
+void particles_permute(struct particles *P, size_t first, size_t n, const size_t *order);
+
+#endif

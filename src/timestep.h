@@ -1,0 +1,41 @@
+/* The time-step criterion, the same for every method (physics.md):
+ *   acoustic      dt <= C h / (c + |u|)
+ *   viscous       dt <= 0.125 h^2 / nu
+ *   acceleration  dt <= 0.25 sqrt(h / |a|)
+ * with C = CourantFac and h = 1.5 dx, dx = (m/rho)^(1/d) the particle spacing. The
+ * limits are written with the paper's reference ratio h/dx = 1.5 whatever the
+ * kernel size, so that MFM and SPH, and SPH at h/dx = 1.5, 2 and 3, take the same
+ * steps on the same particles and their costs compare honestly. The surface
+ * tension limit comes from surface_tension/. */
+#ifndef MFMSPH_TIMESTEP_H
+#define MFMSPH_TIMESTEP_H
+
+#include <math.h>
+#include "common.h"
+#include "particles.h"
+#include "runparams.h"
+
+/* h/dx used in the step limits */
+#define TIMESTEP_H_OVER_DX 1.5
+
+/* Particle spacing dx = (m/rho)^(1/d). */
+static inline double timestep_spacing(const struct particles *P, size_t i)
+{
+    const double V = P->mass[i] / P->rho[i];
+    return DIM == 2 ? sqrt(V) : cbrt(V);
+}
+
+/* Largest step particle i allows (acoustic, viscous, acceleration). */
+static inline double timestep_particle(const struct particles *P, const struct run_params *rp, size_t i)
+{
+    const double h = TIMESTEP_H_OVER_DX * timestep_spacing(P, i);
+    const double u = sqrt(vec_dot(P->vel[i], P->vel[i]));
+    double dt = rp->CourantFac * h / (P->csound[i] + u);
+    const double nu = rp->nu[P->phase[i]];
+    if (nu > 0.0) dt = fmin(dt, 0.125 * h * h / nu);
+    const double a = sqrt(vec_dot(P->acc[i], P->acc[i]));
+    if (a > 0.0) dt = fmin(dt, 0.25 * sqrt(h / a));
+    return dt;
+}
+
+#endif
