@@ -36,12 +36,23 @@ SRC += $(wildcard surface_tension/*.c)
 endif
 OBJ := $(patsubst %.c,$(BUILD)/%.o,$(SRC))
 LIBOBJ := $(filter-out $(BUILD)/src/main.o,$(OBJ))
-UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(wildcard tests/unit/*.c))
+# Unit tests: common_*.c for every configuration, sph_*/mfm_*/st_*.c for builds with that method or module.
+UNIT_SRC := $(wildcard tests/unit/common_*.c)
+ifneq ($(filter HYDRO_SPH,$(FLAGS)),)
+UNIT_SRC += $(wildcard tests/unit/sph_*.c)
+endif
+ifneq ($(filter HYDRO_MESHLESS_FINITE_MASS,$(FLAGS)),)
+UNIT_SRC += $(wildcard tests/unit/mfm_*.c)
+endif
+ifneq ($(filter SURFACE_TENSION,$(FLAGS)),)
+UNIT_SRC += $(wildcard tests/unit/st_*.c)
+endif
+UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 
 VENV := .venv
 PY   := $(VENV)/bin/python
 
-.PHONY: all check-config unit-tests deps venv test test-c compare clean
+.PHONY: all check-config print-build unit-tests deps venv test test-c compare clean
 all: $(EXEC)
 
 check-config:
@@ -63,12 +74,16 @@ $(EXEC): $(OBJ)
 	@mkdir -p $(dir $(abspath $@))
 	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS)
 
-$(BUILD)/tests/%: tests/unit/%.c $(LIBOBJ) $(BUILD)/config.h
+$(BUILD)/tests/%: tests/unit/%.c tests/unit/check.h $(LIBOBJ) $(BUILD)/config.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(LDFLAGS) $< $(LIBOBJ) -o $@ $(LDLIBS)
 
 # C unit tests of one configuration, built into its build folder.
+print-build:
+	@echo $(BUILD)
+
 unit-tests: $(UNIT_TESTS)
+	@for t in $(UNIT_TESTS); do echo $$t; done > $(BUILD)/unit_tests.list
 
 -include $(OBJ:.o=.d)
 

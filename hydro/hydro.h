@@ -22,6 +22,8 @@
 #ifndef MFMSPH_HYDRO_H
 #define MFMSPH_HYDRO_H
 
+#include "common.h"
+
 #if defined(HYDRO_SPH) && defined(HYDRO_MESHLESS_FINITE_MASS)
 #error "Config.sh sets both HYDRO_SPH and HYDRO_MESHLESS_FINITE_MASS: keep exactly one"
 #elif defined(HYDRO_SPH)

@@ -3,6 +3,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,6 +27,21 @@ static int parse_number(const char *s, double *out)
     if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v)) return -1;
     *out = v;
     return 0;
+}
+
+/* The allowed range of a definition in words, e.g. "(0, 1]" or ">= 0". */
+static const char *range_text(const struct param_def *d)
+{
+    static char buf[96];
+    const char *lo = d->min == DBL_MIN ? "(0" : NULL;
+    char lob[40], hib[40];
+    if (!lo) {
+        snprintf(lob, sizeof lob, "[%g", d->min);
+        lo = d->min == -DBL_MAX ? "(-inf" : lob;
+    }
+    snprintf(hib, sizeof hib, "%g]", d->max);
+    snprintf(buf, sizeof buf, "%s, %s", lo, d->max == DBL_MAX ? "inf)" : hib);
+    return buf;
 }
 
 /* Check a number against a definition's range. */
@@ -57,8 +73,7 @@ static int parse_value(const struct param_def *d, char *val, char *err, size_t e
             return -1;
         }
         if (!in_range(d, v)) {
-            snprintf(err, errlen, "tag '%s': %s is outside the allowed range [%g, %g]", d->tag, val, d->min,
-                     d->max);
+            snprintf(err, errlen, "tag '%s': %s is outside the allowed range %s", d->tag, val, range_text(d));
             return -1;
         }
         if (d->type == PARAM_INT)
@@ -80,8 +95,8 @@ static int parse_value(const struct param_def *d, char *val, char *err, size_t e
                 return -1;
             }
             if (!in_range(d, v)) {
-                snprintf(err, errlen, "tag '%s': entry %d = %s is outside the allowed range [%g, %g]", d->tag,
-                         l->n + 1, tok, d->min, d->max);
+                snprintf(err, errlen, "tag '%s': entry %d = %s is outside the allowed range %s", d->tag, l->n + 1,
+                         tok, range_text(d));
                 return -1;
             }
             l->v[l->n++] = v;

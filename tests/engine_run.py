@@ -1,0 +1,56 @@
+"""Run the binary of a test configuration on arrays written as an IC (for engine tests)."""
+
+import pathlib
+
+import h5py
+import numpy as np
+
+from ics.gizmo_hdf5 import write_ic
+from tests.cbuild import CONFIG_DIR, build_exec, mpirun
+
+BUILD_ROOT = pathlib.Path("/tmp/mfmsph-tests")
+
+
+def binary(config_name):
+    """Build (once) and return the binary of tests/configs/<config_name>.sh."""
+    exe = BUILD_ROOT / config_name / "mfmsph"
+    return build_exec(CONFIG_DIR / f"{config_name}.sh", exe)
+
+
+def params_text(outdir, ic, tmax, dt_snap, phases, **extra):
+    """A parameter file; phases is a list of (rho0, a, gamma, mu) tuples."""
+    tags = {
+        "InitCondFile": ic, "OutputDir": outdir, "TimeBegin": 0.0, "TimeMax": tmax,
+        "TimeBetSnapshot": dt_snap, "CourantFac": 0.25, "MaxSizeTimestep": 1.0,
+        "MinSizeTimestep": 0.0, "BoxSize": 1.0, "DesNumNgb": 0, "BackgroundPressure": 0.0,
+        "PhaseReferenceDensity": ",".join(str(p[0]) for p in phases),
+        "PhaseSoundSpeed": ",".join(str(p[1]) for p in phases),
+        "PhasePolytropicIndex": ",".join(str(p[2]) for p in phases),
+    }
+    if phases[0][3] is not None:
+        tags["PhaseDynamicViscosity"] = ",".join(str(p[3]) for p in phases)
+    tags.update(extra)
+    return "".join(f"{k} {v}\n" for k, v in tags.items())
+
+
+def run_case(tmp, config_name, pos, vel, mass, phase, H, nranks=1, tmax=1e-9, dt_snap=None, phases=None,
+             **extra):
+    """Write the IC and parameters under tmp, run, and return (process, outdir)."""
+    tmp = pathlib.Path(tmp)
+    tmp.mkdir(parents=True, exist_ok=True)
+    ic = tmp / "ic.hdf5"
+    write_ic(ic, pos, vel, mass, phase, H, box_size=1.0)
+    out = tmp / "out"
+    phases = phases or [(1.0, 10.0, 1.0, 0.01 if "visc" in config_name or config_name.startswith("sph") else None)]
+    par = tmp / "params.txt"
+    par.write_text(params_text(out, ic, tmax, dt_snap or tmax, phases, **extra))
+    proc = mpirun(nranks, binary(config_name), par, timeout=600)
+    return proc, out
+
+
+def read_sorted(path):
+    """All PartType0 datasets of a snapshot, sorted by ParticleIDs."""
+    with h5py.File(path, "r") as f:
+        g = f["PartType0"]
+        order = np.argsort(g["ParticleIDs"][:])
+        return {k: g[k][:][order] for k in g.keys()}
