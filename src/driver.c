@@ -73,10 +73,10 @@ static inline __attribute__((always_inline)) void pair_interact(struct sim *S, e
     switch (kind) {
     case LOOP_DENSITY:
         P->wsum[i] += g.Wi;
-        P->dwsum_dH[i] += kernel_dW_dH(g.r, 1.0 / P->H[i]);
-        if (both) {
-            P->wsum[j] += g.Wj;
-            P->dwsum_dH[j] += kernel_dW_dH(g.r, 1.0 / P->H[j]);
+        if (both) P->wsum[j] += g.Wj;
+        if (S->rp.DesNumNgb > 0.0) { /* only the smoothing-length iteration needs d omega / dH */
+            P->dwsum_dH[i] += kernel_dW_dH(g.r, 1.0 / P->H[i]);
+            if (both) P->dwsum_dH[j] += kernel_dW_dH(g.r, 1.0 / P->H[j]);
         }
         hydro_density_pair(P, &S->rp, i, j, &g, both);
         break;
