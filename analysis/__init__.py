@@ -1,0 +1,4 @@
+"""Readers and analyses of mfmsph output (snapshots and logs)."""
+
+ANALYSES = ("shear_wave", "sound_wave")
+"""Analysis modules with a main(argv) command line."""

@@ -1,0 +1,343 @@
+"""Droplet analyses: the square droplet's Laplace jump and the oscillating drop's period.
+
+Command line (prints JSON):
+  python -m analysis.droplet square OUTDIR [--sigma 1] [--dims 2] [--t-eq 0.4]
+  python -m analysis.droplet oscillating OUTDIR [--sigma 1] [--dims 2] [--radius 0.2]
+        [--rho-drop 1] [--rho-outer 0.001]
+
+Phase 0 is the drop, phase 1 the fluid around it (ics.square_droplet,
+ics.oscillating_droplet). Lengths, times and pressures are in code units.
+"""
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from .snapshot import list_snapshots, read_snapshot
+
+DROP_PHASE = 0
+"""CompositionType of the drop."""
+T_EQUILIBRIUM = 0.4
+"""Time from which the square droplet counts as relaxed (paper III-A)."""
+PRESSURE_MARGIN = 1.5
+"""The pressure jump compares particles more than this many kernel supports H inside
+and outside the interface, beyond the colour-gradient band and the pressure's smoothing."""
+
+
+# ---------------------------------------------------------------- geometry
+
+def drop_frame(snap, dims):
+    """Return (x, r): positions relative to the drop's centre of mass (minimum image) and |x|.
+
+    x is (N, dims); the centre is found from the drop phase about the box centre, so a
+    drop that sits anywhere in the periodic box away from the box faces is handled.
+    """
+    box = snap["box_size"]
+    pos = snap["Coordinates"][:, :dims]
+    drop = snap["CompositionType"] == DROP_PHASE
+    m = snap["Masses"]
+    # a first centre from the circular mean of the drop (periodic-safe), then the mass centre
+    angle = 2.0 * np.pi * pos[drop] / box
+    c0 = np.mod(np.arctan2(np.sin(angle).mean(0), np.cos(angle).mean(0)) * box / (2.0 * np.pi), box)
+    rel = pos - c0
+    rel -= box * np.round(rel / box)
+    centre = c0 + np.sum(m[drop, None] * rel[drop], axis=0) / np.sum(m[drop])
+    x = pos - centre
+    x -= box * np.round(x / box)
+    return x, np.sqrt(np.sum(x**2, axis=1))
+
+
+def angular_bins(x, dims, nbins):
+    """Return the bin index of each direction x (N, dims): nbins angles in 2D, about nbins equal-area cells in 3D."""
+    if dims == 2:
+        theta = np.arctan2(x[:, 1], x[:, 0])
+        return np.minimum(((theta + np.pi) / (2.0 * np.pi) * nbins).astype(int), nbins - 1)
+    n_mu = max(int(round(np.sqrt(nbins / 2.0))), 1)
+    n_phi = 2 * n_mu
+    r = np.maximum(np.sqrt(np.sum(x**2, axis=1)), 1e-300)
+    mu = np.clip(x[:, 2] / r, -1.0, 1.0)
+    phi = np.arctan2(x[:, 1], x[:, 0])
+    i_mu = np.minimum(((mu + 1.0) / 2.0 * n_mu).astype(int), n_mu - 1)
+    i_phi = np.minimum(((phi + np.pi) / (2.0 * np.pi) * n_phi).astype(int), n_phi - 1)
+    return i_mu * n_phi + i_phi
+
+
+def interface_radii(snap, dims, nbins=None):
+    """Return the interface radius in each angular bin: midway between the outermost drop
+    particle and the innermost outside particle of the bin (length). Bins without both are dropped."""
+    x, r = drop_frame(snap, dims)
+    drop = snap["CompositionType"] == DROP_PHASE
+    if nbins is None:  # about two particle spacings of interface per bin
+        volumes = snap["Masses"] / snap["Density"]
+        dx = float(np.mean(volumes)) ** (1.0 / dims)
+        unit = np.pi if dims == 2 else 4.0 * np.pi / 3.0
+        r_eq = (np.sum(volumes[drop]) / unit) ** (1.0 / dims)
+        nbins = max(8, int(np.pi * r_eq / dx)) if dims == 2 else max(16, int(np.pi * r_eq**2 / dx**2))
+    bins = angular_bins(x, dims, nbins)
+    nb = int(bins.max()) + 1
+    r_in = np.full(nb, -np.inf)
+    r_out = np.full(nb, np.inf)
+    np.maximum.at(r_in, bins[drop], r[drop])
+    np.minimum.at(r_out, bins[~drop], r[~drop])
+    ok = np.isfinite(r_in) & np.isfinite(r_out)
+    return 0.5 * (r_in[ok] + r_out[ok])
+
+
+def radius_spread(snap, dims):
+    """Return std/mean of the interface radii (0 for a circle or sphere)."""
+    radii = interface_radii(snap, dims)
+    return float(np.std(radii) / np.mean(radii))
+
+
+def pressure_jump(snap, dims, radius, margin=PRESSURE_MARGIN, min_inside=8):
+    """Return (p_in - p_out, n_in, n_out, margin_used): mean pressures of drop particles with
+    r < R - margin H and of outside particles with r > R + margin H (H the median kernel support).
+
+    Where fewer than `min_inside` drop particles lie that deep (coarse runs), the margin is
+    lowered in steps of 0.25 H down to 0.5 H, and the margin used is returned."""
+    x, r = drop_frame(snap, dims)
+    drop = snap["CompositionType"] == DROP_PHASE
+    H = float(np.median(snap["SmoothingLength"]))
+    p = snap["Pressure"]
+    for m in np.arange(margin, 0.49, -0.25):
+        inner = drop & (r < radius - m * H)
+        outer = ~drop & (r > radius + m * H)
+        if inner.sum() >= min_inside and outer.any():
+            return float(p[inner].mean() - p[outer].mean()), int(inner.sum()), int(outer.sum()), float(m)
+    raise ValueError(f"fewer than {min_inside} drop particles more than 0.5 H = {0.5 * H:.4g} inside the "
+                     f"interface (R = {radius:.4g}): raise the resolution")
+
+
+def max_speed(snap, dims):
+    """Return the largest particle speed |u| (length/time)."""
+    return float(np.max(np.sqrt(np.sum(snap["Velocities"][:, :dims] ** 2, axis=1))))
+
+
+# ---------------------------------------------------------------- square droplet
+
+def analyse_square(outdir, sigma, dims, radius=None, t_eq=T_EQUILIBRIUM, margin=PRESSURE_MARGIN):
+    """Square-droplet metrics of a run's OutputDir.
+
+    pressure_jump: mean over the snapshots with t >= t_eq of p_in - p_out (pressure);
+    pressure_jump_final: the last snapshot's; pressure_jump_laplace: (d-1) sigma / R with R the
+    equal-area (volume) radius of the initial square (cube) of edge 0.6 unless `radius` is given;
+    *_rel_error: (measured - Laplace) / Laplace; max_spurious_speed: max |u| at the last snapshot
+    (max_spurious_speed_window: over t >= t_eq); radius_spread: std/mean of the interface radius
+    at the last snapshot; plus the time series.
+    """
+    from ics.square_droplet import equal_area_radius
+
+    R = equal_area_radius(dims) if radius is None else radius
+    laplace = (dims - 1) * sigma / R
+    times, jumps, spreads, speeds = [], [], [], []
+    counts = None
+    for path in list_snapshots(outdir):
+        snap = read_snapshot(path)
+        jump, n_in, n_out, margin_used = pressure_jump(snap, dims, R, margin)
+        times.append(snap["time"])
+        jumps.append(jump)
+        spreads.append(radius_spread(snap, dims))
+        speeds.append(max_speed(snap, dims))
+        counts = (n_in, n_out, margin_used)
+    times, jumps = np.array(times), np.array(jumps)
+    window = times >= t_eq - 1e-12
+    if not window.any():
+        raise ValueError(f"{outdir}: no snapshot at t >= {t_eq} (last at t = {times[-1]:.4g})")
+    jump_mean = float(jumps[window].mean())
+    return {
+        "pressure_jump": jump_mean,
+        "pressure_jump_final": float(jumps[-1]),
+        "pressure_jump_laplace": laplace,
+        "pressure_jump_rel_error": (jump_mean - laplace) / laplace,
+        "pressure_jump_final_rel_error": (float(jumps[-1]) - laplace) / laplace,
+        "max_spurious_speed": speeds[-1],
+        "max_spurious_speed_window": float(np.max(np.array(speeds)[window])),
+        "radius_spread": spreads[-1],
+        "radius_spread_initial": spreads[0],
+        "equilibrium_window": [float(times[window][0]), float(times[-1])],
+        "pressure_particles_in_out": list(counts[:2]),
+        "pressure_margin_H": counts[2],
+        "times": times.tolist(),
+        "pressure_jumps": jumps.tolist(),
+        "radius_spreads": spreads,
+        "max_speeds": speeds,
+    }
+
+
+# ---------------------------------------------------------------- oscillating drop
+
+def lamb_period(sigma, radius, rho_drop, rho_outer, dims, mode=2):
+    """Return Lamb's period 2 pi / omega_n of a drop's mode n with both densities (time).
+
+    2D: omega**2 = (n**3 - n) sigma / ((rho_d + rho_o) R**3);
+    3D: omega**2 = n (n-1)(n+1)(n+2) sigma / (((n+1) rho_d + n rho_o) R**3).
+    """
+    n = mode
+    if dims == 2:
+        omega2 = (n**3 - n) * sigma / ((rho_drop + rho_outer) * radius**3)
+    else:
+        omega2 = n * (n - 1) * (n + 1) * (n + 2) * sigma / (((n + 1) * rho_drop + n * rho_outer) * radius**3)
+    return float(2.0 * np.pi / np.sqrt(omega2))
+
+
+def deformation_series(outdir, dims):
+    """Return (times, quarter, axes): per snapshot the quarter-drop signal and the semi-axis signal.
+
+    quarter: (X_q - X_c) - (Y_q - Y_c), X_q, Y_q the centre of mass of the drop particles that
+    started with x > X_c and y > Y_c (one quarter), X_c, Y_c the drop's centre of mass; the
+    difference of the two components doubles the mode-2 signal and cancels a breathing mode.
+    axes: sqrt(<x^2>) - sqrt(<y^2>) over the whole drop (mass-weighted), proportional to the
+    difference of the semi-axes for an ellipse (length)."""
+    paths = list_snapshots(outdir)
+    if len(paths) < 3:
+        raise ValueError(f"{outdir}: need snapshots over the oscillation, found {len(paths)}")
+    first = read_snapshot(paths[0])
+    drop = first["CompositionType"] == DROP_PHASE
+    x0, _ = drop_frame(first, dims)
+    quarter = drop & (x0[:, 0] > 0) & (x0[:, 1] > 0)
+    times, q_sig, a_sig = [], [], []
+    for path in paths:
+        snap = read_snapshot(path)
+        if not np.array_equal(snap["ParticleIDs"], first["ParticleIDs"]):
+            raise ValueError(f"{path}: particle IDs differ from the first snapshot's")
+        x, _ = drop_frame(snap, dims)
+        m = snap["Masses"]
+        q = np.sum(m[quarter, None] * x[quarter], axis=0) / np.sum(m[quarter])
+        mx2 = np.sum(m[drop] * x[drop, 0] ** 2) / np.sum(m[drop])
+        my2 = np.sum(m[drop] * x[drop, 1] ** 2) / np.sum(m[drop])
+        times.append(snap["time"])
+        q_sig.append(q[0] - q[1])
+        a_sig.append(np.sqrt(mx2) - np.sqrt(my2))
+    return np.array(times), np.array(q_sig), np.array(a_sig)
+
+
+def _damped_fit_linear(t, s, omega, lam):
+    """Least squares of s = c + exp(-lam t)(A cos omega t + B sin omega t) for fixed omega, lam.
+
+    Returns (coefficients (c, A, B), sum of squared residuals)."""
+    e = np.exp(-lam * t)
+    basis = np.stack([np.ones_like(t), e * np.cos(omega * t), e * np.sin(omega * t)], axis=1)
+    coef, *_ = np.linalg.lstsq(basis, s, rcond=None)
+    return coef, float(np.sum((basis @ coef - s) ** 2))
+
+
+def _nelder_mead(f, x0, step, tol=1e-10, max_iter=2000):
+    """Minimise f over R^n from x0 with initial simplex steps `step` (a plain Nelder-Mead)."""
+    n = len(x0)
+    simplex = [np.array(x0, dtype=float)]
+    for k in range(n):
+        x = np.array(x0, dtype=float)
+        x[k] += step[k]
+        simplex.append(x)
+    values = [f(x) for x in simplex]
+    for _ in range(max_iter):
+        order = np.argsort(values)
+        simplex = [simplex[i] for i in order]
+        values = [values[i] for i in order]
+        if abs(values[-1] - values[0]) <= tol * (abs(values[0]) + 1e-300):
+            break
+        centroid = np.mean(simplex[:-1], axis=0)
+        worst = simplex[-1]
+        reflected = centroid + (centroid - worst)
+        fr = f(reflected)
+        if fr < values[0]:
+            expanded = centroid + 2.0 * (centroid - worst)
+            fe = f(expanded)
+            simplex[-1], values[-1] = (expanded, fe) if fe < fr else (reflected, fr)
+        elif fr < values[-2]:
+            simplex[-1], values[-1] = reflected, fr
+        else:
+            contracted = centroid + 0.5 * (worst - centroid)
+            fc = f(contracted)
+            if fc < values[-1]:
+                simplex[-1], values[-1] = contracted, fc
+            else:
+                best = simplex[0]
+                simplex = [best + 0.5 * (x - best) for x in simplex]
+                values = [f(x) for x in simplex]
+    i = int(np.argmin(values))
+    return simplex[i], values[i]
+
+
+def fit_damped_oscillation(t, s, period_guess):
+    """Fit s = c + exp(-lam t)(A cos w t + B sin w t); return a dict with period 2 pi/w (time),
+    damping lam (1/time), amplitude sqrt(A^2+B^2), offset c and the rms residual / amplitude.
+
+    The frequency is scanned from 0.5 to 2 times 2 pi/period_guess, then refined jointly with lam."""
+    t = np.asarray(t, float)
+    s = np.asarray(s, float)
+    w0 = 2.0 * np.pi / period_guess
+    best = None
+    for w in np.linspace(0.5 * w0, 2.0 * w0, 301):
+        for lam in np.linspace(0.0, 2.0 * w0, 41):
+            _, res = _damped_fit_linear(t, s, w, lam)
+            if best is None or res < best[0]:
+                best = (res, w, lam)
+    _, w, lam = best
+    (w, lam), res = _nelder_mead(lambda p: _damped_fit_linear(t, s, p[0], p[1])[1], [w, lam],
+                                 [0.02 * w, 0.05 * w + 0.1])
+    coef, res = _damped_fit_linear(t, s, w, lam)
+    amp = float(np.hypot(coef[1], coef[2]))
+    return {"period": float(2.0 * np.pi / w), "damping": float(lam), "amplitude": amp,
+            "offset": float(coef[0]), "residual": float(np.sqrt(res / len(t)) / amp) if amp > 0 else np.inf}
+
+
+def analyse_oscillating(outdir, sigma, dims, radius, rho_drop, rho_outer, t_fit_start=0.0):
+    """Oscillating-drop metrics of a run's OutputDir.
+
+    period: fitted damped-oscillation period of the quarter-drop signal over the snapshots
+    with t >= t_fit_start (time); period_axes: the same from the semi-axis signal;
+    period_theory: Lamb's mode-2 period with both densities; period_rel_error; damping
+    (1/time); periods_fitted: the fit window in periods (>= 2 required); the time series."""
+    times, quarter, axes = deformation_series(outdir, dims)
+    theory = lamb_period(sigma, radius, rho_drop, rho_outer, dims)
+    sel = times >= t_fit_start
+    fit_q = fit_damped_oscillation(times[sel], quarter[sel], theory)
+    fit_a = fit_damped_oscillation(times[sel], axes[sel], theory)
+    span = float(times[sel][-1] - times[sel][0])
+    return {
+        "period": fit_q["period"],
+        "period_theory": theory,
+        "period_rel_error": (fit_q["period"] - theory) / theory,
+        "period_axes": fit_a["period"],
+        "period_axes_rel_error": (fit_a["period"] - theory) / theory,
+        "damping": fit_q["damping"],
+        "amplitude": fit_q["amplitude"],
+        "fit_residual": fit_q["residual"],
+        "periods_fitted": span / fit_q["period"],
+        "times": times.tolist(),
+        "quarter_signal": quarter.tolist(),
+        "axes_signal": axes.tolist(),
+    }
+
+
+# ---------------------------------------------------------------- command line
+
+def main(argv=None):
+    """Print the square or oscillating droplet metrics of OUTDIR as JSON."""
+    parser = argparse.ArgumentParser(prog="python -m analysis.droplet")
+    sub = parser.add_subparsers(dest="case", required=True)
+    sq = sub.add_parser("square", help="square droplet: Laplace jump, spurious speed, roundness")
+    osc = sub.add_parser("oscillating", help="oscillating drop: period against Lamb's")
+    for p in (sq, osc):
+        p.add_argument("outdir", help="run OutputDir holding snapshot_NNN.hdf5")
+        p.add_argument("--sigma", type=float, default=1.0, help="surface tension coefficient")
+        p.add_argument("--dims", type=int, choices=(2, 3), default=2)
+    sq.add_argument("--t-eq", type=float, default=T_EQUILIBRIUM, help="start of the equilibrium window")
+    osc.add_argument("--radius", type=float, default=0.2)
+    osc.add_argument("--rho-drop", type=float, default=1.0)
+    osc.add_argument("--rho-outer", type=float, default=0.001)
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    if args.case == "square":
+        result = analyse_square(args.outdir, args.sigma, args.dims, t_eq=args.t_eq)
+    else:
+        result = analyse_oscillating(args.outdir, args.sigma, args.dims, args.radius, args.rho_drop,
+                                     args.rho_outer)
+    print(json.dumps(result, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,150 @@
+"""Figures of the droplet cases, one function per figure (PNG files).
+
+  fig1_square_droplet(panels, path)     paper Fig. 1: particles coloured by phase at t = 0 and
+                                        at equilibrium, one row per method
+  fig2_period_vs_sigma(results, path)   paper Fig. 2: oscillation period against sigma for each
+                                        method with Lamb's curve
+  fig_oscillation(times, signal, path)  one run's quarter-drop signal (diagnostic)
+
+Command line:
+  python -m analysis.droplet_figures fig1 OUT.png LABEL:OUTDIR [LABEL:OUTDIR ...] [--dims 2]
+  python -m analysis.droplet_figures fig2 OUT.png SWEEP.json
+(SWEEP.json as written by `python -m benchmarks sweep`.)
+"""
+
+import argparse
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (after the backend choice)
+import numpy as np  # noqa: E402
+
+from .droplet import DROP_PHASE, lamb_period  # noqa: E402
+from .snapshot import list_snapshots, read_snapshot  # noqa: E402
+
+PHASE_COLOURS = ("tab:blue", "lightgrey")
+"""Colour of the drop phase and of the fluid around it."""
+
+
+def _plane(snap, dims):
+    """Return (x, y, phase) of the particles in the plane z = centre (3D: a one-spacing slab)."""
+    pos = snap["Coordinates"]
+    phase = snap["CompositionType"]
+    if dims == 2:
+        return pos[:, 0], pos[:, 1], phase
+    dx = float(np.mean(snap["Masses"] / snap["Density"])) ** (1.0 / 3.0)
+    zc = np.mean(pos[phase == DROP_PHASE, 2])
+    sel = np.abs(pos[:, 2] - zc) < 0.5 * dx
+    return pos[sel, 0], pos[sel, 1], phase[sel]
+
+
+def fig1_square_droplet(panels, path, dims=2, zoom=0.45):
+    """Draw paper Fig. 1 to `path`.
+
+    panels: list of (label, outdir); for each, the first snapshot and the last one are shown
+    side by side. zoom: half-width of the window about the box centre, as a fraction of BoxSize
+    (0.5 shows the whole box)."""
+    fig, axes = plt.subplots(len(panels), 2, figsize=(7.0, 3.4 * len(panels)), squeeze=False)
+    for row, (label, outdir) in enumerate(panels):
+        paths = list_snapshots(outdir)
+        for col, snap_path in enumerate((paths[0], paths[-1])):
+            snap = read_snapshot(snap_path)
+            x, y, phase = _plane(snap, dims)
+            ax = axes[row, col]
+            box = snap["box_size"]
+            size = max(2.0, 4.0e4 / max(len(x), 1) * (2 * zoom) ** 2)
+            for ph, colour in ((1, PHASE_COLOURS[1]), (DROP_PHASE, PHASE_COLOURS[0])):
+                sel = phase == ph if ph == DROP_PHASE else phase != DROP_PHASE
+                ax.scatter(x[sel], y[sel], s=size, c=colour, linewidths=0)
+            lo, hi = box * (0.5 - zoom), box * (0.5 + zoom)
+            ax.set_xlim(lo, hi)
+            ax.set_ylim(lo, hi)
+            ax.set_aspect("equal")
+            ax.set_title(f"{label}, t = {snap['time']:.3g}", fontsize=10)
+            ax.set_xlabel("x")
+            ax.set_ylabel("y")
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
+
+def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.001, dims=2):
+    """Draw paper Fig. 2 to `path`.
+
+    results: {method label: [(sigma, period), ...]}. The solid curve is Lamb's mode-2 period
+    with both densities; the dashed one the paper's eq. (21), its rho_outer -> 0 limit."""
+    fig, ax = plt.subplots(figsize=(5.5, 4.0))
+    sig_all = [s for pts in results.values() for s, _ in pts]
+    s_grid = np.geomspace(0.8 * min(sig_all), 1.25 * max(sig_all), 200)
+    ax.plot(s_grid, [lamb_period(s, radius, rho_drop, rho_outer, dims) for s in s_grid], "k-",
+            label=r"Lamb, $\rho_d+\rho_o$")
+    ax.plot(s_grid, [lamb_period(s, radius, rho_drop, 0.0, dims) for s in s_grid], "k--", lw=0.8,
+            label=r"eq. (21), $\rho_o \to 0$")
+    markers = iter(("o", "s", "^", "D", "v"))
+    for label, pts in results.items():
+        pts = sorted(pts)
+        ax.plot([s for s, _ in pts], [p for _, p in pts], next(markers), mfc="none", label=label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"surface tension $\sigma$")
+    ax.set_ylabel("oscillation period T")
+    ax.legend(fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
+
+def fig_oscillation(times, signal, path, fit=None, title=None):
+    """Draw one run's deformation signal (and the fitted damped cosine, if `fit` is given)."""
+    fig, ax = plt.subplots(figsize=(6.0, 3.2))
+    ax.plot(times, signal, "o", ms=3, mfc="none", label="quarter-drop signal")
+    if fit is not None:
+        t = np.linspace(min(times), max(times), 500)
+        w = 2.0 * np.pi / fit["period"]
+        ax.plot(t, fit["offset"] + fit["amplitude"] * np.exp(-fit["damping"] * t)
+                * np.cos(w * t - fit.get("phase", 0.0)), "-", lw=0.8, label="fit")
+    ax.set_xlabel("t")
+    ax.set_ylabel(r"$(X_q - X_c) - (Y_q - Y_c)$")
+    if title:
+        ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
+
+def main(argv=None):
+    """Command line: draw fig1 from run folders or fig2 from a sweep's JSON."""
+    parser = argparse.ArgumentParser(prog="python -m analysis.droplet_figures")
+    sub = parser.add_subparsers(dest="figure", required=True)
+    f1 = sub.add_parser("fig1", help="square droplet at t = 0 and at equilibrium")
+    f1.add_argument("output")
+    f1.add_argument("runs", nargs="+", help="LABEL:OUTDIR")
+    f1.add_argument("--dims", type=int, choices=(2, 3), default=2)
+    f2 = sub.add_parser("fig2", help="period against sigma from a sweep's JSON")
+    f2.add_argument("output")
+    f2.add_argument("sweep_json")
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    if args.figure == "fig1":
+        panels = [tuple(item.split(":", 1)) for item in args.runs]
+        fig1_square_droplet(panels, args.output, dims=args.dims)
+    else:
+        with open(args.sweep_json) as f:
+            sweep = json.load(f)
+        results = {}
+        for run in sweep["runs"]:
+            results.setdefault(run["method"].upper(), []).append((run["sigma"], run["period"]))
+        fig2_period_vs_sigma(results, args.output, dims=sweep.get("dims", 2))
+    print(args.output)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,55 @@
+"""Build mfmsph for a Config.sh text, one binary per distinct text.
+
+The binary lives in build/bench/<sha1 of the text>/mfmsph, so runs with the same
+flags share it, and make alone decides whether it is out of date.
+"""
+
+import fcntl
+import hashlib
+import os
+import subprocess
+
+from .launch import log_tail
+from .run_setup import REPO_ROOT
+
+
+def config_text(flags):
+    """Return the Config.sh text: one flag per line."""
+    return "".join(f"{flag}\n" for flag in flags)
+
+
+def build_dir(text, root=REPO_ROOT):
+    """Return root/build/bench/<sha1(text)>, the folder of this config's binary."""
+    key = hashlib.sha1(text.encode()).hexdigest()
+    return os.path.join(root, "build", "bench", key)
+
+
+def _write_if_changed(path, text):
+    """Write `text` to `path` unless it already holds exactly that (keeps make's mtimes)."""
+    if os.path.exists(path):
+        with open(path) as f:
+            if f.read() == text:
+                return
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def build(text, root=REPO_ROOT):
+    """Run `make -C root CONFIG=<dir>/Config.sh EXEC=<dir>/mfmsph`; return the binary path.
+
+    A lock file serialises concurrent builds of the same config. Raises
+    RuntimeError with the tail of <dir>/make.log if make fails.
+    """
+    folder = build_dir(text, root)
+    os.makedirs(folder, exist_ok=True)
+    config, exe, log = (os.path.join(folder, n) for n in ("Config.sh", "mfmsph", "make.log"))
+    with open(os.path.join(folder, ".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        _write_if_changed(config, text)
+        cmd = ["make", "-C", root, f"CONFIG={config}", f"EXEC={exe}"]
+        with open(log, "w") as out:
+            rc = subprocess.call(cmd, stdout=out, stderr=subprocess.STDOUT)
+    if rc != 0 or not os.access(exe, os.X_OK):
+        raise RuntimeError(f"build failed (exit {rc}): {' '.join(cmd)}\n"
+                           f"--- tail of {log} ---\n{log_tail(log)}")
+    return exe

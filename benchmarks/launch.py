@@ -1,0 +1,38 @@
+"""Launch a command with its output in a log file, and fail loudly with the log's tail."""
+
+import os
+import subprocess
+
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+"""Environment that lets Open MPI run as root (CI and containers run as root)."""
+
+
+def log_tail(path, lines=40):
+    """Return the last `lines` lines of the text file `path` ("" if it is missing)."""
+    if not os.path.exists(path):
+        return ""
+    with open(path, errors="replace") as f:
+        return "".join(f.readlines()[-lines:])
+
+
+def mpirun_command(executable, params_file, nranks):
+    """Return the argv of `mpirun --oversubscribe -np nranks executable params_file`."""
+    return ["mpirun", "--oversubscribe", "-np", str(nranks), executable, params_file]
+
+
+def run_logged(cmd, log_path, cwd=None, timeout=None):
+    """Run `cmd` with stdout and stderr to `log_path`; raise RuntimeError on failure.
+
+    The error message names the command, its exit status and the log's tail.
+    `timeout` is in seconds (None: no limit).
+    """
+    env = dict(os.environ, **MPI_ENV)
+    with open(log_path, "w") as log:
+        try:
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=cwd,
+                                 env=env, timeout=timeout)
+        except subprocess.TimeoutExpired:
+            rc = f"timeout after {timeout} s"
+    if rc != 0:
+        raise RuntimeError(f"command failed (exit {rc}): {' '.join(cmd)}\n"
+                           f"--- tail of {log_path} ---\n{log_tail(log_path)}")

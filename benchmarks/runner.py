@@ -1,0 +1,109 @@
+"""Drive one benchmark run: Config.sh, build, IC, parameters, mpirun, metrics.json.
+
+The steps are separate functions so that comparisons and sweeps can reuse them.
+"""
+
+import json
+import os
+import shutil
+
+from analysis.conservation import drifts
+from analysis.snapshot import read_summary
+from ics.gizmo_hdf5 import write_particles
+from ics.kernels import DEFAULT_KERNEL
+
+from .build import build, config_text
+from .launch import mpirun_command, run_logged
+from .params import write_params
+from .run_setup import METHOD_FLAGS, RunSetup, default_run_dir
+from .scenes import scene_module
+
+
+def make_setup(scene, method, N=None, dims=2, hdx=1.5, kernel=DEFAULT_KERNEL, nranks=1,
+               run_dir=None, tmax=None):
+    """Return a RunSetup, filling N, tmax and run_dir from the scene's defaults."""
+    if method not in METHOD_FLAGS:
+        raise ValueError(f"unknown method {method!r}; known: {', '.join(METHOD_FLAGS)}")
+    module = scene_module(scene)
+    n = module.DEFAULT_N if N is None else int(N)
+    return RunSetup(
+        scene=scene, method=method, N=n, dims=int(dims), hdx=float(hdx), kernel=int(kernel),
+        nranks=int(nranks),
+        run_dir=os.path.abspath(run_dir or default_run_dir(scene, method, dims, n)),
+        tmax=float(module.DEFAULT_TMAX if tmax is None else tmax),
+    )
+
+
+def run_flags(setup):
+    """Return the Config.sh flags: method, dimension, periodic box, kernel, scene's own."""
+    base = [METHOD_FLAGS[setup.method], f"BOX_SPATIAL_DIMENSION={setup.dims}",
+            "BOX_PERIODIC", f"KERNEL_FUNCTION={setup.kernel}"]
+    return base + scene_module(setup.scene).flags(setup)
+
+
+def run_params(setup):
+    """Return the parameter-file tags: the scene's, plus InitCondFile and OutputDir."""
+    params = {"InitCondFile": os.path.join(setup.run_dir, "ic.hdf5"),
+              "OutputDir": setup.output_dir}
+    params.update(scene_module(setup.scene).params(setup))
+    return params
+
+
+def prepare(setup):
+    """Write Config.sh, build, write ic.hdf5 and params.txt; return (executable, params)."""
+    os.makedirs(setup.run_dir, exist_ok=True)
+    text = config_text(run_flags(setup))
+    with open(os.path.join(setup.run_dir, "Config.sh"), "w") as f:
+        f.write(text)
+    executable = build(text)
+    write_particles(os.path.join(setup.run_dir, "ic.hdf5"),
+                    scene_module(setup.scene).make_ic(setup))
+    params_file = os.path.join(setup.run_dir, "params.txt")
+    write_params(params_file, run_params(setup))
+    return executable, params_file
+
+
+def execute(setup, executable, params_file, timeout=None):
+    """Run the binary under mpirun with a fresh OutputDir; raise if it fails."""
+    shutil.rmtree(setup.output_dir, ignore_errors=True)
+    cmd = mpirun_command(executable, params_file, setup.nranks)
+    log = os.path.join(setup.run_dir, "run.log")
+    run_logged(cmd, log, cwd=setup.run_dir, timeout=timeout)
+    summary_path = os.path.join(setup.output_dir, "run_summary.json")
+    if not os.path.exists(summary_path):
+        raise RuntimeError(f"{' '.join(cmd)} exited 0 but wrote no {summary_path}")
+    status = read_summary(setup.output_dir).get("status")
+    if status != "ok":
+        raise RuntimeError(f"run_summary.json status is {status!r} (see {log})")
+
+
+def cost_metrics(summary):
+    """Return the cost figures of run_summary.json plus updates_per_cpu_second."""
+    keys = ("n_particles", "nranks", "steps", "particle_updates", "wall_seconds",
+            "cpu_seconds", "max_rss_bytes")
+    metrics = {key: summary.get(key) for key in keys}
+    cpu, updates = summary.get("cpu_seconds") or 0.0, summary.get("particle_updates")
+    metrics["updates_per_cpu_second"] = updates / cpu if updates and cpu > 0 else None
+    return metrics
+
+
+def collect_metrics(setup, executable):
+    """Return the metrics dict: setup, cost, conservation drifts and the scene's metrics."""
+    metrics = {"scene": setup.scene, "method": setup.method, "dims": setup.dims,
+               "N": setup.N, "hdx": setup.hdx, "kernel": setup.kernel, "tmax": setup.tmax,
+               "executable": executable, "config_flags": run_flags(setup)}
+    metrics.update(cost_metrics(read_summary(setup.output_dir)))
+    metrics.update(drifts(setup.output_dir))
+    metrics.update(scene_module(setup.scene).analyse(setup.output_dir, setup))
+    return metrics
+
+
+def run_scene(setup, timeout=None):
+    """Prepare, run and analyse `setup`; write run_dir/metrics.json and return the metrics."""
+    executable, params_file = prepare(setup)
+    execute(setup, executable, params_file, timeout=timeout)
+    metrics = collect_metrics(setup, executable)
+    with open(os.path.join(setup.run_dir, "metrics.json"), "w") as f:
+        json.dump(metrics, f, indent=2)
+        f.write("\n")
+    return metrics

@@ -1,0 +1,87 @@
+"""Square droplet (paper III-A): a square relaxes to a circle (2D), a cube to a sphere (3D).
+
+Metrics: pressure_jump (inside minus outside, PRESSURE_MARGIN kernel supports from the
+interface, mean over t >= 0.4), pressure_jump_laplace ((d-1) sigma / R), pressure_jump_rel_error,
+max_spurious_speed (max |u| at the end), radius_spread (std/mean of the interface radius),
+and their time series. Draws the run's half of Fig. 1 into run_dir/fig1_square_droplet.png.
+
+Options read from the setup when present (benchmarks.sweep.SceneSetup carries them):
+  sigma (default SIGMA) and surface_tension (default True; False builds without
+  SURFACE_TENSION and leaves SurfaceTensionCoeff out of the parameter file).
+"""
+
+import os
+
+from analysis import droplet as analysis
+from analysis.droplet_figures import fig1_square_droplet
+from ics import square_droplet as ic
+
+DEFAULT_N = ic.DEFAULT_N
+"""Default particles per side (3600 particles in 2D)."""
+DEFAULT_TMAX = 0.6
+"""Default end time: the paper's equilibrium t = 0.4 plus a window to average over."""
+
+SIGMA = 1.0
+"""Surface tension coefficient (force / length)."""
+SOUND_SPEED = 20.0
+"""Artificial sound speed a of both phases (length / time)."""
+BACKGROUND_PRESSURE = 100.0
+"""p0 of the Tait EOS (pressure)."""
+DYNAMIC_VISCOSITY = 0.05
+"""mu of both phases (mass / (length time))."""
+SNAPSHOT_INTERVAL = 0.02
+"""Time between snapshots."""
+
+
+def sigma_of(setup):
+    """Return the run's sigma (setup.sigma if set, else SIGMA)."""
+    return float(getattr(setup, "sigma", None) or SIGMA)
+
+
+def surface_tension_on(setup):
+    """Return False only for a setup that switches surface tension off."""
+    return bool(getattr(setup, "surface_tension", True))
+
+
+def flags(setup):
+    """Config.sh flags: viscosity, and surface tension unless switched off."""
+    return ["VISCOSITY"] + (["SURFACE_TENSION"] if surface_tension_on(setup) else [])
+
+
+def params(setup):
+    """Parameter-file tags of the square droplet (gamma = 1, same EOS and mu in both phases)."""
+    tags = {
+        "TimeBegin": 0.0,
+        "TimeMax": setup.tmax,
+        "TimeBetSnapshot": SNAPSHOT_INTERVAL,
+        "CourantFac": 0.25,
+        "MaxSizeTimestep": 0.01,
+        "MinSizeTimestep": 0.0,
+        "BoxSize": ic.BOX_SIZE,
+        "DesNumNgb": 0,
+        "BackgroundPressure": BACKGROUND_PRESSURE,
+        "PhaseReferenceDensity": [ic.RHO0, ic.RHO0],
+        "PhaseSoundSpeed": [SOUND_SPEED, SOUND_SPEED],
+        "PhasePolytropicIndex": [1.0, 1.0],
+        "PhaseDynamicViscosity": [DYNAMIC_VISCOSITY, DYNAMIC_VISCOSITY],
+    }
+    if surface_tension_on(setup):
+        tags["SurfaceTensionCoeff"] = sigma_of(setup)
+    return tags
+
+
+def make_ic(setup):
+    """The lattice with the central square (cube) of ics.square_droplet."""
+    return ic.make(setup.N, setup.dims, setup.hdx, setup.kernel)
+
+
+def analyse(outdir, setup):
+    """The square-droplet metrics of analysis.droplet.analyse_square, and the run's Fig. 1 panel."""
+    result = analysis.analyse_square(outdir, sigma_of(setup), setup.dims)
+    label = setup.method.upper() + ("" if surface_tension_on(setup) else ", no surface tension")
+    figure = os.path.join(setup.run_dir, "fig1_square_droplet.png")
+    fig1_square_droplet([(label, outdir)], figure, dims=setup.dims)
+    result["figure"] = figure
+    result["sigma"] = sigma_of(setup)
+    result["surface_tension"] = surface_tension_on(setup)
+    return result

@@ -1,0 +1,37 @@
+"""Command line: python -m ics SCENE [--N n] [--dims 2|3] [--hdx x] [--kernel k] -o ic.hdf5"""
+
+import argparse
+import sys
+
+from . import SCENES, scene_module
+from .gizmo_hdf5 import write_particles
+from .kernels import DEFAULT_KERNEL, SUPPORT_OVER_H
+
+
+def parse_args(argv):
+    """Parse the command line."""
+    parser = argparse.ArgumentParser(prog="python -m ics", description="Write a GIZMO HDF5 IC.")
+    parser.add_argument("scene", choices=SCENES)
+    parser.add_argument("--N", type=int, default=None, help="particles per side (scene default)")
+    parser.add_argument("--dims", type=int, choices=(2, 3), default=2)
+    parser.add_argument("--hdx", type=float, default=1.5, help="h/dx (Dehnen & Aly h)")
+    parser.add_argument("--kernel", type=int, choices=sorted(SUPPORT_OVER_H),
+                        default=DEFAULT_KERNEL, help="KERNEL_FUNCTION number")
+    parser.add_argument("-o", "--output", required=True, help="IC file to write")
+    return parser.parse_args(argv)
+
+
+def main(argv=None):
+    """Make the scene's particles and write them; print a one-line summary."""
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    scene = scene_module(args.scene)
+    n = scene.DEFAULT_N if args.N is None else args.N
+    particles = scene.make(n, args.dims, args.hdx, args.kernel)
+    write_particles(args.output, particles)
+    print(f"{args.output}: {args.scene}, {particles.n} particles, {args.dims}D, "
+          f"box {particles.box_size}, H {particles.H[0]:.6g}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

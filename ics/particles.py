@@ -1,0 +1,28 @@
+"""The container every scene's `make()` returns: particle arrays plus the box."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Particles:
+    """A set of gas/liquid particles in a periodic box (code units).
+
+    pos: (N, 3) positions, length (z = 0 in 2D); vel: (N, 3) velocities, length/time;
+    mass: (N,) masses; phase: (N,) integer phase index (CompositionType);
+    H: (N,) kernel support radius, length; box_size: box side, length; dims: 2 or 3.
+    """
+
+    pos: np.ndarray
+    vel: np.ndarray
+    mass: np.ndarray
+    phase: np.ndarray
+    H: np.ndarray
+    box_size: float
+    dims: int
+
+    @property
+    def n(self):
+        """Number of particles."""
+        return len(self.mass)

@@ -1,0 +1,56 @@
+"""The benchmark runner's pieces that need no binary: flags, parameters, builds, failures."""
+
+import os
+
+import pytest
+
+from benchmarks.build import build_dir, config_text
+from benchmarks.launch import run_logged
+from benchmarks.params import params_text
+from benchmarks.runner import make_setup, run_flags, run_params
+
+
+def test_shear_wave_flags_and_params(tmp_path):
+    """The shear wave asks for SPH/VISCOSITY in 2D and the brief's parameter values."""
+    setup = make_setup("shear_wave", "sph", N=32, dims=2, run_dir=tmp_path)
+    assert run_flags(setup) == ["HYDRO_SPH", "BOX_SPATIAL_DIMENSION=2", "BOX_PERIODIC",
+                                "KERNEL_FUNCTION=7", "VISCOSITY"]
+    params = run_params(setup)
+    assert params["OutputDir"] == os.path.join(str(tmp_path), "output")
+    assert params["InitCondFile"] == os.path.join(str(tmp_path), "ic.hdf5")
+    text = params_text(params)
+    lines = dict(line.split(None, 1) for line in text.splitlines())
+    assert lines["PhaseDynamicViscosity"] == "0.01" and lines["PhaseReferenceDensity"] == "1.0"
+    assert lines["TimeMax"] == "1.0" and lines["TimeBetSnapshot"] == "0.05"
+    assert lines["PhaseSoundSpeed"] == "10.0" and lines["BackgroundPressure"] == "0.0"
+
+
+def test_sound_wave_is_inviscid(tmp_path):
+    """No VISCOSITY flag and no PhaseDynamicViscosity tag (the binary rejects unknown tags)."""
+    setup = make_setup("sound_wave", "mfm", dims=3, run_dir=tmp_path)
+    assert run_flags(setup)[0] == "HYDRO_MESHLESS_FINITE_MASS"
+    assert "VISCOSITY" not in run_flags(setup)
+    assert "PhaseDynamicViscosity" not in run_params(setup)
+    assert setup.N == 64 and setup.tmax == 1.0
+
+
+def test_params_lists_comma_separated():
+    """Phase lists are written as comma-separated values."""
+    assert params_text({"PhaseSoundSpeed": [30.0, 359.0]}) == "PhaseSoundSpeed 30.0,359.0\n"
+
+
+def test_build_dir_is_content_keyed(tmp_path):
+    """Equal Config.sh texts share one build folder; different texts do not."""
+    a = config_text(["HYDRO_SPH", "BOX_PERIODIC"])
+    assert a == "HYDRO_SPH\nBOX_PERIODIC\n"
+    assert build_dir(a, str(tmp_path)) == build_dir(str(a), str(tmp_path))
+    assert build_dir(a, str(tmp_path)) != build_dir(a + "VISCOSITY\n", str(tmp_path))
+    assert len(os.path.basename(build_dir(a, str(tmp_path)))) == 40
+
+
+def test_failed_command_raises_with_log_tail(tmp_path):
+    """A failing command raises RuntimeError with its exit status and the log's last lines."""
+    log = tmp_path / "run.log"
+    with pytest.raises(RuntimeError, match=r"(?s)exit 3.*boom"):
+        run_logged(["sh", "-c", "echo boom; exit 3"], str(log))
+    assert log.read_text() == "boom\n"
