@@ -44,7 +44,9 @@ def run_flags(setup):
 def run_params(setup):
     """Return the parameter-file tags: the scene's, plus InitCondFile and OutputDir."""
     params = {"InitCondFile": os.path.join(setup.run_dir, "ic.hdf5"),
-              "OutputDir": setup.output_dir}
+              "OutputDir": setup.output_dir,
+              "TimeLimitCPU": 0,            # engine tags a scene may override
+              "CpuTimeBetRestartFile": 0}
     params.update(scene_module(setup.scene).params(setup))
     return params
 

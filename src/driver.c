@@ -10,6 +10,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,6 +27,7 @@
 #include "pair.h"
 #include "params.h"
 #include "particles.h"
+#include "restart.h"
 #include "runparams.h"
 #include "surface_tension/surface_tension.h"
 #include "timestep.h"
@@ -54,7 +56,16 @@ struct sim {
     long long ntot;             /* particles in all ranks */
     double t;                   /* time */
     long step;                  /* steps done */
+    double next_out;            /* time of the next snapshot */
+    int snap;                   /* number of the next snapshot */
+    int resumed;                /* 1 when the state came from restart files */
+    double last_restart;        /* MPI_Wtime of the last restart file */
 };
+
+/* Set by SIGTERM and SIGINT: the run writes a restart and stops after this step. */
+static volatile sig_atomic_t stop_signal = 0;
+
+static void on_stop_signal(int sig) { stop_signal = sig; }
 
 static void timer_add(struct sim *S, enum timer_phase p, double t0) { S->L.t_phase[p] += MPI_Wtime() - t0; }
 
@@ -501,6 +512,91 @@ static void resource_totals(const struct sim *S, double *cpu, double *rss)
     *rss = glob[1];
 }
 
+/* Lexicographic order of positions, for the duplicate check. */
+static const double (*sort_pos)[3];
+static int cmp_pos(const void *a, const void *b)
+{
+    const double *x = sort_pos[*(const size_t *)a], *y = sort_pos[*(const size_t *)b];
+    for (int k = 0; k < 3; k++)
+        if (x[k] != y[k]) return x[k] < y[k] ? -1 : 1;
+    return 0;
+}
+
+/* IC checks that need all particles: no two at one position (after migration equal
+ * positions share a rank), and a 3D build is not handed a flat 2D IC. */
+static int check_ic_geometry(struct sim *S)
+{
+    const struct particles *P = &S->P;
+    char msg[ERRLEN] = "";
+    int bad = 0;
+    size_t *order = malloc((P->n_local + 1) * sizeof *order);
+    for (size_t i = 0; i < P->n_local; i++) order[i] = i;
+    sort_pos = P->pos;
+    qsort(order, P->n_local, sizeof *order, cmp_pos);
+    for (size_t k = 1; k < P->n_local && !bad; k++)
+        if (cmp_pos(&order[k - 1], &order[k]) == 0) {
+            const size_t a = order[k - 1], b = order[k];
+            snprintf(msg, sizeof msg, "IC file '%s': dataset PartType0/Coordinates: particles ID %llu and ID %llu "
+                     "share the position (%g, %g, %g)", S->rp.InitCondFile, (unsigned long long)P->id[a],
+                     (unsigned long long)P->id[b], P->pos[a][0], P->pos[a][1], P->pos[a][2]);
+            bad = 1;
+        }
+    free(order);
+    int any;
+    MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, S->comm);
+    if (any) {
+        int first, mine = bad ? S->rank : S->nranks;
+        MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, S->comm);
+        MPI_Bcast(msg, ERRLEN, MPI_CHAR, first, S->comm);
+        if (S->rank == 0) fprintf(stderr, "error: %s\n", msg);
+        return 1;
+    }
+    if (DIM == 3 && S->ntot > 1) {
+        double zmin = INFINITY, zmax = -INFINITY, g[2];
+        for (size_t i = 0; i < P->n_local; i++) {
+            zmin = fmin(zmin, P->pos[i][2]);
+            zmax = fmax(zmax, P->pos[i][2]);
+        }
+        const double loc[2] = {zmin, -zmax};
+        MPI_Allreduce(loc, g, 2, MPI_DOUBLE, MPI_MIN, S->comm);
+        if (g[0] == -g[1]) {
+            if (S->rank == 0)
+                fprintf(stderr, "error: IC file '%s': all particles have z = %g in PartType0/Coordinates: a 2D IC "
+                        "in a 3D build; build with BOX_SPATIAL_DIMENSION=2\n", S->rp.InitCondFile, g[0]);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Set-up of a resumed run: the state from the restart files instead of the IC. */
+static int resume_setup(struct sim *S, int periodic)
+{
+    char err[ERRLEN];
+    domain_init(&S->D, S->comm, periodic, S->rp.BoxSize, &S->P);
+    struct restart_state rs;
+    if (restart_read(S->rp.OutputDir, S->comm, &rs, &S->D, &S->P, err, sizeof err)) {
+        if (S->rank == 0) fprintf(stderr, "error: %s\n", err);
+        return 1;
+    }
+    S->step = rs.step;
+    S->t = rs.t;
+    S->next_out = rs.next_out;
+    S->snap = rs.snap;
+    S->width = rs.width;
+    long long n = (long long)S->P.n_local;
+    MPI_Allreduce(&n, &S->ntot, 1, MPI_LONG_LONG, MPI_SUM, S->comm);
+    if (log_open(&S->L, S->rp.OutputDir, S->rank, S->step)) {
+        fprintf(stderr, "error: cannot reopen the logs in OutputDir '%s'\n", S->rp.OutputDir);
+        return 1;
+    }
+    S->last_restart = MPI_Wtime();
+    if (S->rank == 0)
+        printf("resumed %lld particles at step %ld, t = %.9g, from %s/restartfiles\n", S->ntot, S->step, S->t,
+               S->rp.OutputDir);
+    return 0;
+}
+
 static int setup(struct sim *S, const char *paramfile)
 {
     char err[ERRLEN] = "";
@@ -520,6 +616,7 @@ static int setup(struct sim *S, const char *paramfile)
 #else
     const int periodic = 0;
 #endif
+    if (S->resumed) return resume_setup(S, periodic);
     const struct ic_spec spec = {S->rp.nphases, S->rp.DesNumNgb == 0.0, periodic, S->rp.BoxSize};
     double ic_time;
     if (io_read_ic(S->rp.InitCondFile, S->comm, &spec, &S->P, &ic_time, err, sizeof err)) {
@@ -539,12 +636,14 @@ static int setup(struct sim *S, const char *paramfile)
     domain_wrap(&S->D, &S->P);
     domain_decompose(&S->D, &S->P);
     domain_migrate(&S->D, &S->P);
-    if (log_open(&S->L, S->rp.OutputDir, S->rank)) {
+    if (check_ic_geometry(S)) return 1;
+    if (log_open(&S->L, S->rp.OutputDir, S->rank, -1)) {
         fprintf(stderr, "error: cannot write the logs in OutputDir '%s'\n", S->rp.OutputDir);
         return 1;
     }
     S->t = S->rp.TimeBegin;
     S->step = 0;
+    S->last_restart = MPI_Wtime();
     const double hmax = global_max_H(S);
     S->width = S->rp.DesNumNgb > 0.0 ? GHOST_MARGIN_ADAPTIVE * hmax : hmax * (1.0 + 1e-9);
     if (S->rank == 0)
@@ -555,19 +654,78 @@ static int setup(struct sim *S, const char *paramfile)
 
 /* ------------------------------------------------------------- the run */
 
-static int run(struct sim *S)
+static void restart_state_of(const struct sim *S, struct restart_state *rs)
+{
+    *rs = (struct restart_state){S->step, S->t, S->next_out, S->snap, S->width};
+}
+
+static int write_restart(struct sim *S)
+{
+    const double t0 = MPI_Wtime();
+    struct restart_state rs;
+    char err[ERRLEN];
+    restart_state_of(S, &rs);
+    const int e = restart_write(S->rp.OutputDir, S->comm, &rs, &S->D, &S->P, err, sizeof err);
+    if (e && S->rank == 0) fprintf(stderr, "error: %s\n", err);
+    S->last_restart = MPI_Wtime();
+    timer_add(S, T_IO, t0);
+    return e;
+}
+
+/* What the end of a step asks for, agreed by all ranks: bit 1 write a restart, bit 2 stop. */
+static int step_end_requests(struct sim *S, double step_wall)
+{
+    int req = 0;
+    const double now = MPI_Wtime();
+    if (S->rp.CpuTimeBetRestartFile > 0.0 && now - S->last_restart >= S->rp.CpuTimeBetRestartFile) req |= 1;
+    /* stop while two more steps would still fit in the limit */
+    if (S->rp.TimeLimitCPU > 0.0 && now - S->L.wall_start + 2.0 * step_wall >= S->rp.TimeLimitCPU) req |= 3;
+    if (stop_signal) req |= 3;
+    int all;
+    MPI_Allreduce(&req, &all, 1, MPI_INT, MPI_BOR, S->comm);
+    return all;
+}
+
+/* Advance one step of size dt; 0 or the exit status of a failure. */
+static int step(struct sim *S, double dt, double t_stop)
+{
+    double t0 = MPI_Wtime();
+    kick(&S->P, 0.5 * dt);
+    drift(&S->P, dt);
+    timer_add(S, T_INTEGRATE, t0);
+    S->t = (dt == t_stop - S->t) ? t_stop : S->t + dt;
+    S->step++;
+    t0 = MPI_Wtime();
+    domain_wrap(&S->D, &S->P);
+    if (domain_imbalance(&S->D, &S->P) > REBALANCE_THRESHOLD) domain_decompose(&S->D, &S->P);
+    domain_migrate(&S->D, &S->P);
+    timer_add(S, T_DOMAIN, t0);
+    const int status = compute_forces(S);
+    if (status) return status;
+    t0 = MPI_Wtime();
+    kick(&S->P, 0.5 * dt);
+    timer_add(S, T_INTEGRATE, t0);
+    return 0;
+}
+
+/* Returns 0 (done), 1 (bad input or I/O), 3 (the run failed), or 0 after a stop
+ * requested by a signal or the time limit, with a restart written. */
+static int run(struct sim *S, int *interrupted)
 {
     struct conserved c;
-    int status = compute_forces(S);
-    if (status) return status;
-    conserved_sums(S, &c);
-    log_step(&S->L, 0, S->t, 0.0, &c);
-    int snap = 0;
-    if (write_snapshot(S, snap++)) return 1;
-    double next_out = S->rp.TimeBegin + S->rp.TimeBetSnapshot;
     const double t_end = S->rp.TimeMax, eps = 1e-12 * fmax(fabs(t_end), S->rp.TimeBetSnapshot);
+    int status;
+    *interrupted = 0;
+    if (!S->resumed) {
+        if ((status = compute_forces(S))) return status;
+        conserved_sums(S, &c);
+        log_step(&S->L, 0, S->t, 0.0, &c);
+        if (write_snapshot(S, S->snap++)) return 1;
+        S->next_out = S->rp.TimeBegin + S->rp.TimeBetSnapshot;
+    }
     double dt = 0.0;
     while (S->t < t_end - eps) {
+        const double wall0 = MPI_Wtime();
         const double dt_phys = global_timestep(S);
         if (dt_phys < S->rp.MinSizeTimestep) {
             char msg[ERRLEN];
@@ -575,56 +733,57 @@ static int run(struct sim *S)
                      S->step, S->t, dt_phys, S->rp.MinSizeTimestep);
             return fail_run(S, S->rank == 0, msg);
         }
-        const double t_stop = fmin(next_out, t_end);
+        const double t_stop = fmin(S->next_out, t_end);
         dt = fmin(dt_phys, t_stop - S->t);
-        double t0 = MPI_Wtime();
-        kick(&S->P, 0.5 * dt);
-        drift(&S->P, dt);
-        timer_add(S, T_INTEGRATE, t0);
-        S->t = (dt == t_stop - S->t) ? t_stop : S->t + dt;
-        S->step++;
-        t0 = MPI_Wtime();
-        domain_wrap(&S->D, &S->P);
-        if (domain_imbalance(&S->D, &S->P) > REBALANCE_THRESHOLD) domain_decompose(&S->D, &S->P);
-        domain_migrate(&S->D, &S->P);
-        timer_add(S, T_DOMAIN, t0);
-        if ((status = compute_forces(S))) return status;
-        t0 = MPI_Wtime();
-        kick(&S->P, 0.5 * dt);
-        timer_add(S, T_INTEGRATE, t0);
+        if ((status = step(S, dt, t_stop))) return status;
         conserved_sums(S, &c);
-        if (S->t >= next_out - eps) {
-            if (write_snapshot(S, snap++)) return 1;
-            next_out += S->rp.TimeBetSnapshot;
+        /* a snapshot at every output time, and one at TimeMax */
+        if (S->t >= S->next_out - eps || S->t >= t_end - eps) {
+            if (write_snapshot(S, S->snap++)) return 1;
+            while (S->next_out <= S->t + eps) S->next_out += S->rp.TimeBetSnapshot;
         }
         log_step(&S->L, S->step, S->t, dt, &c);
         log_progress(&S->L, S->step, S->t, dt, S->rp.TimeBegin, t_end, 0);
-    }
-    if (S->t < t_end + eps && snap > 0 && next_out - S->rp.TimeBetSnapshot < t_end - eps) {
-        if (write_snapshot(S, snap++)) return 1; /* the final state, when TimeMax is not an output time */
+        const int req = S->t < t_end - eps ? step_end_requests(S, MPI_Wtime() - wall0) : 0;
+        if (req & 1 && write_restart(S)) return 1;
+        if (req & 2) {
+            *interrupted = 1;
+            if (S->rank == 0)
+                printf("stopped at step %ld, t = %.9g (%s); resume with: mfmsph PARAMS 1\n", S->step, S->t,
+                       stop_signal ? "signal" : "TimeLimitCPU");
+            return 0;
+        }
     }
     log_progress(&S->L, S->step, S->t, dt, S->rp.TimeBegin, t_end, 1);
     return 0;
 }
 
-int driver_run(const char *paramfile, MPI_Comm comm)
+int driver_run(const char *paramfile, int resume, MPI_Comm comm)
 {
     struct sim *S = calloc(1, sizeof *S);
     S->comm = comm;
     MPI_Comm_rank(comm, &S->rank);
     MPI_Comm_size(comm, &S->nranks);
+    S->resumed = resume;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop_signal;
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGINT, &sa, NULL);
     int status = setup(S, paramfile);
     if (status) {
         free(S);
         return status;
     }
-    status = run(S);
+    int interrupted = 0;
+    status = run(S, &interrupted);
+    if (status == 0 && interrupted && write_restart(S)) status = 1;
     double cpu, rss;
     resource_totals(S, &cpu, &rss);
-    log_summary(&S->L, S->rp.OutputDir, status == 0 ? "ok" : "failed (see the run's stderr)", S->step, S->ntot,
-                S->nranks, S->ntot * (long long)S->step, cpu, rss);
+    const char *word = status ? "failed (see the run's stderr)" : interrupted ? "interrupted (restart written)" : "ok";
+    log_summary(&S->L, S->rp.OutputDir, word, S->step, S->ntot, S->nranks, S->ntot * (long long)S->step, cpu, rss);
     log_close(&S->L);
-    if (S->rank == 0 && status == 0)
+    if (S->rank == 0 && status == 0 && !interrupted)
         printf("done: %ld steps, %lld particle updates, %.2f CPU s, %.3g updates per CPU second\n", S->step,
                S->ntot * (long long)S->step, cpu, cpu > 0 ? S->ntot * (double)S->step / cpu : 0.0);
     domain_free(&S->D);

@@ -5,9 +5,11 @@
 
 #include <mpi.h>
 
-/* Run the simulation described by parameter file `paramfile`. Returns the process
- * exit status: 0 success, 1 bad input, 3 the run failed (non-finite values, step
+/* Run the simulation described by parameter file `paramfile`, from its IC or, with
+ * resume = 1, from the restart files in its OutputDir. Returns the process exit
+ * status: 0 success (also after a stop by signal or TimeLimitCPU, with a restart
+ * written), 1 bad input or I/O failure, 3 the run failed (non-finite values, step
  * below the floor). */
-int driver_run(const char *paramfile, MPI_Comm comm);
+int driver_run(const char *paramfile, int resume, MPI_Comm comm);
 
 #endif

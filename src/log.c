@@ -2,21 +2,48 @@
 #include "log.h"
 
 #include <mpi.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *phase_name[T_NPHASES] = {"domain", "ghosts", "cells", "density", "gradient",
                                             "force", "timestep", "integrate", "io"};
 
-int log_open(struct runlog *L, const char *outdir, int rank)
+/* Reopen a log for appending after a restart at step `keep`: comment lines and rows of
+ * steps up to `keep` stay, later rows (written after the restart files) go. */
+static FILE *reopen_truncated(const char *path, long keep)
+{
+    FILE *in = fopen(path, "r");
+    if (!in) return NULL;
+    char tmp[4300], line[8192];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *out = fopen(tmp, "w");
+    if (!out) {
+        fclose(in);
+        return NULL;
+    }
+    while (fgets(line, sizeof line, in))
+        if (line[0] == '#' || atol(line) <= keep) fputs(line, out);
+    fclose(in);
+    fclose(out);
+    if (rename(tmp, path) != 0) return NULL;
+    return fopen(path, "a");
+}
+
+int log_open(struct runlog *L, const char *outdir, int rank, long resume_step)
 {
     memset(L, 0, sizeof *L);
     L->wall_start = L->last_print = MPI_Wtime();
     if (rank != 0) return 0;
-    char path[4200];
-    snprintf(path, sizeof path, "%s/conservation.txt", outdir);
-    L->cons = fopen(path, "w");
-    snprintf(path, sizeof path, "%s/timings.txt", outdir);
-    L->timing = fopen(path, "w");
+    char cpath[4200], tpath[4200];
+    snprintf(cpath, sizeof cpath, "%s/conservation.txt", outdir);
+    snprintf(tpath, sizeof tpath, "%s/timings.txt", outdir);
+    if (resume_step >= 0) {
+        L->cons = reopen_truncated(cpath, resume_step);
+        L->timing = reopen_truncated(tpath, resume_step);
+        return L->cons && L->timing ? 0 : -1;
+    }
+    L->cons = fopen(cpath, "w");
+    L->timing = fopen(tpath, "w");
     if (!L->cons || !L->timing) return -1;
     fprintf(L->cons, "# step time dt mass momentum_x momentum_y momentum_z kinetic_energy sum_m_abs_u\n");
     fprintf(L->timing, "# wall seconds per phase of each step (rank 0)\n# step");

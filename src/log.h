@@ -37,8 +37,10 @@ struct runlog {
     double last_print;         /* MPI_Wtime of the last progress line */
 };
 
-/* Open the logs in outdir (rank 0 only; the others get an inert log). Returns 0 or -1. */
-int log_open(struct runlog *L, const char *outdir, int rank);
+/* Open the logs in outdir (rank 0 only; the others get an inert log). With
+ * resume_step >= 0 the existing logs are kept up to that step and appended to.
+ * Returns 0 or -1. */
+int log_open(struct runlog *L, const char *outdir, int rank, long resume_step);
 
 /* Append step's row to conservation.txt and timings.txt, and reset the phase timers. */
 void log_step(struct runlog *L, long step, double t, double dt, const struct conserved *c);

@@ -20,6 +20,8 @@ int runparams_defs(struct run_params *rp, struct param_def *defs)
         {"BoxSize", PARAM_DOUBLE, &rp->BoxSize, DBL_MIN, big, "side of the (periodic) box"},
         {"DesNumNgb", PARAM_DOUBLE, &rp->DesNumNgb, 0.0, 10000.0, "target neighbour number; 0 keeps the IC's SmoothingLength"},
         {"BackgroundPressure", PARAM_DOUBLE, &rp->BackgroundPressure, -big, big, "background pressure p0 of the Tait EOS"},
+        {"TimeLimitCPU", PARAM_DOUBLE, &rp->TimeLimitCPU, 0.0, big, "wall seconds before writing a restart and stopping; 0: no limit"},
+        {"CpuTimeBetRestartFile", PARAM_DOUBLE, &rp->CpuTimeBetRestartFile, 0.0, big, "wall seconds between restart files; 0: none"},
         {"PhaseReferenceDensity", PARAM_LIST, &rp->PhaseReferenceDensity, DBL_MIN, big, "reference density rho0 per phase"},
         {"PhaseSoundSpeed", PARAM_LIST, &rp->PhaseSoundSpeed, DBL_MIN, big, "artificial sound speed a per phase"},
         {"PhasePolytropicIndex", PARAM_LIST, &rp->PhasePolytropicIndex, 1.0, 100.0, "polytropic exponent gamma per phase"},

@@ -19,6 +19,8 @@ struct run_params {
     double BoxSize;                  /* box side [length] */
     double DesNumNgb;                /* target neighbour number; 0 keeps the IC's H */
     double BackgroundPressure;       /* p0 of the Tait EOS [pressure] */
+    double TimeLimitCPU;             /* wall-clock seconds after which the run writes a restart and stops; 0: none */
+    double CpuTimeBetRestartFile;    /* wall-clock seconds between restart files; 0: none */
     struct param_list PhaseReferenceDensity; /* rho0 per phase */
     struct param_list PhaseSoundSpeed;       /* a per phase */
     struct param_list PhasePolytropicIndex;  /* gamma per phase */

@@ -23,6 +23,7 @@ def params_text(outdir, ic, tmax, dt_snap, phases, **extra):
         "InitCondFile": ic, "OutputDir": outdir, "TimeBegin": 0.0, "TimeMax": tmax,
         "TimeBetSnapshot": dt_snap, "CourantFac": 0.25, "MaxSizeTimestep": 1.0,
         "MinSizeTimestep": 0.0, "BoxSize": 1.0, "DesNumNgb": 0, "BackgroundPressure": 0.0,
+        "TimeLimitCPU": 0, "CpuTimeBetRestartFile": 0,
         "PhaseReferenceDensity": ",".join(str(p[0]) for p in phases),
         "PhaseSoundSpeed": ",".join(str(p[1]) for p in phases),
         "PhasePolytropicIndex": ",".join(str(p[2]) for p in phases),

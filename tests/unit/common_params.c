@@ -9,7 +9,7 @@ static const char *good =
     "% comment line\n"
     "InitCondFile ic.hdf5\nOutputDir out  % trailing comment\nTimeBegin 0\nTimeMax 1.5\n"
     "TimeBetSnapshot 0.1\nCourantFac 0.25\nMaxSizeTimestep 0.01\nMinSizeTimestep 0\nBoxSize 2\n"
-    "DesNumNgb 0\nBackgroundPressure 100\nPhaseReferenceDensity 1, 0.001\nPhaseSoundSpeed 30,359\n"
+    "DesNumNgb 0\nBackgroundPressure 100\nTimeLimitCPU 0\nCpuTimeBetRestartFile 0\nPhaseReferenceDensity 1, 0.001\nPhaseSoundSpeed 30,359\n"
     "PhasePolytropicIndex 7,1\n"
 #ifdef VISCOSITY
     "PhaseDynamicViscosity 0.05,0.0005\n"

@@ -1,0 +1,107 @@
+"""Restarts: a run stopped by SIGTERM, by TimeLimitCPU, or killed outright after a
+periodic restart file, and then resumed with `mfmsph params.txt 1`, ends bit for bit
+where the uninterrupted run ends, at the same rank count."""
+
+import os
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+from tests.cbuild import mpirun
+from tests.engine_run import binary, read_sorted, run_case
+from tests.test_engine_ranks import PHASES, disordered_flow
+
+TMAX = 0.06  # about 100 steps of the disordered two-phase flow
+
+
+def setup_case(tmp, nranks, **extra):
+    pos, vel, mass, phase, H = disordered_flow(n_side=40)
+    return run_case(tmp, "sph2d", pos, vel, mass, phase, H, nranks=nranks, tmax=TMAX, dt_snap=0.02,
+                    phases=PHASES, BackgroundPressure=10.0, **extra)
+
+
+def final_state(out):
+    snaps = sorted(out.glob("snapshot_0*.hdf5"))
+    return snaps, read_sorted(snaps[-1])
+
+
+def assert_same(a, b):
+    for key in a:
+        assert np.array_equal(a[key], b[key]), key
+
+
+def resume(tmp, nranks):
+    proc = mpirun(nranks, binary("sph2d"), tmp / "params.txt", 1, timeout=600)
+    assert proc.returncode == 0, proc.stderr + proc.stdout
+    assert "resumed" in proc.stdout
+    return proc
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("ref")
+    proc, out = setup_case(tmp, 2)
+    assert proc.returncode == 0, proc.stderr
+    return final_state(out)
+
+
+def test_time_limit_then_resume_is_bitwise(tmp_path, reference):
+    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=0.3)
+    assert proc.returncode == 0, proc.stderr
+    assert "stopped at step" in proc.stdout and "TimeLimitCPU" in proc.stdout
+    assert (out / "restartfiles" / "restart.0").exists() and (out / "restartfiles" / "restart.1").exists()
+    resume(tmp_path, 2)
+    snaps, state = final_state(out)
+    assert [s.name for s in snaps] == [s.name for s in reference[0]]
+    assert_same(reference[1], state)
+    cons = np.loadtxt(out / "conservation.txt")
+    assert np.array_equal(cons[:, 0], np.arange(len(cons)))  # one row per step, none twice
+
+
+def test_sigterm_then_resume_is_bitwise(tmp_path):
+    ref_proc, ref_out = setup_case(tmp_path / "ref", 2, TimeMax=0.3)
+    assert ref_proc.returncode == 0
+    # the same case again, in the background, interrupted once it is under way
+    setup_case(tmp_path / "run", 2, TimeMax=1e-9)  # writes ic.hdf5 and params.txt
+    par = tmp_path / "run" / "params.txt"
+    par.write_text(par.read_text().replace("TimeMax 1e-09", "TimeMax 0.3"))
+    out = tmp_path / "run" / "out"
+    for f in out.glob("*.*"):
+        f.unlink()
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    p = subprocess.Popen(["mpirun", "--oversubscribe", "-np", "2", str(binary("sph2d")), str(par)], env=env,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    log = out / "conservation.txt"
+    deadline = time.time() + 60
+    while time.time() < deadline and (not log.exists() or len(log.read_text().splitlines()) < 30):
+        time.sleep(0.05)
+    p.send_signal(signal.SIGTERM)
+    stdout, stderr = p.communicate(timeout=120)
+    if "stopped at step" not in stdout:
+        pytest.skip("the run ended before the signal arrived on this machine")
+    # mpirun itself exits non-zero once signalled; the ranks stopped cleanly
+    assert '"status": "interrupted (restart written)"' in (out / "run_summary.json").read_text()
+    assert (out / "restartfiles" / "restart.1").exists()
+    resume(tmp_path / "run", 2)
+    assert_same(final_state(ref_out)[1], final_state(out)[1])
+
+
+def test_kill_after_periodic_restart_then_resume_is_bitwise(tmp_path, reference):
+    proc, out = setup_case(tmp_path, 2, CpuTimeBetRestartFile=0.05)
+    assert proc.returncode == 0
+    # as if the run had died after its last restart file: resuming redoes the rest
+    resume(tmp_path, 2)
+    assert_same(reference[1], final_state(out)[1])
+    cons = np.loadtxt(out / "conservation.txt")
+    assert np.array_equal(cons[:, 0], np.arange(len(cons)))
+
+
+def test_restart_needs_same_rank_count(tmp_path):
+    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=0.3)
+    assert proc.returncode == 0
+    proc = mpirun(3, binary("sph2d"), tmp_path / "params.txt", 1, timeout=600)
+    assert proc.returncode == 1
+    assert "restart" in proc.stderr
