@@ -6,7 +6,7 @@
 
 CONFIG ?= Config.sh
 EXEC   ?= mfmsph
-CONFIG_ID := $(shell printf '%s' "$(abspath $(CONFIG))" | md5sum | cut -c1-12)
+CONFIG_ID := $(shell printf '%s %s' "$(abspath $(CONFIG))" "$(SANITIZE)" | md5sum | cut -c1-12)
 BUILD  ?= build/$(CONFIG_ID)
 SANITIZE ?=
 
@@ -52,7 +52,7 @@ UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 VENV := .venv
 PY   := $(VENV)/bin/python
 
-.PHONY: all check-config print-build unit-tests deps venv test test-c compare clean
+.PHONY: all check-config print-build unit-tests deps venv test compare fuzz clean
 all: $(EXEC)
 
 check-config:
@@ -100,6 +100,23 @@ venv: deps $(PY)
 
 test: venv
 	$(PY) -m pytest -q tests
+
+# Fuzzing (libFuzzer, clang): the parameter parser and the IC reader, FUZZ_SECONDS each,
+# corpora in tests/fuzz/corpus_*; findings would be written to build/fuzz/.
+FUZZ_SECONDS ?= 600
+FUZZ_BUILD := build/fuzz
+FUZZ_SRC := src/params.c src/runparams.c src/io.c src/particles.c
+fuzz: deps
+	@command -v clang >/dev/null || { echo "make fuzz needs clang (apt-get install clang libclang-rt-14-dev)"; exit 1; }
+	@mkdir -p $(FUZZ_BUILD) tests/fuzz/corpus_params tests/fuzz/corpus_ic
+	sh src/make_config.sh tests/configs/sph2d.sh > $(FUZZ_BUILD)/config.h
+	OMPI_CC=clang mpicc -g -O1 -fsanitize=fuzzer,address,undefined -D_DEFAULT_SOURCE -I$(FUZZ_BUILD) -Isrc -I. \
+	  $(shell pkg-config --cflags $(PKGS)) tests/fuzz/fuzz_params.c $(FUZZ_SRC) -o $(FUZZ_BUILD)/fuzz_params $(LDLIBS)
+	OMPI_CC=clang mpicc -g -O1 -fsanitize=fuzzer,address,undefined -D_DEFAULT_SOURCE -I$(FUZZ_BUILD) -Isrc -I. \
+	  $(shell pkg-config --cflags $(PKGS)) tests/fuzz/fuzz_ic.c $(FUZZ_SRC) -o $(FUZZ_BUILD)/fuzz_ic $(LDLIBS)
+	cd $(FUZZ_BUILD) && ./fuzz_params -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=./ $(CURDIR)/tests/fuzz/corpus_params
+	cd $(FUZZ_BUILD) && ASAN_OPTIONS=detect_leaks=0 ./fuzz_ic -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=./ \
+	  $(CURDIR)/tests/fuzz/corpus_ic
 
 clean:
 	rm -rf build
