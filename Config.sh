@@ -19,5 +19,8 @@ KERNEL_FUNCTION=7               # 3 cubic spline, 6 Wendland C2, 7 Wendland C4 (
 VISCOSITY                       # Newtonian viscosity, PhaseDynamicViscosity per phase
 #SURFACE_TENSION                # Adami et al. (2010) surface tension, SurfaceTensionCoeff
 
+# ---- parallelism ----
+#OPENMP                        # threads inside each MPI rank (set OMP_NUM_THREADS)
+
 # ---- diagnostics ----
 #DEBUG_CHECKS                   # extra invariant checks in the step (slower)

@@ -23,6 +23,10 @@ endif
 
 # The method folder and optional modules follow from the flags of CONFIG.
 FLAGS := $(shell sed -e 's/\#.*//' -e 's/[[:space:]]//g' $(CONFIG) 2>/dev/null | grep -v '^$$')
+ifneq ($(filter OPENMP,$(FLAGS)),)
+CFLAGS  += -fopenmp
+LDFLAGS += -fopenmp
+endif
 NMETHOD := $(words $(filter HYDRO_SPH HYDRO_MESHLESS_FINITE_MASS,$(FLAGS)))
 SRC := $(wildcard src/*.c)
 ifneq ($(filter HYDRO_MESHLESS_FINITE_MASS,$(FLAGS)),)

@@ -120,29 +120,51 @@ static inline __attribute__((always_inline)) void cell_pairs(struct sim *S, enum
     }
 }
 
-/* Visit every interacting pair once: each cell with itself and its half stencil.
- * Local-local pairs update both particles; local-ghost pairs only the local one. */
+/* All pairs that cell (cx, cy, cz) owns: with itself and with its half stencil.
+ * Local-local pairs update both particles; local-ghost pairs only the local one.
+ * The particles it touches all lie in the cell and its 3^d - 1 neighbours. */
+static inline __attribute__((always_inline)) void cell_work(struct sim *S, enum loop_kind kind, int cx, int cy,
+                                                            int cz)
+{
+    const struct cell_grid *G = &S->G;
+    const size_t c = ((size_t)cz * G->n[1] + cy) * G->n[0] + cx;
+    const size_t l0 = G->lstart[c], l1 = G->lstart[c + 1];
+    const size_t g0 = G->gstart[c], g1 = G->gstart[c + 1];
+    cell_pairs(S, kind, l0, l1, l0, l1, 1, 1);
+    cell_pairs(S, kind, l0, l1, g0, g1, 0, 0);
+    for (int s = 0; s < G->nstencil; s++) {
+        const int nx = cx + G->stencil[s][0], ny = cy + G->stencil[s][1], nz = cz + G->stencil[s][2];
+        if (nx < 0 || ny < 0 || nz < 0 || nx >= G->n[0] || ny >= G->n[1] || nz >= G->n[2]) continue;
+        const size_t d = ((size_t)nz * G->n[1] + ny) * G->n[0] + nx;
+        const size_t m0 = G->lstart[d], m1 = G->lstart[d + 1];
+        cell_pairs(S, kind, l0, l1, m0, m1, 1, 0);
+        cell_pairs(S, kind, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0);
+        cell_pairs(S, kind, m0, m1, g0, g1, 0, 0);
+    }
+}
+
+/* Visit every interacting pair once. With OPENMP the cells are taken in 3^d colours
+ * (cell index mod 3 per dimension): two cells of one colour are three or more cells
+ * apart, so the particles they update never overlap and threads need no locks; the
+ * order in which each particle's sums are added does not depend on the thread count. */
 static inline __attribute__((always_inline)) void neighbour_loop(struct sim *S, enum loop_kind kind)
 {
     const struct cell_grid *G = &S->G;
+#ifdef OPENMP
+    const int ncolours = DIM == 3 ? 27 : 9;
+    for (int colour = 0; colour < ncolours; colour++) {
+        const int ox = colour % 3, oy = (colour / 3) % 3, oz = colour / 9;
+        const int nx = (G->n[0] - ox + 2) / 3, ny = (G->n[1] - oy + 2) / 3, nz = (G->n[2] - oz + 2) / 3;
+#pragma omp parallel for collapse(3) schedule(dynamic, 2)
+        for (int kz = 0; kz < nz; kz++)
+            for (int ky = 0; ky < ny; ky++)
+                for (int kx = 0; kx < nx; kx++) cell_work(S, kind, ox + 3 * kx, oy + 3 * ky, oz + 3 * kz);
+    }
+#else
     for (int cz = 0; cz < G->n[2]; cz++)
         for (int cy = 0; cy < G->n[1]; cy++)
-            for (int cx = 0; cx < G->n[0]; cx++) {
-                const size_t c = ((size_t)cz * G->n[1] + cy) * G->n[0] + cx;
-                const size_t l0 = G->lstart[c], l1 = G->lstart[c + 1];
-                const size_t g0 = G->gstart[c], g1 = G->gstart[c + 1];
-                cell_pairs(S, kind, l0, l1, l0, l1, 1, 1);
-                cell_pairs(S, kind, l0, l1, g0, g1, 0, 0);
-                for (int s = 0; s < G->nstencil; s++) {
-                    const int nx = cx + G->stencil[s][0], ny = cy + G->stencil[s][1], nz = cz + G->stencil[s][2];
-                    if (nx < 0 || ny < 0 || nz < 0 || nx >= G->n[0] || ny >= G->n[1] || nz >= G->n[2]) continue;
-                    const size_t d = ((size_t)nz * G->n[1] + ny) * G->n[0] + nx;
-                    const size_t m0 = G->lstart[d], m1 = G->lstart[d + 1];
-                    cell_pairs(S, kind, l0, l1, m0, m1, 1, 0);
-                    cell_pairs(S, kind, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0);
-                    cell_pairs(S, kind, m0, m1, g0, g1, 0, 0);
-                }
-            }
+            for (int cx = 0; cx < G->n[0]; cx++) cell_work(S, kind, cx, cy, cz);
+#endif
 }
 
 /* ------------------------------------------------------------- the step's parts */
@@ -195,8 +217,11 @@ static double neighbour_number(const struct particles *P, size_t i)
 static void density_pass(struct sim *S)
 {
     struct particles *P = &S->P;
-    double W0, dW0;
+#ifdef OPENMP
+#pragma omp parallel for
+#endif
     for (size_t i = 0; i < P->n_local; i++) {
+        double W0, dW0;
         kernel_eval(0.0, 1.0 / P->H[i], &W0, &dW0);
         P->wsum[i] = W0; /* self contribution */
         P->dwsum_dH[i] = kernel_dW_dH(0.0, 1.0 / P->H[i]);
@@ -252,6 +277,9 @@ static void density(struct sim *S)
             density_pass(S);
         }
     }
+#ifdef OPENMP
+#pragma omp parallel for
+#endif
     for (size_t i = 0; i < P->n_local; i++) hydro_end_density(P, &S->rp, i);
     timer_add(S, T_DENSITY, t0);
 }
@@ -262,11 +290,17 @@ static void gradients(struct sim *S)
     if (!HAS_GRADIENT_LOOP) return;
     struct particles *P = &S->P;
     const double t0 = MPI_Wtime();
+#ifdef OPENMP
+#pragma omp parallel for
+#endif
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_init_gradient(P, &S->rp, i);
         surften_init_gradient(P, &S->rp, &S->st, i);
     }
     neighbour_loop(S, LOOP_GRADIENT);
+#ifdef OPENMP
+#pragma omp parallel for
+#endif
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_end_gradient(P, &S->rp, i);
         surften_end_gradient(P, &S->rp, &S->st, i);
@@ -282,11 +316,17 @@ static void forces(struct sim *S)
 {
     struct particles *P = &S->P;
     const double t0 = MPI_Wtime();
+#ifdef OPENMP
+#pragma omp parallel for
+#endif
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_init_force(P, &S->rp, i);
         surften_init_force(P, &S->rp, &S->st, i);
     }
     neighbour_loop(S, LOOP_FORCE);
+#ifdef OPENMP
+#pragma omp parallel for
+#endif
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_end_force(P, &S->rp, i);
         surften_end_force(P, &S->rp, &S->st, i);

@@ -1,0 +1,7 @@
+# test configuration sph2d_omp: threads inside ranks
+HYDRO_SPH
+BOX_SPATIAL_DIMENSION=2
+BOX_PERIODIC
+KERNEL_FUNCTION=7
+VISCOSITY
+OPENMP
