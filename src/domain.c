@@ -213,6 +213,10 @@ static size_t exchange(struct domain *D)
         rdispl[r] = (int)nrecv;
         nsent += (size_t)D->send_count[r];
         nrecv += (size_t)D->recv_count[r];
+        if (r != D->rank && D->send_count[r] > 0) {
+            D->messages_sent += 1.0;
+            D->bytes_sent += (double)D->send_count[r] * (double)D->record_size;
+        }
     }
     if (nrecv * D->record_size > D->recvcap) {
         D->recvcap = nrecv * D->record_size;

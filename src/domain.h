@@ -40,6 +40,10 @@ struct domain {
     size_t *ghost_order;   /* ghost slot k holds received record ghost_order[k] */
     char *sendbuf, *recvbuf; /* packing buffers */
     size_t sendcap, recvcap; /* their sizes [bytes] */
+
+    /* communication counters of this rank, for the scaling model */
+    double messages_sent;  /* point-to-point messages with data (one per non-empty destination) */
+    double bytes_sent;     /* bytes sent to other ranks */
 };
 
 /* Set up for communicator comm and a box of side `box`. */

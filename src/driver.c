@@ -59,6 +59,8 @@ struct sim {
     double next_out;            /* time of the next snapshot */
     int snap;                   /* number of the next snapshot */
     int resumed;                /* 1 when the state came from restart files */
+    double ghost_sum;           /* ghosts summed over the force computations (this rank) */
+    long nforce;                /* force computations done */
     double last_restart;        /* MPI_Wtime of the last restart file */
 };
 
@@ -413,6 +415,8 @@ static int compute_forces(struct sim *S)
     timer_add(S, T_GHOSTS, tg);
     gradients(S);
     forces(S);
+    S->ghost_sum += (double)S->P.n_ghost;
+    S->nforce++;
     return check_finite(S);
 }
 
@@ -818,8 +822,14 @@ int driver_run(const char *paramfile, int resume, MPI_Comm comm)
     int interrupted = 0;
     status = run(S, &interrupted);
     if (status == 0 && interrupted && write_restart(S)) status = 1;
-    double cpu, rss;
+    double cpu, rss, cnt[3] = {S->ghost_sum, S->D.messages_sent, S->D.bytes_sent}, cnt_all[3];
     resource_totals(S, &cpu, &rss);
+    MPI_Allreduce(cnt, cnt_all, 3, MPI_DOUBLE, MPI_SUM, S->comm);
+    const double per = S->nforce > 0 ? 1.0 / (double)S->nforce : 0.0;
+    S->L.ghosts_per_step = cnt_all[0] * per;
+    S->L.messages_per_step = cnt_all[1] * per;
+    S->L.bytes_per_step = cnt_all[2] * per;
+    S->L.record_bytes = S->P.record_size;
     const char *word = status ? "failed (see the run's stderr)" : interrupted ? "interrupted (restart written)" : "ok";
     log_summary(&S->L, S->rp.OutputDir, word, S->step, S->ntot, S->nranks, S->ntot * (long long)S->step, cpu, rss);
     log_close(&S->L);

@@ -95,7 +95,12 @@ void log_summary(const struct runlog *L, const char *outdir, const char *status,
     fprintf(f, "\",\n  \"steps\": %ld,\n  \"n_particles\": %lld,\n  \"nranks\": %d,\n", steps, nparts, nranks);
     fprintf(f, "  \"particle_updates\": %lld,\n  \"wall_seconds\": %.6f,\n  \"cpu_seconds\": %.6f,\n", updates,
             MPI_Wtime() - L->wall_start, cpu_seconds);
-    fprintf(f, "  \"max_rss_bytes\": %.0f,\n  \"phase_seconds\": {", max_rss_bytes);
+    fprintf(f, "  \"max_rss_bytes\": %.0f,\n", max_rss_bytes);
+    fprintf(f, "  \"particle_record_bytes\": %zu,\n  \"ghosts_per_step\": %.1f,\n", L->record_bytes,
+            L->ghosts_per_step);
+    fprintf(f, "  \"messages_per_step\": %.1f,\n  \"bytes_sent_per_step\": %.0f,\n", L->messages_per_step,
+            L->bytes_per_step);
+    fprintf(f, "  \"phase_seconds\": {");
     for (int p = 0; p < T_NPHASES; p++) fprintf(f, "%s\"%s\": %.6f", p ? ", " : "", phase_name[p], L->t_total[p]);
     fprintf(f, "}\n}\n");
     fclose(f);

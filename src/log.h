@@ -35,6 +35,10 @@ struct runlog {
     double t_total[T_NPHASES]; /* summed over the run */
     double wall_start;         /* MPI_Wtime at start */
     double last_print;         /* MPI_Wtime of the last progress line */
+    double ghosts_per_step;    /* ghost copies summed over ranks, per force computation */
+    double messages_per_step;  /* messages between ranks (all exchanges), per force computation */
+    double bytes_per_step;     /* bytes between ranks, per force computation */
+    size_t record_bytes;       /* bytes of one packed particle */
 };
 
 /* Open the logs in outdir (rank 0 only; the others get an inert log). With
