@@ -34,10 +34,14 @@ def assert_same(a, b):
 
 
 def resume(tmp, nranks):
-    proc = mpirun(nranks, binary("sph2d"), tmp / "params.txt", 1, timeout=600)
-    assert proc.returncode == 0, proc.stderr + proc.stdout
-    assert "resumed" in proc.stdout
-    return proc
+    """Resume until the run is done, as a chain of jobs would (a time limit stops each part)."""
+    for _ in range(50):
+        proc = mpirun(nranks, binary("sph2d"), tmp / "params.txt", 1, timeout=600)
+        assert proc.returncode == 0, proc.stderr + proc.stdout
+        assert "resumed" in proc.stdout
+        if "stopped at step" not in proc.stdout:
+            return proc
+    raise AssertionError("the run never finished")
 
 
 @pytest.fixture(scope="module")
