@@ -15,18 +15,20 @@ def log_tail(path, lines=40):
         return "".join(f.readlines()[-lines:])
 
 
-def mpirun_command(executable, params_file, nranks):
-    """Return the argv of `mpirun --oversubscribe -np nranks executable params_file`."""
-    return ["mpirun", "--oversubscribe", "-np", str(nranks), executable, params_file]
+def mpirun_command(executable, params_file, nranks, threads=1):
+    """Return the argv of `mpirun --oversubscribe -np nranks executable params_file`
+    (with --bind-to none when each rank runs several threads)."""
+    bind = ["--bind-to", "none"] if threads > 1 else []
+    return ["mpirun", "--oversubscribe", "-np", str(nranks), *bind, executable, params_file]
 
 
-def run_logged(cmd, log_path, cwd=None, timeout=None):
+def run_logged(cmd, log_path, cwd=None, timeout=None, env=None):
     """Run `cmd` with stdout and stderr to `log_path`; raise RuntimeError on failure.
 
     The error message names the command, its exit status and the log's tail.
-    `timeout` is in seconds (None: no limit).
+    `timeout` is in seconds (None: no limit); `env` adds variables.
     """
-    env = dict(os.environ, **MPI_ENV)
+    env = dict(os.environ, **MPI_ENV, **(env or {}))
     with open(log_path, "w") as log:
         try:
             rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=cwd,

@@ -17,7 +17,9 @@ REPO_ROOT = os.path.dirname(PACKAGE_DIR)
 class RunSetup:
     """One run: `scene` name, `method` ("sph"/"mfm"), `N` particles per side, `dims`,
     `hdx` = h/dx, `kernel` (KERNEL_FUNCTION), `nranks` MPI ranks, `run_dir` (folder
-    for Config.sh, ic.hdf5, params.txt, run.log, metrics.json), `tmax` (TimeMax)."""
+    for Config.sh, ic.hdf5, params.txt, run.log, metrics.json), `tmax` (TimeMax),
+    `extra_flags` (Config.sh flags beyond the scene's, e.g. OPENMP) and `threads`
+    (OMP_NUM_THREADS per rank, for OPENMP builds)."""
 
     scene: str
     method: str
@@ -28,6 +30,8 @@ class RunSetup:
     nranks: int
     run_dir: str
     tmax: float
+    extra_flags: tuple = ()
+    threads: int = 1
 
     @property
     def output_dir(self):

@@ -20,7 +20,7 @@ from .scenes import scene_module
 
 
 def make_setup(scene, method, N=None, dims=2, hdx=1.5, kernel=DEFAULT_KERNEL, nranks=1,
-               run_dir=None, tmax=None):
+               run_dir=None, tmax=None, extra_flags=(), threads=1):
     """Return a RunSetup, filling N, tmax and run_dir from the scene's defaults."""
     if method not in METHOD_FLAGS:
         raise ValueError(f"unknown method {method!r}; known: {', '.join(METHOD_FLAGS)}")
@@ -31,6 +31,7 @@ def make_setup(scene, method, N=None, dims=2, hdx=1.5, kernel=DEFAULT_KERNEL, nr
         nranks=int(nranks),
         run_dir=os.path.abspath(run_dir or default_run_dir(scene, method, dims, n)),
         tmax=float(module.DEFAULT_TMAX if tmax is None else tmax),
+        extra_flags=tuple(extra_flags), threads=int(threads),
     )
 
 
@@ -38,7 +39,8 @@ def run_flags(setup):
     """Return the Config.sh flags: method, dimension, periodic box, kernel, scene's own."""
     base = [METHOD_FLAGS[setup.method], f"BOX_SPATIAL_DIMENSION={setup.dims}",
             "BOX_PERIODIC", f"KERNEL_FUNCTION={setup.kernel}"]
-    return base + scene_module(setup.scene).flags(setup)
+    flags = base + scene_module(setup.scene).flags(setup)
+    return flags + [f for f in setup.extra_flags if f not in flags]
 
 
 def run_params(setup):
@@ -68,9 +70,10 @@ def prepare(setup):
 def execute(setup, executable, params_file, timeout=None):
     """Run the binary under mpirun with a fresh OutputDir; raise if it fails."""
     shutil.rmtree(setup.output_dir, ignore_errors=True)
-    cmd = mpirun_command(executable, params_file, setup.nranks)
+    cmd = mpirun_command(executable, params_file, setup.nranks, setup.threads)
     log = os.path.join(setup.run_dir, "run.log")
-    run_logged(cmd, log, cwd=setup.run_dir, timeout=timeout)
+    run_logged(cmd, log, cwd=setup.run_dir, timeout=timeout,
+               env={"OMP_NUM_THREADS": str(setup.threads)})
     summary_path = os.path.join(setup.output_dir, "run_summary.json")
     if not os.path.exists(summary_path):
         raise RuntimeError(f"{' '.join(cmd)} exited 0 but wrote no {summary_path}")

@@ -33,6 +33,7 @@ int log_open(struct runlog *L, const char *outdir, int rank, long resume_step)
 {
     memset(L, 0, sizeof *L);
     L->wall_start = L->last_print = MPI_Wtime();
+    L->last_step_printed = -1;
     if (rank != 0) return 0;
     char cpath[4200], tpath[4200];
     snprintf(cpath, sizeof cpath, "%s/conservation.txt", outdir);
@@ -70,8 +71,9 @@ void log_step(struct runlog *L, long step, double t, double dt, const struct con
 void log_progress(struct runlog *L, long step, double t, double dt, double t0, double t1, int force)
 {
     const double now = MPI_Wtime();
-    if (!L->cons || (!force && now - L->last_print < 0.5)) return;
+    if (!L->cons || (!force && now - L->last_print < 0.5) || (force && step == L->last_step_printed)) return;
     L->last_print = now;
+    L->last_step_printed = step;
     const double done = (t - t0) / (t1 - t0);
     const double eta = done > 0.0 ? (now - L->wall_start) * (1.0 - done) / done : 0.0;
     printf("step %8ld  t = %.6e  dt = %.4e  %5.1f%%  ETA %.0f s\n", step, t, dt, 100.0 * done, eta);

@@ -35,6 +35,7 @@ struct runlog {
     double t_total[T_NPHASES]; /* summed over the run */
     double wall_start;         /* MPI_Wtime at start */
     double last_print;         /* MPI_Wtime of the last progress line */
+    long last_step_printed;    /* step of the last progress line */
     double ghosts_per_step;    /* ghost copies summed over ranks, per force computation */
     double messages_per_step;  /* messages between ranks (all exchanges), per force computation */
     double bytes_per_step;     /* bytes between ranks, per force computation */
