@@ -47,3 +47,17 @@ def test_timestep_floor_stops_cleanly(tmp_path):
     assert (out / "snapshot_failed_step0.hdf5").exists()  # and the state at failure is saved apart
     assert not list(out.glob("*.tmp"))
     assert np.loadtxt(out / "conservation.txt").ndim == 1  # the step-0 row is there
+
+
+def test_nonfinite_pressure_stops_with_step_particle_and_quantity(tmp_path):
+    """A Tait EOS pushed past overflow (gamma 100 at 1e4 times the reference density)
+    gives an infinite pressure: the run stops naming the step, the particle ID and the
+    quantity, with a summary of its neighbours, and saves the state under its own name."""
+    pos, vel, mass, phase, H = random_particles(400, 2, seed=1)
+    proc, out = run_case(tmp_path, "sph2d", pos, vel, mass, phase, H, tmax=0.1, dt_snap=0.01,
+                         phases=[(1e-7, 10.0, 100.0, 0.01)])
+    assert proc.returncode == 3, proc.stderr
+    assert "step 0" in proc.stderr and "particle ID" in proc.stderr and "non-finite" in proc.stderr
+    assert "neighbours" in proc.stderr
+    assert (out / "snapshot_failed_step0.hdf5").exists()
+    assert '"status": "failed' in (out / "run_summary.json").read_text()
