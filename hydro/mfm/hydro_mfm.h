@@ -1,0 +1,357 @@
+/* Meshless Finite Mass (Hopkins 2015) for the per-phase Tait EOS, paper eqs. (4)-(7):
+ *
+ *   density   omega_i = sum_j W(x_i - x_j, H_i) (self included), V_i = 1/omega_i,
+ *             rho_i = m_i omega_i; masses never change.
+ *   gradients E_i = sum_j (x_j - x_i)(x_j - x_i)^T W_ij / omega_i, B_i = E_i^-1,
+ *             psi_j(x_i) = B_i (x_j - x_i) W_ij / omega_i,
+ *             (grad f)_i = sum_j (f_j - f_i) psi_j(x_i)       exact for linear f
+ *             for f = p and each velocity component (never rho: across a liquid-gas
+ *             face rho jumps x1000 while p is continuous).
+ *   faces     A_ij = V_i psi_j(x_i) - V_j psi_i(x_j) = -(V_i^2 W_i B_i + V_j^2 W_j B_j)(x_i - x_j),
+ *             exactly antisymmetric, pointing from i towards j.
+ *   fluxes    p and u reconstructed to the face x_i + H_i/(H_i + H_j)(x_j - x_i) with
+ *             limited gradients (mfm_limiter.h); each side's face density and sound speed
+ *             from its own phase's EOS at its own face pressure (the impedance rho c by its
+ *             series about the particle's state, exact rho(p) beyond: mfm_impedance_near);
+ *             velocities rotated to the normal n = A/|A| (the tangential ones are carried
+ *             by the zero-mass-flux contact and drop out); HLLC for the Tait EOS with each
+ *             side's own sound speed (mfm_riemann.h), taken in the contact's frame: zero
+ *             mass flux, momentum flux p* n (+ viscous stress).
+ *             m_i du_i/dt = -sum_j (p* A_ij - tau_ij A_ij).
+ *
+ * Condition-number guard. E_i is ill-conditioned when i's neighbours are nearly
+ * collinear (coplanar in 3D). When cond(E_i) = |E_i| |E_i^-1| / DIM > MFM_COND_MAX, i's
+ * half of each of its faces becomes the SPH one: V_i psi_j(x_i) -> V_i V_j grad_i W(H_i),
+ * the kernel-gradient partition that needs no matrix (sum_j V_j (x_j - x_i) grad_i W = I
+ * in the continuum limit, the same identity psi satisfies exactly). Then
+ *     A_ij = -V_i^2 W_i B_i dx + V_i V_j (dW_i/dr) dx / r  (i's half, here the SPH one)
+ *            -V_j^2 W_j B_j dx + ...                       (j's half, as j's own guard says)
+ * with dx = x_i - x_j. Each half is antisymmetric under i <-> j on its own, so the mix is
+ * too, and momentum stays conserved. Such a particle's gradients are zero (first order).
+ * The switch is branch-free: B_i = 0 and sph_i = 1 select the SPH half.
+ *
+ * Fallback chain of a face flux:
+ *   1. second order: reconstructed, limited face states;
+ *   2. first order: the particle states, when a reconstructed pressure is below its
+ *      phase's tension limit p0 - B or a face state is not finite (counted in
+ *      mfm_first_order_faces);
+ *   3. the tension-limit flux p* = max(p0 - B) of the two phases, when a particle itself is
+ *      at its tension limit (p - p0 + B rounds to 0 for a nearly empty particle; counted in
+ *      mfm_cavity_faces). HLLC itself floors p* there too (a cavity holds no tension), so
+ *      finite particle states always give a finite flux;
+ *   4. otherwise (a particle state itself is not finite) mfm_report_failure prints both
+ *      particle IDs, their states, the face states and the step to stderr, and the pair's
+ *      accelerations become NaN: the engine's finite check then stops the run cleanly
+ *      and writes a diagnostic snapshot.
+ *
+ * Viscosity (VISCOSITY): Newtonian stress with zero bulk viscosity,
+ * tau = mu_f (G + G^T - 2/3 tr(G) I), G = (grad u_i + grad u_j)/2 from the unlimited
+ * gradients, and mu_f = 2 mu_i mu_j / (mu_i + mu_j). The harmonic mean is what a shear
+ * stress continuous across a liquid-gas face asks for (two layers in series), where the
+ * arithmetic mean would let the liquid's viscosity leak a factor ~50 into the gas; for one
+ * phase it is mu.
+ *
+ * The time step is the engine's (src/timestep.h), the same as SPH's. */
+#ifndef MFMSPH_HYDRO_MFM_H
+#define MFMSPH_HYDRO_MFM_H
+
+#include <math.h>
+#include "common.h"
+#include "eos.h"
+#include "hydro/mfm/mfm_diag.h"
+#include "hydro/mfm/mfm_limiter.h"
+#include "hydro/mfm/mfm_matrix.h"
+#include "hydro/mfm/mfm_riemann.h"
+#include "kernel.h"
+#include "pair.h"
+#include "particles.h"
+#include "runparams.h"
+
+#define HYDRO_NAME "MFM (Meshless Finite Mass, Hopkins 2015; HLLC for the Tait EOS)"
+#define HYDRO_HAS_GRADIENT_LOOP 1
+
+/* cond(E) above which a particle's faces use the SPH half (1 for an isotropic E; a
+ * random 2D neighbourhood of ~30 particles gives ~1.1-2). */
+#define MFM_COND_MAX 100.0
+/* Per-particle limiter overshoot tolerance beta (mfm_limiter.h), every scene alike. */
+#define MFM_LIMITER_BETA 2.0
+/* Pairwise limiter widening psi (mfm_limiter.h), every scene alike. */
+#define MFM_PAIR_PSI 0.5
+
+/* MFM's data per particle: first what the force loop reads, then the gradient loop's
+ * scratch and the diagnostics. */
+struct hydro_part {
+    double B[MFM_NSYM];  /* density loop: sum_j dx dx^T W_ij [length^2/length^d]; then B = (E/omega)^-1
+                            [1/length^2], 0 under the condition-number guard */
+    double V;            /* effective volume 1/omega [length^d] */
+    double sph;          /* 1 when the guard gives i the SPH half of its faces, else 0 */
+    double mu;           /* dynamic viscosity of the phase [pressure time] (0 without VISCOSITY) */
+    double m_inv;        /* 1 / mass [1/mass] */
+    double Z;            /* acoustic impedance rho c at the particle's state [mass/(length^(d-1) time)] */
+    double zeta;         /* (gamma + 1) / (2 gamma (p - p0 + B)): d ln Z / dp on the isentrope [1/pressure] */
+    double zeta2;        /* (1 - gamma) / (2 (gamma + 1)): second-order coefficient of Z(p) (mfm_riemann.h) [-] */
+    double grad_p[DIM];  /* pressure gradient [pressure/length], unlimited */
+    double grad_v[DIM][DIM]; /* grad_v[k][a] = d u_k / d x_a [1/time], unlimited */
+    double alpha_p;      /* per-particle limiter factor of grad_p [-] */
+    double alpha_v[DIM]; /* per-particle limiter factor of each row of grad_v [-] */
+    double p_min, p_max; /* gradient loop: range of p over i and its neighbours */
+    double v_min[DIM], v_max[DIM]; /* gradient loop: range of each velocity component */
+    double r_face;       /* gradient loop: largest distance from x_i to one of its faces [length] */
+    double cond;         /* condition number of E [-] (a diagnostic) */
+};
+
+/* ------------------------------------------------------------- density loop */
+
+static inline void hydro_init_density(struct particles *P, const struct run_params *rp, size_t i)
+{
+    (void)rp;
+    struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
+    for (int k = 0; k < MFM_NSYM; k++) hp->B[k] = 0.0;
+}
+
+/* Second moments E_i += dx dx^T W(r, H_i) (and E_j with W(r, H_j)). */
+static inline void hydro_density_pair(struct particles *P, const struct run_params *rp, size_t i, size_t j,
+                                      const struct pair_geom *g, int both)
+{
+    (void)rp;
+    struct hydro_part *hp = P->hydro;
+    mfm_sym_add_outer(hp[i].B, g->dx, g->Wi);
+    if (both) mfm_sym_add_outer(hp[j].B, g->dx, g->Wj);
+}
+
+/* Volume, density, EOS, and B = E^-1 with the condition-number guard. */
+static inline void hydro_end_density(struct particles *P, const struct run_params *rp, size_t i)
+{
+    struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
+    const int ph = P->phase[i];
+    const struct eos_phase *e = &rp->eos[ph];
+    const double omega = P->wsum[i];
+    hp->V = 1.0 / omega;
+    P->rho[i] = P->mass[i] * omega;
+    P->pressure[i] = eos_pressure_from_density(e, P->rho[i]);
+    P->csound[i] = eos_soundspeed_from_density(e, P->rho[i]);
+    hp->mu = rp->nu[ph] * e->rho0;
+    hp->m_inv = 1.0 / P->mass[i];
+    /* rho c^2 / gamma = B (rho/rho0)^gamma, from the density: p - p0 + B loses it to round-off
+     * for a nearly empty particle */
+    const double Pshift = e->B * eos_pow_gamma(e, P->rho[i] / e->rho0);
+    hp->Z = P->rho[i] * P->csound[i];
+    hp->zeta = (e->gamma + 1.0) / (2.0 * e->gamma * Pshift);
+    hp->zeta2 = (1.0 - e->gamma) / (2.0 * (e->gamma + 1.0));
+    double E[MFM_NSYM];
+    for (int k = 0; k < MFM_NSYM; k++) E[k] = hp->B[k] * hp->V;
+    hp->cond = mfm_sym_invert(E, hp->B);
+    hp->sph = hp->cond > MFM_COND_MAX ? 1.0 : 0.0;
+    if (hp->sph != 0.0)
+        for (int k = 0; k < MFM_NSYM; k++) hp->B[k] = 0.0;
+}
+
+/* ------------------------------------------------------------- gradient loop */
+
+static inline void hydro_init_gradient(struct particles *P, const struct run_params *rp, size_t i)
+{
+    (void)rp;
+    struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
+    hp->p_min = hp->p_max = P->pressure[i];
+    hp->r_face = 0.0;
+    for (int k = 0; k < DIM; k++) {
+        hp->grad_p[k] = 0.0;
+        hp->v_min[k] = hp->v_max[k] = P->vel_pred[i][k];
+        for (int a = 0; a < DIM; a++) hp->grad_v[k][a] = 0.0;
+    }
+}
+
+/* Raw sums sum_j (f_j - f_i)(x_j - x_i) W_ij for p and u, the neighbours' ranges and the
+ * face distances; hydro_end_gradient multiplies the sums by B_i / omega_i. */
+static inline __attribute__((always_inline)) void hydro_gradient_pair(struct particles *P,
+                                                                      const struct run_params *rp, size_t i,
+                                                                      size_t j, const struct pair_geom *g, int both)
+{
+    (void)rp;
+    struct hydro_part *hp = P->hydro;
+    struct hydro_part *a = &hp[i], *b = &hp[j];
+    /* x_j - x_i */
+    double d[DIM];
+    for (int k = 0; k < DIM; k++) d[k] = -g->dx[k];
+    /* (f_j - f_i)(x_j - x_i) is also (f_i - f_j)(x_i - x_j): one product serves both */
+    const double dp = P->pressure[j] - P->pressure[i];
+    double dv[DIM];
+    for (int k = 0; k < DIM; k++) dv[k] = P->vel_pred[j][k] - P->vel_pred[i][k];
+    /* distances from x_i and from x_j to the face */
+    const double s = P->H[i] / (P->H[i] + P->H[j]);
+    a->r_face = mfm_max(a->r_face, s * g->r);
+    a->p_min = mfm_min(a->p_min, P->pressure[j]);
+    a->p_max = mfm_max(a->p_max, P->pressure[j]);
+    for (int k = 0; k < DIM; k++) {
+        const double tp = dp * d[k];
+        a->grad_p[k] += g->Wi * tp;
+        a->v_min[k] = mfm_min(a->v_min[k], P->vel_pred[j][k]);
+        a->v_max[k] = mfm_max(a->v_max[k], P->vel_pred[j][k]);
+        for (int c = 0; c < DIM; c++) a->grad_v[k][c] += g->Wi * dv[k] * d[c];
+    }
+    if (!both) return;
+    b->r_face = mfm_max(b->r_face, (1.0 - s) * g->r);
+    b->p_min = mfm_min(b->p_min, P->pressure[i]);
+    b->p_max = mfm_max(b->p_max, P->pressure[i]);
+    for (int k = 0; k < DIM; k++) {
+        b->grad_p[k] += g->Wj * dp * d[k];
+        b->v_min[k] = mfm_min(b->v_min[k], P->vel_pred[i][k]);
+        b->v_max[k] = mfm_max(b->v_max[k], P->vel_pred[i][k]);
+        for (int c = 0; c < DIM; c++) b->grad_v[k][c] += g->Wj * dv[k] * d[c];
+    }
+}
+
+/* |x| of a DIM vector. */
+static inline double mfm_norm(const double x[DIM])
+{
+    double s = 0.0;
+    for (int k = 0; k < DIM; k++) s += x[k] * x[k];
+    return sqrt(s);
+}
+
+/* Gradients grad f = (B_i / omega_i) sum (f_j - f_i)(x_j - x_i) W_ij and their limiter factors. */
+static inline void hydro_end_gradient(struct particles *P, const struct run_params *rp, size_t i)
+{
+    (void)rp;
+    struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
+    double raw[3] = {0.0, 0.0, 0.0}, out[DIM];
+    for (int k = 0; k < DIM; k++) raw[k] = hp->grad_p[k] * hp->V;
+    mfm_sym_mult(hp->B, raw, out);
+    for (int k = 0; k < DIM; k++) hp->grad_p[k] = out[k];
+    hp->alpha_p = mfm_limiter_factor(P->pressure[i], hp->p_min, hp->p_max, mfm_norm(hp->grad_p) * hp->r_face,
+                                     MFM_LIMITER_BETA);
+    for (int k = 0; k < DIM; k++) {
+        for (int c = 0; c < DIM; c++) raw[c] = hp->grad_v[k][c] * hp->V;
+        mfm_sym_mult(hp->B, raw, hp->grad_v[k]);
+        hp->alpha_v[k] = mfm_limiter_factor(P->vel_pred[i][k], hp->v_min[k], hp->v_max[k],
+                                            mfm_norm(hp->grad_v[k]) * hp->r_face, MFM_LIMITER_BETA);
+    }
+}
+
+/* ------------------------------------------------------------- force loop */
+
+/* Effective face A_ij of pair (i, j) (pointing from i to j), with the SPH half of any
+ * guarded side; dx = g->dx = x_i - x_j. */
+static inline void mfm_face_area(const struct particles *P, size_t i, size_t j, const struct pair_geom *g,
+                                 double A[DIM])
+{
+    const struct hydro_part *hp = P->hydro;
+    const struct hydro_part *a = &hp[i], *b = &hp[j];
+    double Bi[DIM], Bj[DIM];
+    mfm_sym_mult(a->B, g->dx, Bi);
+    mfm_sym_mult(b->B, g->dx, Bj);
+    const double ci = a->V * a->V * g->Wi, cj = b->V * b->V * g->Wj;
+    const double cs = a->V * b->V * g->r_inv * (a->sph * g->dWi + b->sph * g->dWj);
+    for (int k = 0; k < DIM; k++) A[k] = cs * g->dx[k] - (ci * Bi[k] + cj * Bj[k]);
+}
+
+static inline void hydro_init_force(struct particles *P, const struct run_params *rp, size_t i)
+{
+    (void)rp;
+    if (i == 0) mfm_step++;
+    P->acc[i][0] = P->acc[i][1] = P->acc[i][2] = 0.0;
+}
+
+/* Velocity of particle k along the face vector A, and its reconstruction by displacement
+ * d with the limited gradient, both times |A|: *w = A.v_k, *w_rec = A.(v_k + alpha grad_v d). */
+static inline void mfm_face_velocity(const struct particles *P, const struct hydro_part *h, size_t k,
+                                     const double A[DIM], const double d[DIM], double *w, double *w_rec)
+{
+    double u = 0.0, du = 0.0;
+    for (int c = 0; c < DIM; c++) {
+        double g = 0.0;
+        for (int e = 0; e < DIM; e++) g += h->grad_v[c][e] * d[e];
+        u += A[c] * P->vel_pred[k][c];
+        du += A[c] * h->alpha_v[c] * g;
+    }
+    *w = u;
+    *w_rec = u + du;
+}
+
+/* The HLLC flux of pair (i, j) through A_ij, in the contact's frame, and the viscous stress. */
+static inline __attribute__((always_inline)) void hydro_force_pair(struct particles *P, const struct run_params *rp,
+                                                                   size_t i, size_t j, const struct pair_geom *g,
+                                                                   int both)
+{
+    const struct hydro_part *hp = P->hydro;
+    const struct hydro_part *a = &hp[i], *b = &hp[j];
+    double A[DIM];
+    mfm_face_area(P, i, j, g, A);
+    double A2 = 0.0;
+    for (int k = 0; k < DIM; k++) A2 += A[k] * A[k];
+    if (!(A2 > 0.0)) return; /* both kernels vanish at this distance: no face */
+    const double A_inv = 1.0 / sqrt(A2);
+    /* face at x_i + s (x_j - x_i): displacements from x_i and from x_j */
+    const double s = P->H[i] / (P->H[i] + P->H[j]);
+    double di[DIM], dj[DIM];
+    for (int k = 0; k < DIM; k++) {
+        di[k] = -s * g->dx[k];
+        dj[k] = (1.0 - s) * g->dx[k];
+    }
+    /* pressures: first order (the particles'), then limited reconstruction and the pairwise limiter */
+    const double pi = P->pressure[i], pj = P->pressure[j];
+    double gpi = 0.0, gpj = 0.0;
+    for (int k = 0; k < DIM; k++) {
+        gpi += a->grad_p[k] * di[k];
+        gpj += b->grad_p[k] * dj[k];
+    }
+    double pL, pR;
+    mfm_pair_limit(pi + a->alpha_p * gpi, pj + b->alpha_p * gpj, pi, pj, s, MFM_PAIR_PSI, &pL, &pR);
+    /* normal velocities (n = A/|A|): the limiters work on A.u, which scales with |A| */
+    double wi, wj, wL, wR;
+    mfm_face_velocity(P, a, i, A, di, &wi, &wL);
+    mfm_face_velocity(P, b, j, A, dj, &wj, &wR);
+    const double ui = wi * A_inv, uj = wj * A_inv;
+    double uL, uR;
+    mfm_pair_limit(wL, wR, wi, wj, s, MFM_PAIR_PSI, &uL, &uR);
+    uL *= A_inv;
+    uR *= A_inv;
+    /* HLLC, each side with its own phase's impedance at its face pressure */
+    const struct eos_phase *ei = &rp->eos[P->phase[i]], *ej = &rp->eos[P->phase[j]];
+    const double ZL = mfm_impedance_near(ei, pL, pi, a->Z, a->zeta, a->zeta2);
+    const double ZR = mfm_impedance_near(ej, pR, pj, b->Z, b->zeta, b->zeta2);
+    double s_star;
+    double ps = mfm_hllc_tait_z(ei, pL, uL, ZL, ej, pR, uR, ZR, &s_star);
+    if (!isfinite(ps)) { /* unphysical reconstruction: first order */
+        mfm_count_first_order();
+        ps = mfm_hllc_tait_z(ei, pi, ui, a->Z, ej, pj, uj, b->Z, &s_star);
+        if (!isfinite(ps)) {
+            if (isfinite(pi + pj + ui + uj)) { /* a particle at its tension limit: the face holds no tension */
+                mfm_count_cavity();
+                ps = mfm_max(mfm_tension_limit(ei), mfm_tension_limit(ej));
+            } else {
+                const double rec[4] = {pL, uL, pR, uR}, first[4] = {pi, ui, pj, uj};
+                mfm_report_failure(P, i, j, rec, first);
+                ps = NAN;
+            }
+        }
+    }
+    /* force on i: -p* A (the contact frame carries no mass, so no advective part) */
+    double F[DIM];
+    for (int k = 0; k < DIM; k++) F[k] = -ps * A[k];
+#ifdef VISCOSITY
+    /* + tau A with the face-averaged velocity gradient and the harmonic-mean viscosity */
+    const double msum = a->mu + b->mu;
+    const double mu_f = msum > 0.0 ? 2.0 * a->mu * b->mu / msum : 0.0;
+    double G[DIM][DIM], trace = 0.0;
+    for (int k = 0; k < DIM; k++) {
+        for (int c = 0; c < DIM; c++) G[k][c] = 0.5 * (a->grad_v[k][c] + b->grad_v[k][c]);
+        trace += G[k][k];
+    }
+    for (int k = 0; k < DIM; k++) {
+        double t = -2.0 / 3.0 * trace * A[k];
+        for (int c = 0; c < DIM; c++) t += (G[k][c] + G[c][k]) * A[c];
+        F[k] += mu_f * t;
+    }
+#endif
+    for (int k = 0; k < DIM; k++) P->acc[i][k] += F[k] * a->m_inv;
+    if (both)
+        for (int k = 0; k < DIM; k++) P->acc[j][k] -= F[k] * b->m_inv;
+}
+
+static inline void hydro_end_force(struct particles *P, const struct run_params *rp, size_t i)
+{
+    (void)P, (void)rp, (void)i;
+}
+
+#endif
