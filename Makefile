@@ -78,7 +78,7 @@ $(EXEC): $(OBJ)
 	@mkdir -p $(dir $(abspath $@))
 	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS)
 
-$(BUILD)/tests/%: tests/unit/%.c tests/unit/check.h $(LIBOBJ) $(BUILD)/config.h
+$(BUILD)/tests/%: tests/unit/%.c $(wildcard tests/unit/*.h) $(LIBOBJ) $(BUILD)/config.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(LDFLAGS) $< $(LIBOBJ) -o $@ $(LDLIBS)
 
@@ -104,6 +104,11 @@ venv: deps $(PY)
 
 test: venv
 	$(PY) -m pytest -q tests
+
+# Small MFM-vs-SPH comparison (2D kh_jet and the oscillating droplet; benchmarks/presets.py
+# 'small'), about 10 minutes on 2 cores; prints where report.html and report.md are.
+compare: venv
+	$(PY) -m benchmarks compare --preset small --out benchmarks/results/compare_small
 
 # Fuzzing (libFuzzer, clang): the parameter parser and the IC reader, FUZZ_SECONDS each,
 # corpora in tests/fuzz/corpus_*; findings would be written to build/fuzz/.
