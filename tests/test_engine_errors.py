@@ -61,3 +61,9 @@ def test_nonfinite_pressure_stops_with_step_particle_and_quantity(tmp_path):
     assert "neighbours" in proc.stderr
     assert (out / "snapshot_failed_step0.hdf5").exists()
     assert '"status": "failed' in (out / "run_summary.json").read_text()
+
+
+def test_2d_ic_in_3d_build_names_the_flag(tmp_path):
+    pos, vel, mass, phase, H = random_particles(400, 2, seed=1)  # all z = 0
+    proc, _ = run_case(tmp_path, "sph3d", pos, vel, mass, phase, H)
+    assert proc.returncode == 1 and "BOX_SPATIAL_DIMENSION=2" in proc.stderr and "2D IC" in proc.stderr
