@@ -24,6 +24,7 @@
 #include "io.h"
 #include "kernel.h"
 #include "log.h"
+#include "mpiutil.h"
 #include "pair.h"
 #include "params.h"
 #include "particles.h"
@@ -33,6 +34,12 @@
 #include "timestep.h"
 
 #define HAS_GRADIENT_LOOP (HYDRO_HAS_GRADIENT_LOOP || SURFTEN_HAS_GRADIENT_LOOP)
+/* Loops over local particles run on all threads of an OPENMP build. */
+#ifdef OPENMP
+#define PARALLEL_FOR _Pragma("omp parallel for")
+#else
+#define PARALLEL_FOR
+#endif
 #define ERRLEN 2048
 /* Smoothing-length iteration: relative tolerance on the neighbour number, and passes. */
 #define H_ITER_TOL 1e-4
@@ -219,9 +226,7 @@ static double neighbour_number(const struct particles *P, size_t i)
 static void density_pass(struct sim *S)
 {
     struct particles *P = &S->P;
-#ifdef OPENMP
-#pragma omp parallel for
-#endif
+PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) {
         double W0, dW0;
         kernel_eval(0.0, 1.0 / P->H[i], &W0, &dW0);
@@ -279,9 +284,7 @@ static void density(struct sim *S)
             density_pass(S);
         }
     }
-#ifdef OPENMP
-#pragma omp parallel for
-#endif
+PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) hydro_end_density(P, &S->rp, i);
     timer_add(S, T_DENSITY, t0);
 }
@@ -292,17 +295,13 @@ static void gradients(struct sim *S)
     if (!HAS_GRADIENT_LOOP) return;
     struct particles *P = &S->P;
     const double t0 = MPI_Wtime();
-#ifdef OPENMP
-#pragma omp parallel for
-#endif
+PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_init_gradient(P, &S->rp, i);
         surften_init_gradient(P, &S->rp, &S->st, i);
     }
     neighbour_loop(S, LOOP_GRADIENT);
-#ifdef OPENMP
-#pragma omp parallel for
-#endif
+PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_end_gradient(P, &S->rp, i);
         surften_end_gradient(P, &S->rp, &S->st, i);
@@ -318,17 +317,13 @@ static void forces(struct sim *S)
 {
     struct particles *P = &S->P;
     const double t0 = MPI_Wtime();
-#ifdef OPENMP
-#pragma omp parallel for
-#endif
+PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_init_force(P, &S->rp, i);
         surften_init_force(P, &S->rp, &S->st, i);
     }
     neighbour_loop(S, LOOP_FORCE);
-#ifdef OPENMP
-#pragma omp parallel for
-#endif
+PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_end_force(P, &S->rp, i);
         surften_end_force(P, &S->rp, &S->st, i);
@@ -354,11 +349,9 @@ static const char *nonfinite_quantity(const struct particles *P, size_t i)
  * diagnostic snapshot under its own name (earlier snapshots stay as they are). */
 static int fail_run(struct sim *S, int mine, const char *msg)
 {
-    int rank_failed = mine ? S->rank : S->nranks, first;
-    MPI_Allreduce(&rank_failed, &first, 1, MPI_INT, MPI_MIN, S->comm);
     char buf[ERRLEN];
     snprintf(buf, sizeof buf, "%s", mine ? msg : "");
-    MPI_Bcast(buf, ERRLEN, MPI_CHAR, first, S->comm);
+    mpi_agree_on_error(S->comm, mine, buf, sizeof buf);
     if (S->rank == 0) fprintf(stderr, "error: %s\n", buf);
     char path[PARAM_STRLEN + 64], err[ERRLEN];
     snprintf(path, sizeof path, "%s/snapshot_failed_step%ld.hdf5", S->rp.OutputDir, S->step);
@@ -586,12 +579,7 @@ static int check_ic_geometry(struct sim *S)
             bad = 1;
         }
     free(order);
-    int any;
-    MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, S->comm);
-    if (any) {
-        int first, mine = bad ? S->rank : S->nranks;
-        MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, S->comm);
-        MPI_Bcast(msg, ERRLEN, MPI_CHAR, first, S->comm);
+    if (mpi_agree_on_error(S->comm, bad, msg, sizeof msg)) {
         if (S->rank == 0) fprintf(stderr, "error: %s\n", msg);
         return 1;
     }

@@ -7,19 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include "common.h"
+#include "mpiutil.h"
 
-/* The first rank with an error shares its message, so every rank returns the same. */
-static int agree_on_error(MPI_Comm comm, int failed, char *err, size_t errlen)
-{
-    int rank, nranks, first;
-    MPI_Comm_rank(comm, &rank);
-    MPI_Comm_size(comm, &nranks);
-    int mine = failed ? rank : nranks;
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
-    if (first == nranks) return 0;
-    MPI_Bcast(err, (int)errlen, MPI_CHAR, first, comm);
-    return -1;
-}
 
 /* ---------------------------------------------------------------- reading */
 
@@ -158,12 +147,12 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
     FILE *probe = fopen(file, "rb");
     if (!probe) {
         snprintf(err, errlen, "IC file '%s' cannot be opened (missing or unreadable)", file);
-        return agree_on_error(comm, 1, err, errlen);
+        return mpi_agree_on_error(comm, 1, err, errlen);
     }
     fclose(probe);
     if (H5Fis_hdf5(file) <= 0) {
         snprintf(err, errlen, "IC file '%s' is not an HDF5 file (or is truncated)", file);
-        return agree_on_error(comm, 1, err, errlen);
+        return mpi_agree_on_error(comm, 1, err, errlen);
     }
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
@@ -171,7 +160,7 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
     H5Pclose(fapl);
     if (f < 0) {
         snprintf(err, errlen, "IC file '%s' cannot be opened as HDF5 (truncated or damaged?)", file);
-        return agree_on_error(comm, 1, err, errlen);
+        return mpi_agree_on_error(comm, 1, err, errlen);
     }
     hid_t hdr = -1, grp = -1;
     unsigned long long ntot[6] = {0}, nhigh[6] = {0};
@@ -236,7 +225,7 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
     if (grp >= 0) H5Gclose(grp);
     if (hdr >= 0) H5Gclose(hdr);
     H5Fclose(f);
-    return agree_on_error(comm, failed, err, errlen);
+    return mpi_agree_on_error(comm, failed, err, errlen);
 }
 
 /* ---------------------------------------------------------------- writing */
@@ -308,7 +297,7 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     H5Pclose(fapl);
     if (f < 0) {
         snprintf(err, errlen, "cannot create snapshot file '%s'", tmp);
-        return agree_on_error(comm, 1, err, errlen);
+        return mpi_agree_on_error(comm, 1, err, errlen);
     }
     hid_t hdr = H5Gcreate2(f, "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const int npart_file[6] = {(int)ntot, 0, 0, 0, 0, 0};
@@ -367,5 +356,5 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
         snprintf(err, errlen, "cannot rename '%s' to '%s'", tmp, file);
         status = 1;
     }
-    return agree_on_error(comm, status, err, errlen);
+    return mpi_agree_on_error(comm, status, err, errlen);
 }

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include "common.h"
+#include "mpiutil.h"
 
 #define RESTART_MAGIC "MFMSPH-RESTART-1"
 
@@ -22,17 +23,6 @@ struct restart_header {
     struct restart_state state;
 };
 
-static int agree(MPI_Comm comm, int failed, char *err, size_t errlen)
-{
-    int rank, nranks, first;
-    MPI_Comm_rank(comm, &rank);
-    MPI_Comm_size(comm, &nranks);
-    int mine = failed ? rank : nranks;
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
-    if (first == nranks) return 0;
-    MPI_Bcast(err, (int)errlen, MPI_CHAR, first, comm);
-    return -1;
-}
 
 static void file_name(char *buf, size_t len, const char *outdir, int rank)
 {
@@ -76,12 +66,12 @@ int restart_write(const char *outdir, MPI_Comm comm, const struct restart_state 
         if (failed) snprintf(err, errlen, "writing restart file '%s' failed (disk full?)", tmp);
     }
     /* rename only once every rank has its complete file */
-    if (agree(comm, failed, err, errlen)) return -1;
+    if (mpi_agree_on_error(comm, failed, err, errlen)) return -1;
     if (rename(tmp, path) != 0) {
         snprintf(err, errlen, "cannot rename '%s' to '%s': %s", tmp, path, strerror(errno));
         failed = 1;
     }
-    return agree(comm, failed, err, errlen);
+    return mpi_agree_on_error(comm, failed, err, errlen);
 }
 
 int restart_read(const char *outdir, MPI_Comm comm, struct restart_state *rs, struct domain *D, struct particles *P,
@@ -95,7 +85,7 @@ int restart_read(const char *outdir, MPI_Comm comm, struct restart_state *rs, st
     if (!f) {
         snprintf(err, errlen, "cannot open restart file '%s': %s (was the run started with this OutputDir and %d "
                               "ranks?)", path, strerror(errno), D->nranks);
-        return agree(comm, 1, err, errlen);
+        return mpi_agree_on_error(comm, 1, err, errlen);
     }
     if (fread(&h, sizeof h, 1, f) != 1 || memcmp(h.magic, RESTART_MAGIC, sizeof h.magic) != 0) {
         snprintf(err, errlen, "restart file '%s' is not an mfmsph restart file (or is truncated)", path);
@@ -129,5 +119,5 @@ int restart_read(const char *outdir, MPI_Comm comm, struct restart_state *rs, st
         *rs = h.state;
     }
     fclose(f);
-    return agree(comm, failed, err, errlen);
+    return mpi_agree_on_error(comm, failed, err, errlen);
 }
