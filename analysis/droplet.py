@@ -117,23 +117,37 @@ def max_speed(snap, dims):
 
 # ---------------------------------------------------------------- square droplet
 
-def analyse_square(outdir, sigma, dims, radius=None, t_eq=T_EQUILIBRIUM, margin=PRESSURE_MARGIN):
+def equal_area_radius_of(snap, dims):
+    """Return the radius of the circle (sphere) with the drop's share of the box (length).
+
+    The drop's area (volume) is BoxSize**d sum_drop V / sum_all V, V = m / rho: the fraction of
+    the box that its particles fill, which on the initial lattice is its particle count over
+    all (l**d when l/dx is whole), free of the kernel sum's lattice error in V itself."""
+    drop = snap["CompositionType"] == DROP_PHASE
+    V = snap["Masses"] / snap["Density"]
+    volume = float(snap["box_size"] ** dims * np.sum(V[drop]) / np.sum(V))
+    return float(np.sqrt(volume / np.pi) if dims == 2 else (3.0 * volume / (4.0 * np.pi)) ** (1.0 / 3.0))
+
+
+def analyse_square(outdir, sigma, dims, radius=None, t_eq=T_EQUILIBRIUM, margin=PRESSURE_MARGIN, block=0.2):
     """Square-droplet metrics of a run's OutputDir.
 
-    pressure_jump: mean over the snapshots with t >= t_eq of p_in - p_out (pressure);
-    pressure_jump_final: the last snapshot's; pressure_jump_laplace: (d-1) sigma / R with R the
-    equal-area (volume) radius of the initial square (cube) of edge 0.6 unless `radius` is given;
-    *_rel_error: (measured - Laplace) / Laplace; max_spurious_speed: max |u| at the last snapshot
-    (max_spurious_speed_window: over t >= t_eq); radius_spread: std/mean of the interface radius
-    at the last snapshot; plus the time series.
+    pressure_jump: mean over the snapshots with t >= t_eq of p_in - p_out (pressure_jump
+    function); pressure_jump_final: the last snapshot's; pressure_jump_laplace: (d-1) sigma / R
+    with R the equal-area (volume) radius of the drop in the first snapshot (the initial
+    square's l/sqrt(pi) when l/dx is whole) unless `radius` is given; *_rel_error: (measured -
+    Laplace) / Laplace; pressure_jump_block_std: the standard deviation of the means over
+    blocks of `block` time units, relative to the Laplace jump (the slow wander that a single
+    snapshot or a short window would show); max_spurious_speed: max |u| at the last snapshot
+    (max_spurious_speed_window: over t >= t_eq); radius_spread: std/mean of the interface
+    radius at the last snapshot; plus the time series.
     """
-    from ics.square_droplet import equal_area_radius
-
-    R = equal_area_radius(dims) if radius is None else radius
+    paths = list_snapshots(outdir)
+    R = equal_area_radius_of(read_snapshot(paths[0]), dims) if radius is None else radius
     laplace = (dims - 1) * sigma / R
     times, jumps, spreads, speeds = [], [], [], []
     counts = None
-    for path in list_snapshots(outdir):
+    for path in paths:
         snap = read_snapshot(path)
         jump, n_in, n_out, margin_used = pressure_jump(snap, dims, R, margin)
         times.append(snap["time"])
@@ -146,12 +160,17 @@ def analyse_square(outdir, sigma, dims, radius=None, t_eq=T_EQUILIBRIUM, margin=
     if not window.any():
         raise ValueError(f"{outdir}: no snapshot at t >= {t_eq} (last at t = {times[-1]:.4g})")
     jump_mean = float(jumps[window].mean())
+    edges = np.arange(t_eq, times[-1] + 1e-12, block)
+    blocks = [jumps[window & (times >= a) & (times < a + block)] for a in edges]
+    block_means = [b.mean() for b in blocks if len(b) > 1]
     return {
         "pressure_jump": jump_mean,
         "pressure_jump_final": float(jumps[-1]),
         "pressure_jump_laplace": laplace,
         "pressure_jump_rel_error": (jump_mean - laplace) / laplace,
         "pressure_jump_final_rel_error": (float(jumps[-1]) - laplace) / laplace,
+        "pressure_jump_block_std": float(np.std(block_means) / laplace) if len(block_means) > 1 else None,
+        "radius_equal_area": R,
         "max_spurious_speed": speeds[-1],
         "max_spurious_speed_window": float(np.max(np.array(speeds)[window])),
         "radius_spread": spreads[-1],
@@ -183,13 +202,18 @@ def lamb_period(sigma, radius, rho_drop, rho_outer, dims, mode=2):
 
 
 def deformation_series(outdir, dims):
-    """Return (times, quarter, axes): per snapshot the quarter-drop signal and the semi-axis signal.
+    """Return (times, axes, quarter): two n = 2 deformation signals per snapshot (length).
 
+    axes: sqrt(<x^2>) - sqrt(<y^2>) over the drop (mass-weighted, about its centre of mass),
+    which for an ellipse of semi-axes a, b is (a - b)/2: the semi-axis signal. It is what the
+    period is fitted to: it weighs the drop by r^2, so it follows the interface.
     quarter: (X_q - X_c) - (Y_q - Y_c), X_q, Y_q the centre of mass of the drop particles that
-    started with x > X_c and y > Y_c (one quarter), X_c, Y_c the drop's centre of mass; the
-    difference of the two components doubles the mode-2 signal and cancels a breathing mode.
-    axes: sqrt(<x^2>) - sqrt(<y^2>) over the whole drop (mass-weighted), proportional to the
-    difference of the semi-axes for an ellipse (length)."""
+    started with x > X_c and y > Y_c (one quarter; Adami et al.'s measure), the difference of
+    the two components cancelling a breathing mode. The quarter's particles are Lagrangian,
+    and the rotational part of the initial field (19)-(20), concentrated within r0 = R/4 of
+    the centre, carries them along for good as it decays: on a lattice drop the signal drifts
+    by more than the oscillation's amplitude (U0 = 1 moves the interface by ~R/70), so it is
+    reported but not fitted."""
     paths = list_snapshots(outdir)
     if len(paths) < 3:
         raise ValueError(f"{outdir}: need snapshots over the oscillation, found {len(paths)}")
@@ -210,15 +234,16 @@ def deformation_series(outdir, dims):
         times.append(snap["time"])
         q_sig.append(q[0] - q[1])
         a_sig.append(np.sqrt(mx2) - np.sqrt(my2))
-    return np.array(times), np.array(q_sig), np.array(a_sig)
+    return np.array(times), np.array(a_sig), np.array(q_sig)
 
 
 def _damped_fit_linear(t, s, omega, lam):
-    """Least squares of s = c + exp(-lam t)(A cos omega t + B sin omega t) for fixed omega, lam.
+    """Least squares of s = c + d t + exp(-lam t)(A cos omega t + B sin omega t) for fixed omega, lam.
 
-    Returns (coefficients (c, A, B), sum of squared residuals)."""
+    The linear term takes up the slow drift of the drop's shape as its particles settle.
+    Returns (coefficients (c, A, B, d), sum of squared residuals)."""
     e = np.exp(-lam * t)
-    basis = np.stack([np.ones_like(t), e * np.cos(omega * t), e * np.sin(omega * t)], axis=1)
+    basis = np.stack([np.ones_like(t), e * np.cos(omega * t), e * np.sin(omega * t), t], axis=1)
     coef, *_ = np.linalg.lstsq(basis, s, rcond=None)
     return coef, float(np.sum((basis @ coef - s) ** 2))
 
@@ -262,8 +287,9 @@ def _nelder_mead(f, x0, step, tol=1e-10, max_iter=2000):
 
 
 def fit_damped_oscillation(t, s, period_guess):
-    """Fit s = c + exp(-lam t)(A cos w t + B sin w t); return a dict with period 2 pi/w (time),
-    damping lam (1/time), amplitude sqrt(A^2+B^2), offset c and the rms residual / amplitude.
+    """Fit s = c + d t + exp(-lam t)(A cos w t + B sin w t); return a dict with period 2 pi/w
+    (time), damping lam (1/time), amplitude sqrt(A^2+B^2), offset c, drift d, cos A, sin B and
+    the rms residual over the amplitude.
 
     The frequency is scanned from 0.5 to 2 times 2 pi/period_guess, then refined jointly with lam."""
     t = np.asarray(t, float)
@@ -276,40 +302,54 @@ def fit_damped_oscillation(t, s, period_guess):
             if best is None or res < best[0]:
                 best = (res, w, lam)
     _, w, lam = best
-    (w, lam), res = _nelder_mead(lambda p: _damped_fit_linear(t, s, p[0], p[1])[1], [w, lam],
-                                 [0.02 * w, 0.05 * w + 0.1])
+
+    def objective(p):
+        if p[0] <= 0.0 or p[1] < 0.0:  # keep to a positive frequency and a non-negative damping
+            return np.inf
+        return _damped_fit_linear(t, s, p[0], p[1])[1]
+
+    (w, lam), res = _nelder_mead(objective, [w, lam], [0.02 * w, 0.05 * w + 0.1])
     coef, res = _damped_fit_linear(t, s, w, lam)
     amp = float(np.hypot(coef[1], coef[2]))
     return {"period": float(2.0 * np.pi / w), "damping": float(lam), "amplitude": amp,
-            "offset": float(coef[0]), "residual": float(np.sqrt(res / len(t)) / amp) if amp > 0 else np.inf}
+            "offset": float(coef[0]), "cos": float(coef[1]), "sin": float(coef[2]), "drift": float(coef[3]),
+            "residual": float(np.sqrt(res / len(t)) / amp) if amp > 0 else float("inf")}
 
 
 def analyse_oscillating(outdir, sigma, dims, radius, rho_drop, rho_outer, t_fit_start=0.0):
     """Oscillating-drop metrics of a run's OutputDir.
 
-    period: fitted damped-oscillation period of the quarter-drop signal over the snapshots
-    with t >= t_fit_start (time); period_axes: the same from the semi-axis signal;
-    period_theory: Lamb's mode-2 period with both densities; period_rel_error; damping
-    (1/time); periods_fitted: the fit window in periods (>= 2 required); the time series."""
-    times, quarter, axes = deformation_series(outdir, dims)
+    period: the damped-oscillation period fitted to the semi-axis signal (deformation_series)
+    over the snapshots with t >= t_fit_start (time); period_theory: Lamb's mode-2 period with
+    both densities; period_rel_error; period_undamped: 2 pi / sqrt(w^2 + lam^2), the fit's
+    frequency with its viscous damping lam put back (what the inviscid Lamb period compares
+    with to first order); damping lam (1/time); periods_fitted (>= 2 wanted); period_quarter:
+    the same fit to the quarter-drop signal (biased by its drift, see deformation_series);
+    and the time series."""
+    times, axes, quarter = deformation_series(outdir, dims)
     theory = lamb_period(sigma, radius, rho_drop, rho_outer, dims)
     sel = times >= t_fit_start
+    fit = fit_damped_oscillation(times[sel], axes[sel], theory)
     fit_q = fit_damped_oscillation(times[sel], quarter[sel], theory)
-    fit_a = fit_damped_oscillation(times[sel], axes[sel], theory)
     span = float(times[sel][-1] - times[sel][0])
+    w = 2.0 * np.pi / fit["period"]
+    undamped = float(2.0 * np.pi / np.sqrt(w**2 + fit["damping"] ** 2))
     return {
-        "period": fit_q["period"],
+        "period": fit["period"],
         "period_theory": theory,
-        "period_rel_error": (fit_q["period"] - theory) / theory,
-        "period_axes": fit_a["period"],
-        "period_axes_rel_error": (fit_a["period"] - theory) / theory,
-        "damping": fit_q["damping"],
-        "amplitude": fit_q["amplitude"],
-        "fit_residual": fit_q["residual"],
-        "periods_fitted": span / fit_q["period"],
+        "period_rel_error": (fit["period"] - theory) / theory,
+        "period_undamped": undamped,
+        "period_undamped_rel_error": (undamped - theory) / theory,
+        "damping": fit["damping"],
+        "amplitude": fit["amplitude"],
+        "fit_residual": fit["residual"],
+        "periods_fitted": span / fit["period"],
+        "period_quarter": fit_q["period"],
+        "period_quarter_rel_error": (fit_q["period"] - theory) / theory,
+        "fit": fit,
         "times": times.tolist(),
-        "quarter_signal": quarter.tolist(),
         "axes_signal": axes.tolist(),
+        "quarter_signal": quarter.tolist(),
     }
 
 

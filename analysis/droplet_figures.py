@@ -4,7 +4,8 @@
                                         at equilibrium, one row per method
   fig2_period_vs_sigma(results, path)   paper Fig. 2: oscillation period against sigma for each
                                         method with Lamb's curve
-  fig_oscillation(times, signal, path)  one run's quarter-drop signal (diagnostic)
+  fig_oscillation(times, signal, path)  one run's semi-axis signal and its fit (diagnostic)
+  fig_oscillation_compare(runs, path)   several runs' signals, time in Lamb periods
 
 Command line:
   python -m analysis.droplet_figures fig1 OUT.png LABEL:OUTDIR [LABEL:OUTDIR ...] [--dims 2]
@@ -103,17 +104,43 @@ def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.00
 def fig_oscillation(times, signal, path, fit=None, title=None):
     """Draw one run's deformation signal (and the fitted damped cosine, if `fit` is given)."""
     fig, ax = plt.subplots(figsize=(6.0, 3.2))
-    ax.plot(times, signal, "o", ms=3, mfc="none", label="quarter-drop signal")
+    ax.plot(times, signal, "o", ms=3, mfc="none", label="semi-axis signal")
     if fit is not None:
         t = np.linspace(min(times), max(times), 500)
         w = 2.0 * np.pi / fit["period"]
-        ax.plot(t, fit["offset"] + fit["amplitude"] * np.exp(-fit["damping"] * t)
-                * np.cos(w * t - fit.get("phase", 0.0)), "-", lw=0.8, label="fit")
+        model = fit["offset"] + fit.get("drift", 0.0) * t + np.exp(-fit["damping"] * t) * (
+            fit["cos"] * np.cos(w * t) + fit["sin"] * np.sin(w * t))
+        ax.plot(t, model, "-", lw=0.8, label=f"fit, T = {fit['period']:.4g}")
     ax.set_xlabel("t")
-    ax.set_ylabel(r"$(X_q - X_c) - (Y_q - Y_c)$")
+    ax.set_ylabel(r"$\sqrt{\langle x^2 \rangle} - \sqrt{\langle y^2 \rangle}$")
     if title:
         ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
+
+def fig_oscillation_compare(runs, path):
+    """Draw several runs' semi-axis signals (and fits) in one figure, time in Lamb periods.
+
+    runs: list of (label, metrics) with the metrics of analysis.droplet.analyse_oscillating."""
+    fig, ax = plt.subplots(figsize=(6.5, 3.6))
+    for label, m in runs:
+        t = np.asarray(m["times"]) / m["period_theory"]
+        line, = ax.plot(t, np.asarray(m["axes_signal"]) * 1e3, "o", ms=2.5, mfc="none",
+                        label=f"{label}: T/T_Lamb - 1 = {m['period_rel_error']:+.3f}")
+        fit = m.get("fit")
+        if fit:
+            tt = np.linspace(0.0, t.max(), 400) * m["period_theory"]
+            w = 2.0 * np.pi / fit["period"]
+            model = fit["offset"] + fit.get("drift", 0.0) * tt + np.exp(-fit["damping"] * tt) * (
+                fit["cos"] * np.cos(w * tt) + fit["sin"] * np.sin(w * tt))
+            ax.plot(tt / m["period_theory"], 1e3 * model, "-", lw=0.8, color=line.get_color())
+    ax.set_xlabel(r"$t / T_{Lamb}$")
+    ax.set_ylabel(r"$\sqrt{\langle x^2 \rangle} - \sqrt{\langle y^2 \rangle}$ [$10^{-3}$]")
+    ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=150)
     plt.close(fig)

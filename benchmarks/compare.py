@@ -192,22 +192,30 @@ def same_particles_but_h(a, b):
     return all(np.array_equal(sa[k], sb[k]) for k in keys)
 
 
-def write_ics(block, setups, ic_dir):
+def ic_path(ic_dir, setup):
+    """Return the path of the IC of a setup's (N, h/dx) in ic_dir."""
+    return os.path.join(ic_dir, f"ic_N{setup.N}_hdx{setup.hdx:g}.hdf5")
+
+
+def write_ics(block, setups, ic_dir, keep=()):
     """Write one IC per (N, h/dx) of the block's runs into ic_dir; return a list of IC records.
 
-    Each record: N, hdx, path, sha256, n_particles, and for h/dx other than the first of
-    its N, same_as_first_but_h (positions, velocities, masses, phases, IDs identical)."""
+    ICs whose (N, h/dx) is in `keep` and whose file exists are not rewritten (runs reused
+    from before read them). Each record: N, hdx, path, sha256, n_particles, smoothing_length,
+    and for h/dx other than the first of its N, same_as_first_but_h (positions, velocities,
+    masses, phases, IDs identical)."""
     os.makedirs(ic_dir, exist_ok=True)
     records, first_of_n = {}, {}
     for setup in setups:
         key = (setup.N, setup.hdx)
         if key in records:
             continue
-        path = os.path.join(ic_dir, f"ic_N{setup.N}_hdx{setup.hdx:g}.hdf5")
-        particles = scene_module(block.scene).make_ic(setup)
-        write_particles(path, particles)
+        path = ic_path(ic_dir, setup)
+        if not (key in keep and os.path.exists(path)):
+            write_particles(path, scene_module(block.scene).make_ic(setup))
+        snap = read_snapshot(path)
         record = {"N": setup.N, "hdx": setup.hdx, "path": path, "sha256": sha256_file(path),
-                  "n_particles": int(particles.n), "smoothing_length": float(particles.H[0])}
+                  "n_particles": int(len(snap["Masses"])), "smoothing_length": float(snap["SmoothingLength"][0])}
         if setup.N in first_of_n:
             record["same_as_first_but_h"] = same_particles_but_h(first_of_n[setup.N], path)
             if not record["same_as_first_but_h"]:
@@ -219,32 +227,41 @@ def write_ics(block, setups, ic_dir):
     return list(records.values())
 
 
-def build_method(setup, bin_dir):
+def build_method(setup, bin_dir, keep=False):
     """Build the binary of a setup's flags and copy it to bin_dir/<method>/mfmsph, so that every
     run of the comparison uses this very binary even if the shared build is redone meanwhile.
 
-    Returns the build record (config text, make command, binary, its sha256)."""
+    keep: use the copy already in bin_dir (every run of the method is reused from before).
+    Returns the build record (config text, make command, binary, its sha256, reused)."""
     text = config_text(run_flags(setup))
     folder = build_dir(text)
-    started = time.time()
-    built = build(text)
     exe = os.path.join(bin_dir, setup.method, "mfmsph")
-    os.makedirs(os.path.dirname(exe), exist_ok=True)
-    shutil.copy2(built, exe + ".tmp")
-    os.replace(exe + ".tmp", exe)
+    started = time.time()
+    built = os.path.join(folder, "mfmsph")
+    reused = keep and os.access(exe, os.X_OK)
+    if not reused:
+        built = build(text)
+        os.makedirs(os.path.dirname(exe), exist_ok=True)
+        shutil.copy2(built, exe + ".tmp")
+        os.replace(exe + ".tmp", exe)
     return {"method": setup.method, "config_text": text, "executable": exe, "built": built,
             "sha256": sha256_file(exe), "command": f"make -C {REPO_ROOT} CONFIG={folder}/Config.sh EXEC={built}",
-            "seconds": time.time() - started}
+            "seconds": time.time() - started, "reused": reused}
 
 
-def write_run_files(setup, ic_path):
+def planned_params(setup, ic_file):
+    """Return the parameter-file text of a run (InitCondFile: the shared IC)."""
+    params = run_params(setup)
+    params["InitCondFile"] = ic_file
+    return params_text(params)
+
+
+def write_run_files(setup, ic_file):
     """Write Config.sh and params.txt (InitCondFile: the shared IC) into the run folder; return params text."""
     os.makedirs(setup.run_dir, exist_ok=True)
     with open(os.path.join(setup.run_dir, "Config.sh"), "w") as f:
         f.write(config_text(run_flags(setup)))
-    params = run_params(setup)
-    params["InitCondFile"] = ic_path
-    text = params_text(params)
+    text = planned_params(setup, ic_file)
     with open(os.path.join(setup.run_dir, "params.txt"), "w") as f:
         f.write(text)
     return text
@@ -352,18 +369,24 @@ def compare_block(block, out_dir, work_dir, timeout=None, reuse=False, estimate=
     print(f"== {block.scene} ({block.dims}D): {len(setups)} runs, t_max = {setups[0].tmax:g}", flush=True)
     if estimate:
         print_estimate(block, setups)
-    ics = write_ics(block, setups, os.path.join(block_work, "ics"))
+    ic_dir = os.path.join(block_work, "ics")
+    params_of = {s.slug: planned_params(s, ic_path(ic_dir, s)) for s in setups}
+    done = {s.slug for s in setups if reuse and finished_before(s, params_of[s.slug])}
+    ics = write_ics(block, setups, ic_dir, keep={(s.N, s.hdx) for s in setups if s.slug in done})
     ic_of = {(r["N"], r["hdx"]): r["path"] for r in ics}
     builds = {}
     for setup in setups:
         if setup.method not in builds:
-            print(f"  building {setup.method} ...", flush=True)
-            builds[setup.method] = build_method(setup, os.path.join(block_work, "bin"))
+            keep = all(s.slug in done for s in setups if s.method == setup.method)
+            print(f"  building {setup.method} ..." if not keep else f"  {setup.method}: reusing its binary",
+                  flush=True)
+            builds[setup.method] = build_method(setup, os.path.join(block_work, "bin"), keep=keep)
     runs = []
     for k, setup in enumerate(setups, 1):
         exe = builds[setup.method]["executable"]
         params = write_run_files(setup, ic_of[(setup.N, setup.hdx)])
-        print(f"  [{k}/{len(setups)}] {setup.label}: running on {setup.nranks} rank(s) ...", flush=True)
+        doing = "finished before: reusing it" if setup.slug in done else f"running on {setup.nranks} rank(s) ..."
+        print(f"  [{k}/{len(setups)}] {setup.label}: {doing}", flush=True)
         status, error, seconds, cmd, reused = execute_run(setup, exe, params, timeout, reuse)
         metrics, analysis_error = (None, "")
         if os.path.exists(os.path.join(setup.output_dir, "run_summary.json")) or status == "ok":

@@ -243,7 +243,8 @@ def render_markdown(record, out_dir):
                    "*" + "; ".join(c for c, _ in block["run_figures"]) + "*", ""]
         md += ["### Reproduce", "", "Builds:", ""]
         for method, b in block["builds"].items():
-            md += [f"- {method}: `{b['command']}` (binary sha256 `{b['sha256'][:16]}…`)", "", "```",
+            md += [f"- {method}: `{b['command']}` (binary sha256 `{b['sha256'][:16]}…`"
+                   + (", the copy the earlier runs used" if b.get("reused") else "") + ")", "", "```",
                    b["config_text"].rstrip(), "```", ""]
         md += ["Runs:", ""]
         for run in block["runs"]:

@@ -6,7 +6,7 @@ returning `ics.particles.Particles` and a `DEFAULT_N`; list it in SCENES.
 
 import importlib
 
-SCENES = ("shear_wave", "sound_wave")
+SCENES = ("shear_wave", "sound_wave", "kh_jet")
 """Names of the scene modules in this package."""
 
 

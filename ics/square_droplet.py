@@ -1,8 +1,15 @@
 """Square droplet (paper III-A): a square (2D) or cube (3D) of phase 0 in phase 1 (code units).
 
-Edge l = 0.6 in a periodic box L = 2, both phases rho0 = 1, on a Cartesian lattice of
-N particles per side. Surface tension pulls it into a circle (sphere) of equal area
-(volume), whose Laplace jump is sigma/R (2D) or 2 sigma/R (3D).
+Edge l = 0.6 in a periodic box L = 2 (3D: L = 1.2), both phases rho0 = 1, on a Cartesian
+lattice of N particles per side. Surface tension pulls it into a circle (sphere) of equal
+area (volume), whose Laplace jump is sigma/R (2D) or 2 sigma/R (3D). The 3D box is smaller
+than the paper's 2D one so that the sphere is resolved on this machine: at N = 32 it has
+R/dx = 9.9 (the paper's 2D resolution is R/dx = 10.2) with 32768 particles, where L = 2 would
+need 150000; its surface is still 0.23 from its periodic images' (2 kernel supports).
+
+The square sits on the lattice so that its edges fall midway between particle rows: at the
+box centre, or half a spacing off it where the parities of N and l/dx ask for it; l/dx is
+rounded to a whole number of spacings.
 
 Masses: each phase's particles carry m = rho0 / omega_lattice, with omega_lattice the
 kernel sum sum_j W(x_i - x_j, H) of the infinite lattice (self included), so that the
@@ -21,7 +28,9 @@ from .lattice import lattice_positions
 from .particles import Particles
 
 BOX_SIZE = 2.0
-"""Box side L (length)."""
+"""Box side L in 2D (length)."""
+BOX_SIZE_3D = 1.2
+"""Box side L in 3D (length)."""
 EDGE = 0.6
 """Edge l of the initial square / cube (length)."""
 RHO0 = 1.0
@@ -75,11 +84,22 @@ def phase_masses(phase, rho0, dx, dims, hdx, kernel, calibrate=True):
     return np.asarray(rho0, dtype=float)[phase] * dx**dims / factor
 
 
+def box_size(dims):
+    """Return the box side L of the `dims`-dimensional scene (length)."""
+    return BOX_SIZE if dims == 2 else BOX_SIZE_3D
+
+
 def make(N, dims, hdx, kernel, calibrate=True):
     """Return the square-droplet `Particles`: N**dims lattice at rest, phase 0 in the central square/cube."""
-    dx = BOX_SIZE / N
-    pos = lattice_positions(N, dims, BOX_SIZE)
-    inside = np.all(np.abs(pos[:, :dims] - 0.5 * BOX_SIZE) < 0.5 * EDGE, axis=1)
+    L = box_size(dims)
+    dx = L / N
+    pos = lattice_positions(N, dims, L)
+    n_edge = int(round(EDGE / dx))
+    # L/2 lies between rows for even N and on a row for odd N; the centre must lie between rows
+    # for an even n_edge and on one for an odd n_edge
+    centre = 0.5 * L + (0.5 * dx if (N + n_edge) % 2 else 0.0)
+    # particles sit at whole or half-whole spacings from the centre; the edge at n_edge/2 spacings
+    inside = np.all(np.abs(pos[:, :dims] - centre) < 0.5 * n_edge * dx - 0.25 * dx, axis=1)
     phase = np.where(inside, DROP_PHASE, AMBIENT_PHASE).astype(np.int32)
     count = len(pos)
     return Particles(
@@ -88,7 +108,7 @@ def make(N, dims, hdx, kernel, calibrate=True):
         mass=phase_masses(phase, [RHO0, RHO0], dx, dims, hdx, kernel, calibrate),
         phase=phase,
         H=np.full(count, support_radius(kernel, dims, hdx, dx)),
-        box_size=BOX_SIZE,
+        box_size=L,
         dims=dims,
     )
 

@@ -1,7 +1,8 @@
 """Square droplet (paper III-A): a square relaxes to a circle (2D), a cube to a sphere (3D).
 
-Metrics: pressure_jump (inside minus outside, PRESSURE_MARGIN kernel supports from the
-interface, mean over t >= 0.4), pressure_jump_laplace ((d-1) sigma / R), pressure_jump_rel_error,
+Metrics (analysis.droplet.analyse_square): pressure_jump (inside minus outside, 1.5 kernel
+supports from the interface, mean over t >= 0.4), pressure_jump_laplace ((d-1) sigma / R, R the
+drop's equal-area radius), pressure_jump_rel_error, pressure_jump_block_std,
 max_spurious_speed (max |u| at the end), radius_spread (std/mean of the interface radius),
 and their time series. Draws the run's half of Fig. 1 into run_dir/fig1_square_droplet.png.
 
@@ -18,8 +19,12 @@ from ics import square_droplet as ic
 
 DEFAULT_N = ic.DEFAULT_N
 """Default particles per side (3600 particles in 2D)."""
-DEFAULT_TMAX = 0.6
-"""Default end time: the paper's equilibrium t = 0.4 plus a window to average over."""
+DEFAULT_TMAX = 3.0
+"""Default end time: the paper's equilibrium t = 0.4 plus a long window to average the jump
+over. The box rings with sound (period L/a = 0.1, ~30 % of the jump) long after the square has
+rounded, and with SPH the interior pressure also wanders by a few per cent over times of ~0.2
+as the particles' ring structure inside the drop rearranges (N = 60: means of 0.2-long blocks
+from -0.9 % to +4.4 %); the mean over [0.4, 3] is good to ~1 % (MFM's blocks stay within 1 %)."""
 
 SIGMA = 1.0
 """Surface tension coefficient (force / length)."""
@@ -29,7 +34,7 @@ BACKGROUND_PRESSURE = 100.0
 """p0 of the Tait EOS (pressure)."""
 DYNAMIC_VISCOSITY = 0.05
 """mu of both phases (mass / (length time))."""
-SNAPSHOT_INTERVAL = 0.02
+SNAPSHOT_INTERVAL = 0.01
 """Time between snapshots."""
 
 
@@ -57,7 +62,7 @@ def params(setup):
         "CourantFac": 0.25,
         "MaxSizeTimestep": 0.01,
         "MinSizeTimestep": 0.0,
-        "BoxSize": ic.BOX_SIZE,
+        "BoxSize": ic.box_size(setup.dims),
         "DesNumNgb": 0,
         "BackgroundPressure": BACKGROUND_PRESSURE,
         "PhaseReferenceDensity": [ic.RHO0, ic.RHO0],
@@ -85,3 +90,11 @@ def analyse(outdir, setup):
     result["sigma"] = sigma_of(setup)
     result["surface_tension"] = surface_tension_on(setup)
     return result
+
+
+def compare_figures(runs, fig_dir):
+    """Fig. 1 for every run of a comparison (runs: list of (label, outdir, metrics)); [(caption, path)]."""
+    dims = 3 if any(m.get("dims") == 3 for _, _, m in runs) else 2
+    path = fig1_square_droplet([(label, outdir) for label, outdir, _ in runs],
+                               os.path.join(fig_dir, "fig1_square_droplet.png"), dims=dims)
+    return [("Fig. 1: the square droplet at t = 0 and at the end, particles by phase", path)]

@@ -1,0 +1,261 @@
+"""Named comparison configurations, and the cost estimate printed before any comparison starts.
+
+    python -m benchmarks compare --preset NAME [--np k]     run it (the estimate comes first)
+    python -m benchmarks.presets [NAME ...] [--np k]        print the estimates only
+
+Presets: `small` (what `make compare` runs), `kh2d_N100` (the 2D comparison of the issue),
+`kh3d_N40_short` (a short 3D run on 2 ranks), and the paper-scale `paper_kh2d_N200`,
+`paper_kh2d_N300` (MFM h/dx 1.5; SPH h/dx 1.5, 2, 3; to 2 ms) and `paper_kh3d_N200`
+(both methods, h/dx 1.5, to 2 ms; cluster-sized).
+
+The estimate: the number of steps from the engine's time-step criterion (src/timestep.h:
+acoustic C 1.5dx/(c + |u|), viscous 0.125 (1.5dx)^2/nu, capillary
+0.25 sqrt(rhobar (1.5dx)^3 / (2 pi sigma)), with dx = L/N and |u| the largest IC speed),
+times the particles, gives the particle updates; divided by a measured rate (updates per
+core-second: the largest earlier run of the same scene, method and dimension found under
+benchmarks/results, scaled by the neighbour ratio (h/dx_measured / h/dx)^d; or, when there
+is none and the run is big, a calibration run of a few hundred steps at small N) it gives
+the CPU hours. The paper-scale runs are meant for many MPI ranks: the wall time is about
+CPU hours / ranks.
+"""
+
+import argparse
+import glob
+import json
+import math
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+from .run_setup import PACKAGE_DIR
+
+RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
+"""Where earlier runs' metrics.json are searched for measured rates."""
+CALIBRATE_ABOVE = 1e8
+"""Particle updates above which a missing rate is measured by a calibration run."""
+CALIBRATION_STEPS = 300
+"""Steps of a calibration run."""
+CALIBRATION_N = {2: 48, 3: 16}
+"""Particles per side of a calibration run."""
+ESTIMATE_IC_N = 64
+"""Largest N at which the estimate builds the IC (speeds do not depend on N)."""
+
+
+def _blocks(**spec):
+    """Return a fresh list of benchmarks.compare.Block (imported late: compare imports this module)."""
+    from .compare import Block
+
+    return [Block(**b) for b in spec["blocks"]]
+
+
+PAPER_2D_RUNS = [("mfm", None, 1.5), ("sph", None, 1.5), ("sph", None, 2.0), ("sph", None, 3.0)]
+"""MFM at h/dx 1.5, SPH at 1.5, 2 and 3 (the paper's Fig. 4 set; N filled per preset)."""
+
+
+def _runs(N, runs=PAPER_2D_RUNS):
+    """Return the (method, N, h/dx) triples of `runs` at N."""
+    return [(m, N, h) for m, _, h in runs]
+
+
+PRESETS = {
+    "small": {
+        "doc": "make compare: small 2D kh_jet (N = 64 to 0.1 ms) and oscillating droplet (N = 48, "
+               "2.2 Lamb periods), MFM and SPH at h/dx 1.5, 2 ranks; about 10 minutes on 2 cores",
+        "blocks": [
+            dict(scene="kh_jet", dims=2, tmax=0.1e-3, nranks=2,
+                 runs=[("mfm", 64, 1.5), ("sph", 64, 1.5)]),
+            dict(scene="oscillating_droplet", dims=2, tmax=0.5, nranks=2,
+                 runs=[("mfm", 48, 1.5), ("sph", 48, 1.5)]),
+        ],
+    },
+    "kh2d_N100": {
+        "doc": "2D kh_jet, N = 100, to 0.6 ms: MFM h/dx 1.5, SPH h/dx 1.5, 2, 3",
+        "blocks": [dict(scene="kh_jet", dims=2, tmax=0.6e-3, nranks=2, runs=_runs(100))],
+    },
+    "kh3d_N40_short": {
+        "doc": "3D kh_jet, N = 40, to 10 us (about 400 steps), MFM and SPH at h/dx 1.5, on 2 ranks",
+        "blocks": [dict(scene="kh_jet", dims=3, tmax=1e-5, nranks=2, options={"snapshot_interval": 2.5e-6},
+                        runs=[("mfm", 40, 1.5), ("sph", 40, 1.5)])],
+    },
+    "paper_kh2d_N200": {
+        "doc": "paper Fig. 4/5 at N = 200: MFM h/dx 1.5, SPH h/dx 1.5, 2, 3, to 2 ms",
+        "blocks": [dict(scene="kh_jet", dims=2, tmax=2e-3, nranks=16, runs=_runs(200))],
+    },
+    "paper_kh2d_N300": {
+        "doc": "paper Fig. 4/5 at N = 300: MFM h/dx 1.5, SPH h/dx 1.5, 2, 3, to 2 ms",
+        "blocks": [dict(scene="kh_jet", dims=2, tmax=2e-3, nranks=32, runs=_runs(300))],
+    },
+    "paper_kh3d_N200": {
+        "doc": "paper Fig. 6: 3D N = 200, MFM and SPH at h/dx 1.5, to 2 ms (cluster-sized)",
+        "blocks": [dict(scene="kh_jet", dims=3, tmax=2e-3, nranks=512,
+                        options={"snapshot_interval": 0.1e-3},
+                        runs=[("mfm", 200, 1.5), ("sph", 200, 1.5)])],
+    },
+}
+"""Named configurations: a description and the Blocks (see benchmarks.compare.Block)."""
+
+
+def preset_blocks(name):
+    """Return the Blocks of preset `name`, or raise ValueError naming the known presets."""
+    if name not in PRESETS:
+        raise ValueError(f"unknown preset {name!r}; known: {', '.join(PRESETS)}")
+    return _blocks(**PRESETS[name])
+
+
+# ---------------------------------------------------------------- the estimate
+
+def time_step(setup):
+    """Return (dt, limiting criterion, particles) of the engine's step on the setup's IC (time units).
+
+    The IC's speeds and phases come from the scene at min(N, ESTIMATE_IC_N); dx = L/N."""
+    from dataclasses import replace
+
+    from .runner import run_flags
+    from .scenes import scene_module
+
+    module = scene_module(setup.scene)
+    params = module.params(setup)
+    small = replace(setup, N=min(setup.N, ESTIMATE_IC_N))
+    particles = module.make_ic(small)
+    n_particles = int(round(particles.n * (setup.N / small.N) ** setup.dims))
+    dx = particles.box_size / setup.N
+    h = 1.5 * dx
+    phases = np.unique(particles.phase)
+    speed = float(np.max(np.sqrt(np.sum(particles.vel**2, axis=1))))
+    a = np.asarray(params["PhaseSoundSpeed"], float)[phases]
+    limits = {"acoustic": params["CourantFac"] * h / float(np.max(a + speed))}
+    rho0 = np.asarray(params["PhaseReferenceDensity"], float)
+    if "PhaseDynamicViscosity" in params:
+        nu = np.asarray(params["PhaseDynamicViscosity"], float)[phases] / rho0[phases]
+        if np.max(nu) > 0:
+            limits["viscous"] = 0.125 * h * h / float(np.max(nu))
+    sigma = params.get("SurfaceTensionCoeff")
+    if "SURFACE_TENSION" in run_flags(setup) and sigma and len(phases) > 1:
+        rhobar = 0.5 * (rho0[phases].max() + rho0[phases].min())
+        limits["capillary"] = 0.25 * math.sqrt(rhobar * h**3 / (2.0 * math.pi * float(sigma)))
+    limits["MaxSizeTimestep"] = params["MaxSizeTimestep"]
+    which = min(limits, key=limits.get)
+    return limits[which], which, n_particles
+
+
+def _metrics_files(root=RESULTS_DIR):
+    """Yield the metrics.json paths under root."""
+    yield from glob.glob(os.path.join(root, "**", "metrics.json"), recursive=True)
+
+
+def measured_rate(scene, method, dims, hdx, root=RESULTS_DIR):
+    """Return (updates per core-second, source) of the largest earlier matching run, or (None, "")."""
+    best = None
+    for path in _metrics_files(root):
+        try:
+            with open(path) as f:
+                m = json.load(f)
+        except (OSError, ValueError):
+            continue
+        if m.get("scene") != scene or m.get("method") != method or m.get("dims") != dims:
+            continue
+        if not m.get("updates_per_cpu_second") or not m.get("particle_updates"):
+            continue
+        if best is None or m["particle_updates"] > best[0]["particle_updates"]:
+            best = (m, path)
+    if best is None:
+        return None, ""
+    m, path = best
+    scale = (float(m.get("hdx", hdx)) / hdx) ** dims
+    source = f"measured {m['updates_per_cpu_second']:.3g}/s at h/dx {m.get('hdx'):g} N {m.get('N')} ({os.path.relpath(path, RESULTS_DIR)})"
+    if scale != 1.0:
+        source += f" x neighbour ratio {scale:.3g}"
+    return m["updates_per_cpu_second"] * scale, source
+
+
+def calibration_rate(setup):
+    """Run CALIBRATION_STEPS steps of the scene at small N on one rank; return (rate, source)."""
+    from dataclasses import replace
+
+    from .runner import run_scene
+
+    n = CALIBRATION_N[setup.dims]
+    probe = replace(setup, N=n, nranks=1, hdx=setup.hdx,
+                    run_dir=os.path.join(RESULTS_DIR, "runs", "calibration",
+                                         f"{setup.scene}_{setup.method}_{setup.dims}d_N{n}_hdx{setup.hdx:g}"))
+    dt, _, _ = time_step(probe)
+    probe = replace(probe, tmax=CALIBRATION_STEPS * dt)
+    if hasattr(probe, "options"):
+        probe.options = dict(probe.options, snapshot_interval=probe.tmax)
+    metrics = run_scene(probe)
+    rate = metrics.get("updates_per_cpu_second")
+    return rate, f"calibration run N {n}, {metrics.get('steps')} steps: {rate:.3g}/s"
+
+
+def estimate_run(setup, rate=None, calibrate=True):
+    """Return a dict: steps, dt, limit, n_particles, particle_updates, rate, rate_source,
+    cpu_seconds, wall_seconds (cpu / ranks) of a setup; rate None when nothing measured it."""
+    dt, limit, n_particles = time_step(setup)
+    steps = int(math.ceil(setup.tmax / dt))
+    updates = float(steps) * n_particles
+    source = "given"
+    if rate is None:
+        rate, source = measured_rate(setup.scene, setup.method, setup.dims, setup.hdx)
+    if rate is None and calibrate and updates > CALIBRATE_ABOVE:
+        try:
+            rate, source = calibration_rate(setup)
+        except (RuntimeError, ValueError) as err:
+            rate, source = None, f"calibration failed: {str(err).splitlines()[0]}"
+    est = {"dt": dt, "limit": limit, "steps": steps, "n_particles": n_particles,
+           "particle_updates": updates, "rate": rate, "rate_source": source or "no measured rate"}
+    est["cpu_seconds"] = updates / rate if rate else None
+    est["wall_seconds"] = est["cpu_seconds"] / setup.nranks if rate else None
+    return est
+
+
+def format_estimate(est):
+    """Return a one-line description of an estimate."""
+    line = (f"dt {est['dt']:.3g} ({est['limit']}), {est['steps']:.3g} steps x {est['n_particles']} particles"
+            f" = {est['particle_updates']:.3g} updates")
+    if est["cpu_seconds"] is None:
+        return line + f"; CPU time unknown ({est['rate_source']})"
+    return (line + f"; {est['cpu_seconds'] / 3600.0:.3g} CPU hours at {est['rate']:.3g} updates per "
+            f"core-second [{est['rate_source']}], ~{est['wall_seconds'] / 3600.0:.3g} h wall")
+
+
+def preset_estimate(name, nranks=None, calibrate=True):
+    """Print the estimate of every run of preset `name`; return the total CPU seconds (None if unknown)."""
+    from .compare import make_setup
+
+    total, known = 0.0, True
+    print(f"{name}: {PRESETS[name]['doc']}")
+    for block in preset_blocks(name):
+        if nranks:
+            block.nranks = nranks
+        for method, N, hdx in block.runs:
+            setup = make_setup(block, method, N, hdx, os.path.join(tempfile.gettempdir(), "estimate"))
+            est = estimate_run(setup, calibrate=calibrate)
+            print(f"  {setup.label} on {block.nranks} ranks: {format_estimate(est)}")
+            if est["cpu_seconds"] is None:
+                known = False
+            else:
+                total += est["cpu_seconds"]
+    print(f"  total: {total / 3600.0:.3g} CPU hours" + ("" if known else " (some runs unknown)"))
+    return total if known else None
+
+
+def main(argv=None):
+    """Print the estimates of the named presets (all when none is named)."""
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.presets",
+                                     description="Print the estimated cost of comparison presets.")
+    parser.add_argument("names", nargs="*", help=f"presets ({', '.join(PRESETS)}); default all")
+    parser.add_argument("--np", type=int, default=None, dest="nranks", help="MPI ranks per run")
+    parser.add_argument("--no-calibrate", action="store_true", help="never run a calibration")
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    for name in args.names or list(PRESETS):
+        if name not in PRESETS:
+            print(f"unknown preset {name!r}; known: {', '.join(PRESETS)}", file=sys.stderr)
+            return 1
+        preset_estimate(name, args.nranks, calibrate=not args.no_calibrate)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,114 @@
+"""Oscillating drop (paper III-B): period of the n = 2 mode against Lamb's, density ratio 1000.
+
+Metrics (analysis.droplet.analyse_oscillating): period (damped-cosine fit of the semi-axis
+signal from FIT_START to PERIODS Lamb periods), period_theory (Lamb with both densities, R = 0.2),
+period_rel_error, period_undamped (the fit with its damping put back), damping,
+periods_fitted, period_quarter (the same fit on the quarter-drop signal), and the time
+series; the run's signal and fit are drawn into run_dir/oscillation.png.
+
+Options read from the setup when present (benchmarks.sweep.SceneSetup carries them):
+  sigma (default SIGMA) and surface_tension (default True). The end time the runner
+  fills in is PERIODS Lamb periods of sigma = 1; benchmarks.sweep sets it per sigma.
+"""
+
+import os
+
+from analysis import droplet as analysis
+from analysis.droplet_figures import fig_oscillation
+from ics import oscillating_droplet as ic
+
+DEFAULT_N = ic.DEFAULT_N
+"""Default particles per side (14400 particles in 2D)."""
+SIGMA = 1.0
+"""Default surface tension coefficient (force / length)."""
+PERIODS = 2.5
+"""Run length in Lamb periods (the fit needs at least two)."""
+SNAPSHOTS_PER_PERIOD = 40
+"""Snapshots per Lamb period (the signal the period is fitted to)."""
+FIT_START = 0.25
+"""The fit starts this many Lamb periods in: eqs. (19)-(20) are not the n = 2 mode alone, and
+their faster, more damped higher modes dominate the first quarter period (MFM N = 60: fitting
+from t = 0 gives +3.6 %, from T/4 or T/2 -0.5 %)."""
+
+
+def sigma_of(setup):
+    """Return the run's sigma (setup.sigma if set, else SIGMA)."""
+    return float(getattr(setup, "sigma", None) or SIGMA)
+
+
+def theory_period(sigma, dims):
+    """Return Lamb's n = 2 period with both densities for the drop of ics.oscillating_droplet."""
+    return analysis.lamb_period(sigma, ic.RADIUS, ic.DENSITY[0], ic.DENSITY[1], dims)
+
+
+def end_time(sigma, dims, periods=PERIODS):
+    """Return the end time that covers `periods` Lamb periods of sigma."""
+    return periods * theory_period(sigma, dims)
+
+
+DEFAULT_TMAX = end_time(SIGMA, 2)
+"""Default end time: PERIODS Lamb periods of the 2D drop at sigma = 1."""
+
+
+def surface_tension_on(setup):
+    """Return False only for a setup that switches surface tension off."""
+    return bool(getattr(setup, "surface_tension", True))
+
+
+def flags(setup):
+    """Config.sh flags: viscosity, and surface tension unless switched off."""
+    return ["VISCOSITY"] + (["SURFACE_TENSION"] if surface_tension_on(setup) else [])
+
+
+def params(setup):
+    """Parameter-file tags of the oscillating drop (the paper's III-B constants)."""
+    tags = {
+        "TimeBegin": 0.0,
+        "TimeMax": setup.tmax,
+        "TimeBetSnapshot": theory_period(sigma_of(setup), setup.dims) / SNAPSHOTS_PER_PERIOD,
+        "CourantFac": 0.25,
+        "MaxSizeTimestep": 1e-3,
+        "MinSizeTimestep": 0.0,
+        "BoxSize": ic.BOX_SIZE,
+        "DesNumNgb": 0,
+        "BackgroundPressure": ic.BACKGROUND_PRESSURE,
+        "PhaseReferenceDensity": list(ic.DENSITY),
+        "PhaseSoundSpeed": list(ic.SOUND_SPEED),
+        "PhasePolytropicIndex": list(ic.POLYTROPIC_INDEX),
+        "PhaseDynamicViscosity": list(ic.VISCOSITY),
+    }
+    if surface_tension_on(setup):
+        tags["SurfaceTensionCoeff"] = sigma_of(setup)
+    return tags
+
+
+def make_ic(setup):
+    """The lattice drop of ics.oscillating_droplet, pressurised to the run's Laplace jump."""
+    sigma = sigma_of(setup) if surface_tension_on(setup) else 0.0
+    return ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=sigma)
+
+
+def analyse(outdir, setup):
+    """The oscillating-drop metrics of analysis.droplet.analyse_oscillating and the signal's figure."""
+    sigma = sigma_of(setup)
+    result = analysis.analyse_oscillating(outdir, sigma, setup.dims, ic.RADIUS, ic.DENSITY[0],
+                                          ic.DENSITY[1], t_fit_start=FIT_START * theory_period(sigma, setup.dims))
+    r_area = ic.area_radius(setup.N, setup.dims)
+    result["sigma"] = sigma
+    result["radius_lattice"] = r_area
+    result["period_theory_lattice_radius"] = analysis.lamb_period(sigma, r_area, ic.DENSITY[0],
+                                                                  ic.DENSITY[1], setup.dims)
+    figure = os.path.join(setup.run_dir, "oscillation.png")
+    fig_oscillation(result["times"], result["axes_signal"], figure, fit=result.get("fit"),
+                    title=f"{setup.method.upper()}, sigma = {sigma:g}, N = {setup.N}")
+    result["figure"] = figure
+    return result
+
+
+def compare_figures(runs, fig_dir):
+    """Every run's semi-axis signal in one figure (runs: list of (label, outdir, metrics)); [(caption, path)]."""
+    from analysis.droplet_figures import fig_oscillation_compare
+
+    path = fig_oscillation_compare([(label, m) for label, _, m in runs],
+                                   os.path.join(fig_dir, "oscillation_signals.png"))
+    return [("Oscillating drop: semi-axis signal and its damped-cosine fit per run", path)]

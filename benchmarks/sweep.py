@@ -1,0 +1,207 @@
+"""The `sweep` command: one droplet scene over methods (and surface tensions), with its figure.
+
+    python -m benchmarks sweep oscillating_droplet --method mfm,sph --sigma 1,2,4,7,10
+        [--N 120] [--dims 2] [--periods 3] [--np k] [--out DIR] [--reuse]
+    python -m benchmarks sweep square_droplet --method mfm,sph [--N 60] [--dims 2] [--tmax t]
+        [--no-surface-tension] [--np k] [--out DIR] [--reuse]
+
+oscillating_droplet: every (method, sigma) runs to --periods Lamb periods of its sigma, and
+the paper's Fig. 2 (period against sigma for each method, with Lamb's curve) is drawn to
+DIR/fig2_period_vs_sigma.png. square_droplet: every method runs once and the paper's Fig. 1
+(particles by phase at t = 0 and at the end, one row per method) is drawn to
+DIR/fig1_square_droplet.png. Both write DIR/sweep.json (each run's setup and metrics without
+the time series), DIR/sweep.md (a table) and DIR/command.txt (the command line). DIR defaults
+to benchmarks/results/sweep_<scene>_<dims>d_N<N>; the runs' snapshots go to
+benchmarks/results/runs/sweep_<...>/ (git-ignored). Runs go one after another; --reuse keeps a
+run whose metrics.json already exists. A failed run is recorded with its error and the
+others go on.
+
+Register in benchmarks/__main__.py with `sweep.add_parser(subparsers)` and
+{"sweep": sweep.command}.
+"""
+
+import json
+import os
+import shlex
+import sys
+
+from .compare import SceneSetup
+from .run_setup import METHOD_FLAGS, PACKAGE_DIR
+from .runner import make_setup, run_scene
+
+RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
+"""benchmarks/results: the sweep's figure and tables; snapshots under its git-ignored runs/."""
+SWEEP_SCENES = ("oscillating_droplet", "square_droplet")
+"""Scenes the sweep knows how to summarise."""
+SERIES_KEYS = ("times", "pressure_jumps", "radius_spreads", "max_speeds", "quarter_signal",
+               "axes_signal", "fit")
+"""Metrics left out of sweep.json (time series; each run's metrics.json keeps them)."""
+
+
+def add_parser(subparsers):
+    """Add the `sweep` command's arguments."""
+    p = subparsers.add_parser("sweep", help="a droplet scene over methods and sigma, with its figure")
+    p.add_argument("scene", choices=SWEEP_SCENES)
+    p.add_argument("--method", default="mfm,sph", help="comma-separated methods (default mfm,sph)")
+    p.add_argument("--sigma", default=None, help="comma-separated surface tensions (oscillating_droplet)")
+    p.add_argument("--N", type=int, default=None, help="particles per side (scene default)")
+    p.add_argument("--dims", type=int, choices=(2, 3), default=2)
+    p.add_argument("--periods", type=float, default=None,
+                   help="run length in Lamb periods (oscillating_droplet; scene default)")
+    p.add_argument("--tmax", type=float, default=None, help="end time (square_droplet)")
+    p.add_argument("--no-surface-tension", action="store_true",
+                   help="build without SURFACE_TENSION (square_droplet: the square should stay)")
+    p.add_argument("--np", type=int, default=1, dest="nranks", help="MPI ranks per run")
+    p.add_argument("--out", default=None, help="folder for figure and tables")
+    p.add_argument("--reuse", action="store_true", help="keep runs whose metrics.json exists")
+
+
+def _numbers(text):
+    """Return the comma-separated numbers of `text` as floats."""
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError as err:
+        raise ValueError(f"not a comma-separated list of numbers: {text!r}") from err
+
+
+def _methods(text):
+    """Return the comma-separated methods of `text`, checked against METHOD_FLAGS."""
+    methods = [m.strip() for m in text.split(",") if m.strip()]
+    for m in methods:
+        if m not in METHOD_FLAGS:
+            raise ValueError(f"unknown method {m!r}; known: {', '.join(sorted(METHOD_FLAGS))}")
+    return methods
+
+
+def plan(args):
+    """Return (out_dir, [SceneSetup, ...]) of the sweep the arguments ask for."""
+    from .scenes import scene_module
+
+    module = scene_module(args.scene)
+    N = module.DEFAULT_N if args.N is None else args.N
+    st_tag = "_nost" if args.no_surface_tension else ""
+    name = f"sweep_{args.scene}_{args.dims}d_N{N}{st_tag}"
+    out_dir = os.path.abspath(args.out or os.path.join(RESULTS_DIR, name))
+    work = os.path.join(RESULTS_DIR, "runs", name) if args.out is None else os.path.join(out_dir, "runs")
+    setups = []
+    if args.scene == "oscillating_droplet":
+        sigmas = _numbers(args.sigma) if args.sigma else [module.SIGMA]
+        periods = args.periods or module.PERIODS
+        for method in _methods(args.method):
+            for sigma in sigmas:
+                tmax = module.end_time(sigma, args.dims, periods)
+                base = make_setup(args.scene, method, N=N, dims=args.dims, nranks=args.nranks, tmax=tmax,
+                                  run_dir=os.path.join(work, f"{method}_sigma{sigma:g}"))
+                setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
+                                         options={"sigma": sigma}, label=f"{method.upper()} sigma={sigma:g}",
+                                         slug=f"{method}_sigma{sigma:g}"))
+    else:
+        for method in _methods(args.method):
+            base = make_setup(args.scene, method, N=N, dims=args.dims, nranks=args.nranks, tmax=args.tmax,
+                              run_dir=os.path.join(work, method))
+            options = {"sigma": _numbers(args.sigma)[0]} if args.sigma else {}
+            setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
+                                     options=options, label=method.upper() + st_tag.replace("_", " "),
+                                     slug=method))
+    return out_dir, setups
+
+
+def run_all(setups, reuse=False):
+    """Run every setup in turn; return [(setup, metrics or None, error or None), ...]."""
+    results = []
+    for k, setup in enumerate(setups, 1):
+        path = os.path.join(setup.run_dir, "metrics.json")
+        print(f"== [{k}/{len(setups)}] {setup.label}: {setup.run_dir}", flush=True)
+        if reuse and os.path.exists(path):
+            with open(path) as f:
+                results.append((setup, json.load(f), None))
+            print("   reused", flush=True)
+            continue
+        try:
+            metrics = run_scene(setup)
+            results.append((setup, metrics, None))
+        except (RuntimeError, ValueError) as err:
+            print(f"   failed: {err}", flush=True)
+            results.append((setup, None, str(err)))
+    return results
+
+
+def _summary(setup, metrics, error):
+    """Return one run's sweep.json entry."""
+    entry = {"label": setup.label, "method": setup.method, "N": setup.N, "dims": setup.dims,
+             "tmax": setup.tmax, "run_dir": setup.run_dir, "output_dir": setup.output_dir,
+             "surface_tension": setup.surface_tension, "error": error}
+    entry.update(setup.options)
+    if metrics:
+        entry.update({k: v for k, v in metrics.items() if k not in SERIES_KEYS})
+    return entry
+
+
+TABLE_COLUMNS = {
+    "oscillating_droplet": ("method", "sigma", "period", "period_theory", "period_rel_error",
+                            "period_axes_rel_error", "damping", "periods_fitted", "steps", "cpu_seconds"),
+    "square_droplet": ("method", "pressure_jump", "pressure_jump_laplace", "pressure_jump_rel_error",
+                       "pressure_jump_final_rel_error", "max_spurious_speed", "radius_spread", "steps",
+                       "cpu_seconds"),
+}
+"""Columns of sweep.md per scene."""
+
+
+def _table(scene, entries):
+    """Return sweep.md: a Markdown table of the runs."""
+    cols = TABLE_COLUMNS[scene]
+
+    def cell(v):
+        if isinstance(v, float):
+            return f"{v:.4g}"
+        return "" if v is None else str(v)
+
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for e in entries:
+        row = [cell(e.get(c)) for c in cols]
+        if e.get("error"):
+            row[1] = "failed: " + e["error"].splitlines()[0][:80]
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def figure(scene, entries, out_dir, dims):
+    """Draw the sweep's figure (Fig. 2 or Fig. 1) into out_dir; return its path (None if no run)."""
+    from analysis import droplet_figures
+
+    done = [e for e in entries if not e.get("error")]
+    if not done:
+        return None
+    if scene == "oscillating_droplet":
+        from ics import oscillating_droplet as ic
+
+        results = {}
+        for e in done:
+            results.setdefault(e["method"].upper(), []).append((e["sigma"], e["period"]))
+        return droplet_figures.fig2_period_vs_sigma(results, os.path.join(out_dir, "fig2_period_vs_sigma.png"),
+                                                    radius=ic.RADIUS, rho_drop=ic.DENSITY[0],
+                                                    rho_outer=ic.DENSITY[1], dims=dims)
+    panels = [(e["label"], e["output_dir"]) for e in done]
+    return droplet_figures.fig1_square_droplet(panels, os.path.join(out_dir, "fig1_square_droplet.png"), dims=dims)
+
+
+def command(args):
+    """Run the sweep, write sweep.json, sweep.md, command.txt and the figure; print the table."""
+    out_dir, setups = plan(args)
+    os.makedirs(out_dir, exist_ok=True)
+    cmdline = "python -m benchmarks " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    with open(os.path.join(out_dir, "command.txt"), "w") as f:
+        f.write(cmdline + "\n")
+    results = run_all(setups, reuse=args.reuse)
+    entries = [_summary(s, m, e) for s, m, e in results]
+    fig = figure(args.scene, entries, out_dir, args.dims)
+    record = {"scene": args.scene, "dims": args.dims, "command": cmdline, "figure": fig, "runs": entries}
+    with open(os.path.join(out_dir, "sweep.json"), "w") as f:
+        json.dump(record, f, indent=2)
+        f.write("\n")
+    table = _table(args.scene, entries)
+    with open(os.path.join(out_dir, "sweep.md"), "w") as f:
+        f.write(f"`{cmdline}`\n\n{table}\nFigure: {fig}\n")
+    print(table)
+    print(f"figure: {fig}")
+    return 1 if any(e.get("error") for e in entries) else 0

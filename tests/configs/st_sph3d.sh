@@ -1,0 +1,7 @@
+# test configuration st_sph3d: SPH with surface tension
+HYDRO_SPH
+BOX_SPATIAL_DIMENSION=3
+BOX_PERIODIC
+KERNEL_FUNCTION=7
+VISCOSITY
+SURFACE_TENSION

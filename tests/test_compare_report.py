@@ -1,0 +1,87 @@
+"""`python -m benchmarks compare`: a tiny shear-wave comparison and a tiny kh_jet one, end to end."""
+
+import json
+import os
+
+import pytest
+
+from benchmarks.__main__ import main
+
+
+@pytest.fixture(scope="module")
+def shear_report(tmp_path_factory):
+    """Run the tiny shear-wave comparison once (both methods, N = 12, a few steps)."""
+    out = tmp_path_factory.mktemp("cmp_shear")
+    rc = main(["compare", "shear_wave", "--methods", "mfm,sph", "--N", "12", "--tmax", "0.06",
+               "--out", str(out), "--no-estimate"])
+    return rc, out
+
+
+def test_report_files_and_both_methods(shear_report):
+    """report.md, report.html and comparison.json exist and hold both methods' runs and metrics."""
+    rc, out = shear_report
+    assert rc == 0
+    md = (out / "report.md").read_text()
+    page = (out / "report.html").read_text()
+    for text in (md, page):
+        assert "MFM N=12^2 h/dx=1.5" in text and "SPH N=12^2 h/dx=1.5" in text
+        assert "decay_rate" in text and "updates per core-second" in text
+        assert "HYDRO_MESHLESS_FINITE_MASS" in text and "HYDRO_SPH" in text
+        assert "git revision" in text
+    assert "data:image/png;base64," in page  # self-contained figures
+    record = json.loads((out / "comparison.json").read_text())
+    runs = record["blocks"][0]["runs"]
+    assert [r["method"] for r in runs] == ["mfm", "sph"]
+    assert all(r["status"] == "ok" and r["metrics"]["decay_rate"] > 0 for r in runs)
+
+
+def test_both_methods_read_the_same_ic(shear_report):
+    """Every run's InitCondFile is the one shared IC of its (N, h/dx)."""
+    _, out = shear_report
+    record = json.loads((out / "comparison.json").read_text())
+    block = record["blocks"][0]
+    assert len(block["ics"]) == 1
+    ic = block["ics"][0]["path"]
+    for run in block["runs"]:
+        assert f"InitCondFile {ic}" in " ".join(run["params_text"].split())
+
+
+def test_report_folder_holds_no_snapshots(shear_report):
+    """The snapshots stay in the work folder; the report folder keeps small text files and PNGs."""
+    _, out = shear_report
+    report_files = []
+    for root, dirs, files in os.walk(out):
+        if os.path.basename(root) == "runs" and root == str(out / "runs"):
+            dirs[:] = []  # the work folder (default out/runs outside benchmarks/results)
+            continue
+        report_files += files
+    assert "metrics.json" in report_files and "params.txt" in report_files and "Config.sh" in report_files
+    assert not [f for f in report_files if f.endswith(".hdf5")]
+
+
+def test_rerender_from_comparison_json(shear_report):
+    """python -m benchmarks.report DIR rewrites the same report from comparison.json."""
+    from benchmarks import report
+
+    _, out = shear_report
+    before = (out / "report.md").read_text()
+    assert report.main([str(out)]) == 0
+    assert (out / "report.md").read_text() == before
+
+
+def test_tiny_kh_jet_comparison(tmp_path):
+    """kh_jet at N = 20 for a few steps, SPH at two h/dx: the scene's figures and tables come out."""
+    rc = main(["compare", "kh_jet", "--N", "20", "--tmax", "3e-7", "--hdx", "mfm:1.5", "--hdx", "sph:1.5,2",
+               "--out", str(tmp_path), "--no-estimate"])
+    assert rc == 0
+    record = json.loads((tmp_path / "comparison.json").read_text())
+    block = record["blocks"][0]
+    assert [(r["method"], r["hdx"]) for r in block["runs"]] == [("mfm", 1.5), ("sph", 1.5), ("sph", 2.0)]
+    assert len(block["ics"]) == 2 and block["ics"][1]["same_as_first_but_h"] is True
+    names = {os.path.basename(p) for _, p in block["figures"] if p}
+    assert {"fig4_fluid_distribution.png", "fig5_velocity_y.png", "velocity_noise.png", "energy.png",
+            "interface.png", "fragments.png"} <= names
+    md = (tmp_path / "report.md").read_text()
+    assert "Jet metrics at the end" in md and "gas u_y noise RMS" in md
+    for run in block["runs"]:
+        assert run["metrics"]["fragments_final"] == 1

@@ -1,0 +1,151 @@
+"""The droplet ICs, analyses, scenes and sweep without running the binary (fast)."""
+
+import argparse
+
+import numpy as np
+import pytest
+
+import benchmarks.scenes as scenes
+from analysis import droplet
+from benchmarks.compare import SceneSetup
+from benchmarks.runner import make_setup
+from ics import oscillating_droplet, square_droplet
+from ics.kernels import support_radius
+
+
+@pytest.fixture(autouse=True)
+def registered_scenes(monkeypatch):
+    """The droplet scenes in the registry, whether or not it lists them yet."""
+    missing = tuple(s for s in ("square_droplet", "oscillating_droplet") if s not in scenes.SCENES)
+    if missing:
+        monkeypatch.setattr(scenes, "SCENES", tuple(scenes.SCENES) + missing)
+
+
+def periodic_kernel_sum(pos, i, H, box, dims, kernel=7):
+    """Brute-force sum_j W(x_i - x_j, H) over a periodic box (self included)."""
+    d = pos[:, :dims] - pos[i, :dims]
+    d -= box * np.round(d / box)
+    r = np.sqrt(np.sum(d**2, axis=1))
+    return square_droplet._KERNEL_NORM[kernel][dims] / H**dims * np.sum(square_droplet.kernel_shape(kernel, r / H))
+
+
+def test_square_ic_geometry_and_calibrated_masses():
+    """60^2 lattice, 18^2 drop particles (l = 0.6), masses such that m sum W = rho0 exactly."""
+    p = square_droplet.make(60, 2, 1.5, 7)
+    assert p.n == 3600 and np.sum(p.phase == 0) == 324 and p.box_size == 2.0
+    assert np.sum(square_droplet.make(30, 2, 1.5, 7).phase == 0) == 81  # odd l/dx = 9: centred on a row
+    H = support_radius(7, 2, 1.5, 2.0 / 60)
+    assert np.all(p.H == H)
+    for i in (0, 1234):
+        assert p.mass[i] * periodic_kernel_sum(p.pos, i, H, 2.0, 2) == pytest.approx(1.0, rel=1e-12)
+    plain = square_droplet.make(60, 2, 1.5, 7, calibrate=False)
+    assert plain.mass[0] == pytest.approx((2.0 / 60) ** 2, rel=1e-14)
+    assert square_droplet.lattice_kernel_sum(2, 1.5, 7) == pytest.approx(1.0015767, abs=1e-6)
+
+
+def test_square_ic_3d_cube():
+    """A 3D lattice (L = 1.2) puts a cube of edge 0.6 in the middle; R = (3/(4 pi))^(1/3) l."""
+    p = square_droplet.make(20, 3, 1.5, 7)
+    assert p.n == 8000 and np.sum(p.phase == 0) == 10**3 and p.box_size == 1.2
+    q = square_droplet.make(25, 3, 1.5, 7)  # l/dx = 12.5 rounds to 12, edges between rows
+    assert np.sum(q.phase == 0) == 12**3
+    assert square_droplet.laplace_jump(1.0, 3) == pytest.approx(2.0 / ((3 / (4 * np.pi)) ** (1 / 3) * 0.6))
+
+
+def test_oscillating_ic():
+    """Velocity (19)-(20) inside the drop only, drop at its Laplace density, impedance-matched B."""
+    p = oscillating_droplet.make(60, 2, 1.5, 7, sigma=2.0)
+    rel = p.pos[:, :2] - 0.5
+    r = np.hypot(rel[:, 0], rel[:, 1])
+    drop = p.phase == 0
+    assert np.array_equal(drop, r < 0.2)
+    assert not p.vel[~drop].any()
+    k = np.argmin(np.where(drop, np.abs(r - 0.05), np.inf))
+    x, y = rel[k]
+    ux = (x / 0.05) * (1 - y**2 / (0.05 * r[k])) * np.exp(-r[k] / 0.05)
+    assert p.vel[k, 0] == pytest.approx(ux, rel=1e-12)
+    B = [rho * a**2 / g for rho, a, g in zip(oscillating_droplet.DENSITY, oscillating_droplet.SOUND_SPEED,
+                                             oscillating_droplet.POLYTROPIC_INDEX)]
+    assert B[0] == pytest.approx(B[1], rel=3e-3)
+    rho_d = oscillating_droplet.tait_density(100.0 + 2.0 / 0.2, 0)
+    assert B[0] * ((rho_d / 1.0) ** 7 - 1.0) == pytest.approx(10.0, rel=1e-12)
+    omega = square_droplet.lattice_kernel_sum(2, 1.5, 7)
+    assert p.mass[drop][0] * omega == pytest.approx(rho_d * (1.0 / 60) ** 2, rel=1e-12)
+    assert p.mass[~drop][0] * omega == pytest.approx(0.001 * (1.0 / 60) ** 2, rel=1e-12)
+
+
+def test_lamb_periods():
+    """Lamb's 2D n = 2 period with both densities, its rho_o -> 0 limit (paper eq. 21), and 3D."""
+    assert droplet.lamb_period(1.0, 0.2, 1.0, 0.0, 2) == pytest.approx(0.22943, abs=1e-5)
+    assert droplet.lamb_period(1.0, 0.2, 1.0, 0.001, 2) == pytest.approx(
+        2 * np.pi * np.sqrt(1.001 * 0.008 / 6), rel=1e-12)
+    assert droplet.lamb_period(1.0, 0.2, 1.0, 0.001, 3) == pytest.approx(
+        2 * np.pi * np.sqrt((3 * 1.0 + 2 * 0.001) * 0.008 / 24), rel=1e-12)
+
+
+def test_damped_fit_recovers_a_known_signal():
+    """A damped cosine with drift and 1 % noise: period and damping back to 0.2 % and 3 %."""
+    rng = np.random.default_rng(3)
+    t = np.linspace(0, 0.6, 120)
+    s = 1e-4 + 2e-4 * t + 3e-3 * np.exp(-3.5 * t) * np.cos(2 * np.pi * t / 0.23 - 0.4)
+    s += 3e-5 * rng.standard_normal(t.size)
+    fit = droplet.fit_damped_oscillation(t, s, 0.25)
+    assert fit["period"] == pytest.approx(0.23, rel=2e-3)
+    assert fit["damping"] == pytest.approx(3.5, rel=3e-2)
+
+
+def synthetic_drop_snapshot(p_in, p_out, N=60):
+    """A square-drop lattice as a snapshot dict with pressure p_in inside r < R, p_out outside."""
+    p = square_droplet.make(N, 2, 1.5, 7)
+    rel = p.pos[:, :2] - 1.0
+    r = np.hypot(rel[:, 0], rel[:, 1])
+    return {"Coordinates": p.pos, "Velocities": p.vel, "Masses": p.mass, "CompositionType": p.phase,
+            "Density": np.ones(p.n), "SmoothingLength": p.H, "ParticleIDs": np.arange(1, p.n + 1),
+            "Pressure": np.where(r < 0.3385, p_in, p_out), "box_size": 2.0, "time": 0.0}
+
+
+def test_pressure_jump_and_radius_spread():
+    """The jump between the two regions away from the interface; a square's spread ~0.1."""
+    snap = synthetic_drop_snapshot(103.0, 100.0)
+    jump, n_in, n_out, margin = droplet.pressure_jump(snap, 2, 0.3385)
+    assert jump == pytest.approx(3.0) and n_in > 50 and margin == 1.5
+    assert 0.08 < droplet.radius_spread(snap, 2) < 0.12
+    assert droplet.equal_area_radius_of(snap, 2) == pytest.approx(0.6 / np.sqrt(np.pi), rel=1e-12)
+
+
+def test_scene_parameters():
+    """SurfaceTensionCoeff and SURFACE_TENSION appear only with surface tension on."""
+    from benchmarks.scenes import oscillating_droplet as osc
+    from benchmarks.scenes import square_droplet as sq
+
+    base = make_setup("square_droplet", "sph", N=40, run_dir="/tmp/unused")
+    on = SceneSetup(**base.as_dict(), options={"sigma": 2.0})
+    off = SceneSetup(**base.as_dict(), surface_tension=False)
+    assert sq.params(on)["SurfaceTensionCoeff"] == 2.0 and "SURFACE_TENSION" in sq.flags(on)
+    assert "SurfaceTensionCoeff" not in sq.params(off) and "SURFACE_TENSION" not in sq.flags(off)
+    assert sq.params(base)["SurfaceTensionCoeff"] == 1.0
+    assert sq.params(on)["PhaseReferenceDensity"] == [1.0, 1.0]
+    obase = make_setup("oscillating_droplet", "mfm", N=40, run_dir="/tmp/unused")
+    o = SceneSetup(**obase.as_dict(), options={"sigma": 4.0})
+    assert osc.params(o)["TimeBetSnapshot"] == pytest.approx(osc.theory_period(4.0, 2) / 40)
+    assert osc.params(o)["PhaseSoundSpeed"] == [30.0, 359.0]
+    assert obase.tmax == pytest.approx(2.5 * droplet.lamb_period(1.0, 0.2, 1.0, 0.001, 2))
+
+
+def test_sweep_plan():
+    """The sweep runs every (method, sigma), each to 2.5 Lamb periods of its sigma."""
+    from benchmarks import sweep
+
+    parser = argparse.ArgumentParser()
+    sub = parser.add_subparsers(dest="command")
+    sweep.add_parser(sub)
+    args = parser.parse_args(["sweep", "oscillating_droplet", "--method", "mfm,sph", "--sigma", "1,4",
+                              "--N", "40", "--out", "/tmp/st_sweep_plan"])
+    out, setups = sweep.plan(args)
+    assert out == "/tmp/st_sweep_plan"
+    assert [(s.method, s.sigma) for s in setups] == [("mfm", 1.0), ("mfm", 4.0), ("sph", 1.0), ("sph", 4.0)]
+    assert setups[1].tmax == pytest.approx(2.5 * droplet.lamb_period(4.0, 0.2, 1.0, 0.001, 2))
+    assert len({s.run_dir for s in setups}) == 4
+    args = parser.parse_args(["sweep", "square_droplet", "--method", "sph", "--no-surface-tension"])
+    out, setups = sweep.plan(args)
+    assert out.endswith("sweep_square_droplet_2d_N60_nost") and not setups[0].surface_tension
