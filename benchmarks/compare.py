@@ -316,13 +316,13 @@ def analyse_run(setup, exe):
 
 
 def keep_run_files(setup, report_run_dir):
-    """Copy the run's small files (Config.sh, params.txt, metrics.json, run_summary.json,
-    conservation.txt, log tail) into the report folder; return their names."""
+    """Copy the run's small files (Config.sh, params.txt, metrics.json, run_summary.json, log
+    tail) into the report folder; return their names. conservation.txt (one row per step, MBs
+    for a long run) stays in the work folder: metrics.json keeps what the report needs of it."""
     os.makedirs(report_run_dir, exist_ok=True)
     kept = []
     for name, src in (("Config.sh", setup.run_dir), ("params.txt", setup.run_dir),
-                      ("metrics.json", setup.run_dir), ("run_summary.json", setup.output_dir),
-                      ("conservation.txt", setup.output_dir)):
+                      ("metrics.json", setup.run_dir), ("run_summary.json", setup.output_dir)):
         path = os.path.join(src, name)
         if os.path.exists(path) and os.path.abspath(path) != os.path.abspath(os.path.join(report_run_dir, name)):
             shutil.copyfile(path, os.path.join(report_run_dir, name))

@@ -10,11 +10,13 @@ the paper's Fig. 2 (period against sigma for each method, with Lamb's curve) is 
 DIR/fig2_period_vs_sigma.png. square_droplet: every method runs once and the paper's Fig. 1
 (particles by phase at t = 0 and at the end, one row per method) is drawn to
 DIR/fig1_square_droplet.png. Both write DIR/sweep.json (each run's setup and metrics without
-the time series), DIR/sweep.md (a table) and DIR/command.txt (the command line). DIR defaults
+the time series), DIR/sweep.md (a table) and DIR/command.txt (every command line that wrote
+into DIR, appended). DIR defaults
 to benchmarks/results/sweep_<scene>_<dims>d_N<N>; the runs' snapshots go to
 benchmarks/results/runs/sweep_<...>/ (git-ignored). Runs go one after another; --reuse keeps a
-run whose metrics.json already exists. A failed run is recorded with its error and the
-others go on.
+run whose metrics.json already exists; --collect-only runs nothing and tabulates what exists
+(so a sweep can be run in parts, e.g. one method at a time, and drawn at the end). A failed
+run is recorded with its error and the others go on.
 
 Register in benchmarks/__main__.py with `sweep.add_parser(subparsers)` and
 {"sweep": sweep.command}.
@@ -54,6 +56,8 @@ def add_parser(subparsers):
     p.add_argument("--np", type=int, default=1, dest="nranks", help="MPI ranks per run")
     p.add_argument("--out", default=None, help="folder for figure and tables")
     p.add_argument("--reuse", action="store_true", help="keep runs whose metrics.json exists")
+    p.add_argument("--collect-only", action="store_true",
+                   help="run nothing: tabulate and draw the runs whose metrics.json exists, list the rest as not run")
 
 
 def _numbers(text):
@@ -106,16 +110,23 @@ def plan(args):
     return out_dir, setups
 
 
-def run_all(setups, reuse=False):
-    """Run every setup in turn; return [(setup, metrics or None, error or None), ...]."""
+def run_all(setups, reuse=False, collect_only=False):
+    """Run every setup in turn; return [(setup, metrics or None, error or None), ...].
+
+    reuse: keep a run whose metrics.json exists; collect_only: run nothing, and record a run
+    without metrics.json as "not run"."""
     results = []
     for k, setup in enumerate(setups, 1):
         path = os.path.join(setup.run_dir, "metrics.json")
         print(f"== [{k}/{len(setups)}] {setup.label}: {setup.run_dir}", flush=True)
-        if reuse and os.path.exists(path):
+        if (reuse or collect_only) and os.path.exists(path):
             with open(path) as f:
                 results.append((setup, json.load(f), None))
             print("   reused", flush=True)
+            continue
+        if collect_only:
+            results.append((setup, None, "not run"))
+            print("   not run", flush=True)
             continue
         try:
             metrics = run_scene(setup)
@@ -139,9 +150,9 @@ def _summary(setup, metrics, error):
 
 TABLE_COLUMNS = {
     "oscillating_droplet": ("method", "sigma", "period", "period_theory", "period_rel_error",
-                            "period_axes_rel_error", "damping", "periods_fitted", "steps", "cpu_seconds"),
+                            "period_undamped_rel_error", "damping", "periods_fitted", "steps", "cpu_seconds"),
     "square_droplet": ("method", "pressure_jump", "pressure_jump_laplace", "pressure_jump_rel_error",
-                       "pressure_jump_final_rel_error", "max_spurious_speed", "radius_spread", "steps",
+                       "pressure_jump_block_std", "max_spurious_speed", "radius_spread", "steps",
                        "cpu_seconds"),
 }
 """Columns of sweep.md per scene."""
@@ -160,7 +171,8 @@ def _table(scene, entries):
     for e in entries:
         row = [cell(e.get(c)) for c in cols]
         if e.get("error"):
-            row[1] = "failed: " + e["error"].splitlines()[0][:80]
+            text = e["error"] if e["error"] == "not run" else "failed: " + e["error"].splitlines()[0][:80]
+            row[min(2, len(row) - 1)] = text
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
@@ -190,9 +202,9 @@ def command(args):
     out_dir, setups = plan(args)
     os.makedirs(out_dir, exist_ok=True)
     cmdline = "python -m benchmarks " + " ".join(shlex.quote(a) for a in sys.argv[1:])
-    with open(os.path.join(out_dir, "command.txt"), "w") as f:
+    with open(os.path.join(out_dir, "command.txt"), "a") as f:
         f.write(cmdline + "\n")
-    results = run_all(setups, reuse=args.reuse)
+    results = run_all(setups, reuse=args.reuse, collect_only=args.collect_only)
     entries = [_summary(s, m, e) for s, m, e in results]
     fig = figure(args.scene, entries, out_dir, args.dims)
     record = {"scene": args.scene, "dims": args.dims, "command": cmdline, "figure": fig, "runs": entries}
@@ -204,4 +216,4 @@ def command(args):
         f.write(f"`{cmdline}`\n\n{table}\nFigure: {fig}\n")
     print(table)
     print(f"figure: {fig}")
-    return 1 if any(e.get("error") for e in entries) else 0
+    return 1 if any(e.get("error") not in (None, "not run") for e in entries) else 0

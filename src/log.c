@@ -78,6 +78,8 @@ void log_progress(struct runlog *L, long step, double t, double dt, double t0, d
     const double eta = done > 0.0 ? (now - L->wall_start) * (1.0 - done) / done : 0.0;
     printf("step %8ld  t = %.6e  dt = %.4e  %5.1f%%  ETA %.0f s\n", step, t, dt, 100.0 * done, eta);
     fflush(stdout);
+    fflush(L->cons); /* a script watching the logs sees them as often as the progress line */
+    fflush(L->timing);
 }
 
 void log_summary(const struct runlog *L, const char *outdir, const char *status, long steps, long long nparts,

@@ -7,6 +7,8 @@ import signal
 import subprocess
 import time
 
+import json
+
 import numpy as np
 import pytest
 
@@ -35,7 +37,7 @@ def assert_same(a, b):
 
 def resume(tmp, nranks):
     """Resume until the run is done, as a chain of jobs would (a time limit stops each part)."""
-    for _ in range(50):
+    for _ in range(200):
         proc = mpirun(nranks, binary("sph2d"), tmp / "params.txt", 1, timeout=600)
         assert proc.returncode == 0, proc.stderr + proc.stdout
         assert "resumed" in proc.stdout
@@ -52,8 +54,17 @@ def reference(tmp_path_factory):
     return final_state(out)
 
 
-def test_time_limit_then_resume_is_bitwise(tmp_path, reference):
-    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=0.3)
+@pytest.fixture(scope="module")
+def time_limit(reference, tmp_path_factory):
+    """A third of what the whole reference run took here, so that the limit stops it part-way
+    on a fast machine and on a loaded one alike."""
+    out = reference[0][0].parent
+    wall = json.loads((out / "run_summary.json").read_text())["wall_seconds"]
+    return max(0.02, wall / 3.0)
+
+
+def test_time_limit_then_resume_is_bitwise(tmp_path, reference, time_limit):
+    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=time_limit)
     assert proc.returncode == 0, proc.stderr
     assert "stopped at step" in proc.stdout and "TimeLimitCPU" in proc.stdout
     assert (out / "restartfiles" / "restart.0").exists() and (out / "restartfiles" / "restart.1").exists()
@@ -66,12 +77,12 @@ def test_time_limit_then_resume_is_bitwise(tmp_path, reference):
 
 
 def test_sigterm_then_resume_is_bitwise(tmp_path):
-    ref_proc, ref_out = setup_case(tmp_path / "ref", 2, TimeMax=0.3)
+    ref_proc, ref_out = setup_case(tmp_path / "ref", 2, TimeMax=1.0)
     assert ref_proc.returncode == 0
     # the same case again, in the background, interrupted once it is under way
     setup_case(tmp_path / "run", 2, TimeMax=1e-9)  # writes ic.hdf5 and params.txt
     par = tmp_path / "run" / "params.txt"
-    par.write_text(par.read_text().replace("TimeMax 1e-09", "TimeMax 0.3"))
+    par.write_text(par.read_text().replace("TimeMax 1e-09", "TimeMax 1.0"))
     out = tmp_path / "run" / "out"
     for f in out.glob("*.*"):
         f.unlink()
@@ -103,8 +114,8 @@ def test_kill_after_periodic_restart_then_resume_is_bitwise(tmp_path, reference)
     assert np.array_equal(cons[:, 0], np.arange(len(cons)))
 
 
-def test_restart_needs_same_rank_count(tmp_path):
-    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=0.3)
+def test_restart_needs_same_rank_count(tmp_path, time_limit):
+    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=time_limit)
     assert proc.returncode == 0
     proc = mpirun(3, binary("sph2d"), tmp_path / "params.txt", 1, timeout=600)
     assert proc.returncode == 1
