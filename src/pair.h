@@ -27,7 +27,12 @@ static inline void pair_geom_make(const struct particles *P, size_t i, size_t j,
     g->r = sqrt(r2);
     g->r_inv = g->r > 0.0 ? 1.0 / g->r : 0.0;
     kernel_eval(g->r, 1.0 / P->H[i], &g->Wi, &g->dWi);
-    kernel_eval(g->r, 1.0 / P->H[j], &g->Wj, &g->dWj);
+    if (P->H[j] == P->H[i]) { /* fixed smoothing lengths: one kernel evaluation serves both */
+        g->Wj = g->Wi;
+        g->dWj = g->dWi;
+    } else {
+        kernel_eval(g->r, 1.0 / P->H[j], &g->Wj, &g->dWj);
+    }
 }
 
 #endif
