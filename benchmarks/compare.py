@@ -351,12 +351,19 @@ def print_estimate(block, setups):
     """Print each run's estimated steps, particle updates and CPU time (benchmarks.presets)."""
     from .presets import estimate_run, format_estimate
 
-    total = 0.0
+    total, unknown = 0.0, 0
     for setup in setups:
         est = estimate_run(setup)
-        total += est.get("cpu_seconds") or 0.0
+        if est.get("cpu_seconds") is None:
+            unknown += 1
+        else:
+            total += est["cpu_seconds"]
         print(f"  {setup.label}: {format_estimate(est)}", flush=True)
-    print(f"  {block.scene}: estimated {total / 3600.0:.2f} CPU hours in all", flush=True)
+    if unknown == len(setups):
+        print(f"  {block.scene}: CPU time unknown (nothing measured these runs yet)", flush=True)
+    else:
+        print(f"  {block.scene}: estimated {total / 3600.0:.2f} CPU hours in all"
+              + (f" ({unknown} run(s) unknown)" if unknown else ""), flush=True)
 
 
 def compare_block(block, out_dir, work_dir, timeout=None, reuse=False, estimate=True):

@@ -15,11 +15,11 @@ def log_tail(path, lines=40):
         return "".join(f.readlines()[-lines:])
 
 
-def mpirun_command(executable, params_file, nranks, threads=1):
-    """Return the argv of `mpirun --oversubscribe -np nranks executable params_file`
-    (with --bind-to none when each rank runs several threads)."""
+def mpirun_command(executable, params_file, nranks, threads=1, resume=False):
+    """Return the argv of `mpirun --oversubscribe -np nranks executable params_file [1]`
+    (with --bind-to none when each rank runs several threads; 1 resumes from restart files)."""
     bind = ["--bind-to", "none"] if threads > 1 else []
-    return ["mpirun", "--oversubscribe", "-np", str(nranks), *bind, executable, params_file]
+    return ["mpirun", "--oversubscribe", "-np", str(nranks), *bind, executable, params_file, *(["1"] if resume else [])]
 
 
 def run_logged(cmd, log_path, cwd=None, timeout=None, env=None):

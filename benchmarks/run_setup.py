@@ -18,8 +18,9 @@ class RunSetup:
     """One run: `scene` name, `method` ("sph"/"mfm"), `N` particles per side, `dims`,
     `hdx` = h/dx, `kernel` (KERNEL_FUNCTION), `nranks` MPI ranks, `run_dir` (folder
     for Config.sh, ic.hdf5, params.txt, run.log, metrics.json), `tmax` (TimeMax),
-    `extra_flags` (Config.sh flags beyond the scene's, e.g. OPENMP) and `threads`
-    (OMP_NUM_THREADS per rank, for OPENMP builds)."""
+    `extra_flags` (Config.sh flags beyond the scene's, e.g. OPENMP), `threads`
+    (OMP_NUM_THREADS per rank, for OPENMP builds) and `restart_every` (seconds between
+    restart files, CpuTimeBetRestartFile; 0 writes none)."""
 
     scene: str
     method: str
@@ -32,6 +33,7 @@ class RunSetup:
     tmax: float
     extra_flags: tuple = ()
     threads: int = 1
+    restart_every: float = 0.0
 
     @property
     def output_dir(self):

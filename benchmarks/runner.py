@@ -48,7 +48,7 @@ def run_params(setup):
     params = {"InitCondFile": os.path.join(setup.run_dir, "ic.hdf5"),
               "OutputDir": setup.output_dir,
               "TimeLimitCPU": 0,            # engine tags a scene may override
-              "CpuTimeBetRestartFile": 0}
+              "CpuTimeBetRestartFile": setup.restart_every}
     params.update(scene_module(setup.scene).params(setup))
     return params
 
@@ -67,11 +67,15 @@ def prepare(setup):
     return executable, params_file
 
 
-def execute(setup, executable, params_file, timeout=None):
-    """Run the binary under mpirun with a fresh OutputDir; raise if it fails."""
-    shutil.rmtree(setup.output_dir, ignore_errors=True)
-    cmd = mpirun_command(executable, params_file, setup.nranks, setup.threads)
+def execute(setup, executable, params_file, timeout=None, resume=False):
+    """Run the binary under mpirun with a fresh OutputDir (resume: from the restart files
+    in the OutputDir, as `mfmsph params.txt 1`, keeping what is there); raise if it fails."""
+    if not resume:
+        shutil.rmtree(setup.output_dir, ignore_errors=True)
+    cmd = mpirun_command(executable, params_file, setup.nranks, setup.threads, resume=resume)
     log = os.path.join(setup.run_dir, "run.log")
+    if resume and os.path.exists(log):  # keep the first part's log beside the new one
+        os.replace(log, log + ".before_resume")
     run_logged(cmd, log, cwd=setup.run_dir, timeout=timeout,
                env={"OMP_NUM_THREADS": str(setup.threads)})
     summary_path = os.path.join(setup.output_dir, "run_summary.json")
@@ -103,10 +107,29 @@ def collect_metrics(setup, executable):
     return metrics
 
 
-def run_scene(setup, timeout=None):
-    """Prepare, run and analyse `setup`; write run_dir/metrics.json and return the metrics."""
-    executable, params_file = prepare(setup)
-    execute(setup, executable, params_file, timeout=timeout)
+def resumable(setup):
+    """True when `setup`'s OutputDir holds restart files of a run that did not finish."""
+    if not os.path.exists(os.path.join(setup.output_dir, "restartfiles", "restart.0")):
+        return False
+    try:
+        return read_summary(setup.output_dir).get("status") != "ok"
+    except (OSError, ValueError):
+        return True  # killed before it wrote a summary
+
+
+def run_scene(setup, timeout=None, resume=False):
+    """Prepare, run and analyse `setup`; write run_dir/metrics.json and return the metrics.
+
+    resume: where the OutputDir holds the restart files of an unfinished run of the same
+    Config.sh and params.txt, continue it (`mfmsph params.txt 1`) instead of starting over."""
+    if resume and resumable(setup):
+        executable = build(config_text(run_flags(setup)))
+        params_file = os.path.join(setup.run_dir, "params.txt")
+        print(f"   resuming from {os.path.join(setup.output_dir, 'restartfiles')}", flush=True)
+        execute(setup, executable, params_file, timeout=timeout, resume=True)
+    else:
+        executable, params_file = prepare(setup)
+        execute(setup, executable, params_file, timeout=timeout)
     metrics = collect_metrics(setup, executable)
     with open(os.path.join(setup.run_dir, "metrics.json"), "w") as f:
         json.dump(metrics, f, indent=2)

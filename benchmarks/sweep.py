@@ -14,7 +14,8 @@ the time series), DIR/sweep.md (a table) and DIR/command.txt (every command line
 into DIR, appended). DIR defaults
 to benchmarks/results/sweep_<scene>_<dims>d_N<N>; the runs' snapshots go to
 benchmarks/results/runs/sweep_<...>/ (git-ignored). Runs go one after another; --reuse keeps a
-run whose metrics.json already exists; --collect-only runs nothing and tabulates what exists
+run whose metrics.json already exists and resumes a run cut short (session end, kill) from
+the restart files every run writes each --restart-every seconds; --collect-only runs nothing and tabulates what exists
 (so a sweep can be run in parts, e.g. one method at a time, and drawn at the end). A failed
 run is recorded with its error and the others go on.
 
@@ -55,7 +56,10 @@ def add_parser(subparsers):
                    help="build without SURFACE_TENSION (square_droplet: the square should stay)")
     p.add_argument("--np", type=int, default=1, dest="nranks", help="MPI ranks per run")
     p.add_argument("--out", default=None, help="folder for figure and tables")
-    p.add_argument("--reuse", action="store_true", help="keep runs whose metrics.json exists")
+    p.add_argument("--reuse", action="store_true",
+                   help="keep runs whose metrics.json exists, and resume unfinished ones from their restart files")
+    p.add_argument("--restart-every", type=float, default=300.0,
+                   help="seconds between each run's restart files (CpuTimeBetRestartFile; 0: none)")
     p.add_argument("--collect-only", action="store_true",
                    help="run nothing: tabulate and draw the runs whose metrics.json exists, list the rest as not run")
 
@@ -96,7 +100,7 @@ def plan(args):
                 tmax = module.end_time(sigma, args.dims, periods)
                 base = make_setup(args.scene, method, N=N, dims=args.dims, nranks=args.nranks, tmax=tmax,
                                   run_dir=os.path.join(work, f"{method}_sigma{sigma:g}"))
-                setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
+                setups.append(SceneSetup(**dict(base.as_dict(), restart_every=args.restart_every), surface_tension=not args.no_surface_tension,
                                          options={"sigma": sigma}, label=f"{method.upper()} sigma={sigma:g}",
                                          slug=f"{method}_sigma{sigma:g}"))
     else:
@@ -104,7 +108,7 @@ def plan(args):
             base = make_setup(args.scene, method, N=N, dims=args.dims, nranks=args.nranks, tmax=args.tmax,
                               run_dir=os.path.join(work, method))
             options = {"sigma": _numbers(args.sigma)[0]} if args.sigma else {}
-            setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
+            setups.append(SceneSetup(**dict(base.as_dict(), restart_every=args.restart_every), surface_tension=not args.no_surface_tension,
                                      options=options, label=method.upper() + st_tag.replace("_", " "),
                                      slug=method))
     return out_dir, setups
@@ -129,7 +133,7 @@ def run_all(setups, reuse=False, collect_only=False):
             print("   not run", flush=True)
             continue
         try:
-            metrics = run_scene(setup)
+            metrics = run_scene(setup, resume=reuse)
             results.append((setup, metrics, None))
         except (RuntimeError, ValueError) as err:
             print(f"   failed: {err}", flush=True)

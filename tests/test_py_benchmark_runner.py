@@ -54,3 +54,40 @@ def test_failed_command_raises_with_log_tail(tmp_path):
     with pytest.raises(RuntimeError, match=r"(?s)exit 3.*boom"):
         run_logged(["sh", "-c", "echo boom; exit 3"], str(log))
     assert log.read_text() == "boom\n"
+
+
+def test_cut_short_run_resumes_to_the_same_state(tmp_path):
+    """A run stopped part-way (here by TimeLimitCPU, as a session end or kill would) is
+    resumed by run_scene(resume=True) from its restart files and ends bit for bit where
+    the uninterrupted run ends."""
+    import json
+    import re
+
+    import numpy as np
+
+    from analysis.snapshot import read_snapshot
+    from benchmarks.launch import mpirun_command
+    from benchmarks.runner import prepare, run_scene
+
+    whole = make_setup("shear_wave", "sph", N=24, dims=2, tmax=0.05, run_dir=tmp_path / "whole")
+    run_scene(whole)
+    cut = make_setup("shear_wave", "sph", N=24, dims=2, tmax=0.05, run_dir=tmp_path / "cut")
+    cut.restart_every = 1e-6
+    exe, params = prepare(cut)
+    wall = json.loads((tmp_path / "whole" / "output" / "run_summary.json").read_text())["wall_seconds"]
+    text = open(params).read()
+    limited, n = re.subn(r"(?m)^TimeLimitCPU\s+0$", f"TimeLimitCPU {max(0.01, wall / 3)}", text)
+    assert n == 1
+    open(params, "w").write(limited)
+    run_logged(mpirun_command(exe, params, 1), str(tmp_path / "cut" / "run.log"), cwd=str(tmp_path / "cut"))
+    status = json.loads((tmp_path / "cut" / "output" / "run_summary.json").read_text())["status"]
+    assert status != "ok" and "restart" in status
+    open(params, "w").write(text)
+    metrics = run_scene(cut, resume=True)
+    assert "resumed" in (tmp_path / "cut" / "run.log").read_text()
+    a = read_snapshot(sorted((tmp_path / "whole" / "output").glob("snapshot_*.hdf5"))[-1])
+    b = read_snapshot(sorted((tmp_path / "cut" / "output").glob("snapshot_*.hdf5"))[-1])
+    for key in ("Coordinates", "Velocities"):  # read_snapshot sorts by ParticleIDs
+        assert np.array_equal(a[key], b[key]), key
+    assert metrics["decay_rate_rel_error"] == json.loads((tmp_path / "whole" / "metrics.json").read_text())[
+        "decay_rate_rel_error"]
