@@ -23,7 +23,7 @@ import subprocess
 from analysis.snapshot import read_summary
 
 from . import scaling
-from .runner import make_setup, run_scene
+from .runner import cost_metrics, execute, make_setup, prepare
 
 # name: (scene, method, dims, N, tmax, extra flags) at full and at --quick size
 CASES = {
@@ -63,11 +63,14 @@ def git_revision():
 
 
 def timed_run(outdir, name, scene, method, dims, N, tmax, extra=(), nranks=1, threads=1):
-    """Run one case and return (metrics, run_summary)."""
+    """Run one case and return (cost metrics, run_summary). Only the cost is measured: a
+    perf run is too short for the scene's own analysis (a drop period, say)."""
     setup = make_setup(scene, method, N=N, dims=dims, nranks=nranks, tmax=tmax, extra_flags=extra,
                        threads=threads, run_dir=os.path.join(outdir, "runs", name))
-    metrics = run_scene(setup)
-    return metrics, read_summary(setup.output_dir)
+    executable, params_file = prepare(setup)
+    execute(setup, executable, params_file)
+    summary = read_summary(setup.output_dir)
+    return cost_metrics(summary), summary
 
 
 def loop_breakdown(summary):
@@ -97,16 +100,23 @@ def measure_case(outdir, name, spec, repeat, quick):
             "particle_record_bytes": best[1].get("particle_record_bytes")}
 
 
+PARALLEL_TRIES = 3
+"""Runs of each parallel configuration; the fastest counts (wall time is what other jobs disturb)."""
+
+
 def measure_parallel(outdir, quick):
-    """Wall-time speed-up of 2 ranks and of 2 threads over one core, SPH 2D shear wave."""
+    """Wall-time speed-up of 2 ranks and of 2 threads over one core, SPH 2D shear wave
+    (the fastest of PARALLEL_TRIES runs each)."""
     N = 64 if quick else 256
     tmax = 0.005
     out = {}
     for label, nranks, threads, extra in (("1 core", 1, 1, ()), ("2 ranks", 2, 1, ()),
                                           ("1 rank x 2 threads", 1, 2, ("OPENMP",))):
-        m, s = timed_run(outdir, "parallel_" + label.replace(" ", "_"), "shear_wave", "sph", 2, N, tmax, extra,
-                         nranks=nranks, threads=threads)
-        out[label] = {"wall_seconds": m["wall_seconds"], "cpu_seconds": m["cpu_seconds"], "n_particles": m["n_particles"]}
+        tries = [timed_run(outdir, f"parallel_{label.replace(' ', '_')}_r{k}", "shear_wave", "sph", 2, N, tmax,
+                           extra, nranks=nranks, threads=threads)[0] for k in range(PARALLEL_TRIES)]
+        m = min(tries, key=lambda t: t["wall_seconds"])  # the least disturbed of the tries
+        out[label] = {"wall_seconds": m["wall_seconds"], "cpu_seconds": m["cpu_seconds"], "n_particles": m["n_particles"],
+                      "wall_seconds_tries": [t["wall_seconds"] for t in tries]}
     base = out["1 core"]["wall_seconds"]
     for v in out.values():
         v["speedup"] = base / v["wall_seconds"]
@@ -148,7 +158,7 @@ def markdown(result):
             lines.append(f"| {name} | " + " | ".join(f"{c['loop_seconds'][g]:.3f}" for g in LOOP_GROUPS) + " |")
     par = result.get("parallel")
     if par:
-        lines += ["", f"Parallel, SPH 2D shear wave N={par['N']} (wall-time speed-up over one core):", "",
+        lines += ["", f"Parallel, SPH 2D shear wave N={par['N']} (wall-time speed-up over one core, fastest of each configuration's tries):", "",
                   "| run | wall s | CPU s | speed-up |", "|---|---|---|---|"]
         for label, v in par["runs"].items():
             lines.append(f"| {label} | {v['wall_seconds']:.2f} | {v['cpu_seconds']:.2f} | {v['speedup']:.2f} |")
@@ -203,12 +213,13 @@ def command(args):
     result = {"quick": args.quick, "repeat": repeat, "machine": machine(), "git": git_revision(),
               "command": "python -m benchmarks perf --out " + args.out + (" --quick" if args.quick else ""),
               "cases": {}}
+    # the parallel speed-ups first: they need both cores, before anything else starts beside
+    result["parallel"] = measure_parallel(args.out, args.quick)
     for name in args.cases.split(","):
         try:
             result["cases"][name] = measure_case(args.out, name, CASES[name], repeat, args.quick)
         except (RuntimeError, ValueError, KeyError) as err:
             result["cases"][name] = {"error": str(err).splitlines()[0]}
-    result["parallel"] = measure_parallel(args.out, args.quick)
     result["communication"] = measure_communication(args.out, args.quick)
     rate3d = result["cases"].get("sph_3d", {}).get("updates_per_cpu_second")
     result["scaling_model"] = scaling.model(result["communication"], rate3d)

@@ -78,7 +78,7 @@ def markdown(m):
         return ""
     rate = m["rate_3d_updates_per_core_second"]
     lines = [f"Scaling model, 3D KH jet: {m['particles']:.0f} particles, {m['steps']:.3g} steps of {m['dt']:.3g} s "
-             f"to 2 ms; {rate:.3g} updates per core-second (measured, 3D SPH) ; ORB shape factor {m['shape_factor']:.2f} "
+             f"to 2 ms; {f'{rate:.3g}' if rate else 'no measured'} updates per core-second (3D SPH); ORB shape factor {m['shape_factor']:.2f} "
              f"(measured {', '.join(f'{x:.2f}' for x in m['shape_factors_measured'])}); "
              f"{m['bytes_per_ghost_per_step']:.0f} bytes per ghost per step (record {m['particle_record_bytes']} B); "
              f"assumed {m['bandwidth_assumed'] / 1e9:.0f} GB/s and {m['latency_assumed'] * 1e6:.0f} us per message.",
