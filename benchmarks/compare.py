@@ -38,13 +38,15 @@ from .build import build, build_dir, config_text
 from .launch import log_tail, mpirun_command, run_logged
 from .params import params_text
 from .run_setup import METHOD_FLAGS, PACKAGE_DIR, REPO_ROOT, RunSetup
-from .runner import collect_metrics, run_flags, run_params
+from .runner import collect_metrics, resumable, run_flags, run_params
 from .scenes import SCENES, scene_module
 
 RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
 """benchmarks/results: committed reports; its runs/ subfolder (snapshots) is git-ignored."""
 LOG_TAIL_LINES = 30
 """Lines of each run's log kept in the report folder."""
+RESTART_EVERY = 300.0
+"""Seconds between each run's restart files: with --reuse a run cut short resumes from them."""
 
 
 @dataclass
@@ -173,7 +175,8 @@ def make_setup(block, method, N, hdx, run_dir):
     return SceneSetup(scene=block.scene, method=method, N=int(N), dims=block.dims, hdx=float(hdx),
                       kernel=block.kernel, nranks=block.nranks, run_dir=os.path.abspath(run_dir),
                       tmax=float(tmax), surface_tension=block.surface_tension, options=dict(block.options),
-                      label=run_label(method, N, hdx, block.dims), slug=run_slug(method, N, hdx))
+                      label=run_label(method, N, hdx, block.dims), slug=run_slug(method, N, hdx),
+                      restart_every=RESTART_EVERY)
 
 
 def sha256_file(path):
@@ -277,18 +280,37 @@ def finished_before(setup, params):
         return False
 
 
+def started_before(setup, params):
+    """Return True when the run folder holds restart files of an unfinished run of exactly these parameters."""
+    try:
+        with open(os.path.join(setup.run_dir, "params.started")) as f:
+            same = f.read() == params
+    except OSError:
+        return False
+    return same and resumable(setup)
+
+
 def execute_run(setup, exe, params, timeout=None, reuse=False):
-    """Run one setup (unless reuse finds it done); return (status, error text, seconds, argv, reused)."""
+    """Run one setup (unless reuse finds it done; with reuse an unfinished run of the same
+    parameters resumes from its restart files); return (status, error text, seconds, argv, reused)."""
     params_file = os.path.join(setup.run_dir, "params.txt")
     cmd = mpirun_command(exe, params_file, setup.nranks)
     if reuse and finished_before(setup, params):
         return "ok", "", 0.0, cmd, True
-    shutil.rmtree(setup.output_dir, ignore_errors=True)
     done_marker = os.path.join(setup.run_dir, "params.done")
     if os.path.exists(done_marker):
         os.remove(done_marker)
-    started = time.time()
     log = os.path.join(setup.run_dir, "run.log")
+    if reuse and started_before(setup, params):
+        cmd = mpirun_command(exe, params_file, setup.nranks, resume=True)
+        print(f"      resuming from {os.path.join(setup.output_dir, 'restartfiles')}", flush=True)
+        if os.path.exists(log):
+            os.replace(log, log + ".before_resume")
+    else:
+        shutil.rmtree(setup.output_dir, ignore_errors=True)
+        with open(os.path.join(setup.run_dir, "params.started"), "w") as f:
+            f.write(params)
+    started = time.time()
     try:
         run_logged(cmd, log, cwd=setup.run_dir, timeout=timeout)
         status = read_summary(setup.output_dir).get("status")
