@@ -16,10 +16,15 @@ def log_tail(path, lines=40):
 
 
 def mpirun_command(executable, params_file, nranks, threads=1, resume=False):
-    """Return the argv of `mpirun --oversubscribe -np nranks executable params_file [1]`
-    (with --bind-to none when each rank runs several threads; 1 resumes from restart files)."""
-    bind = ["--bind-to", "none"] if threads > 1 else []
-    return ["mpirun", "--oversubscribe", "-np", str(nranks), *bind, executable, params_file, *(["1"] if resume else [])]
+    """Return the argv of `mpirun --oversubscribe --bind-to none -np nranks executable params_file [1]`
+    (1 resumes from restart files). `threads` is set by the caller's OMP_NUM_THREADS.
+
+    --bind-to none: Open MPI binds a run of one or two ranks to cores 0 (and 1), so runs started
+    side by side by separate mpiruns all landed on core 0 and shared it while core 1 idled.
+    Unbound, the kernel spreads them."""
+    del threads
+    return ["mpirun", "--oversubscribe", "--bind-to", "none", "-np", str(nranks), executable, params_file,
+            *(["1"] if resume else [])]
 
 
 def run_logged(cmd, log_path, cwd=None, timeout=None, env=None):

@@ -41,5 +41,5 @@ def mpirun(nranks, *args, **kw):
     """Run a command under mpirun with nranks ranks (root-safe, oversubscribed)."""
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1")
-    cmd = ["mpirun", "--oversubscribe", "-np", str(nranks), *map(str, args)]
+    cmd = ["mpirun", "--oversubscribe", "--bind-to", "none", "-np", str(nranks), *map(str, args)]
     return subprocess.run(cmd, env=env, capture_output=True, text=True, **kw)
