@@ -3,6 +3,8 @@
               python -m benchmarks compare SCENE --methods mfm,sph [...]   (benchmarks/compare.py)
               python -m benchmarks perf --out DIR [--quick]                (benchmarks/perf.py)
               python -m benchmarks sweep oscillating_droplet --method mfm,sph --sigma s1,s2 (benchmarks/sweep.py)
+              python -m benchmarks tradeoff [--scenes ...] [--out DIR] [--quick]    (benchmarks/tradeoff.py)
+              python -m benchmarks stability [--out DIR] [--quick]                  (benchmarks/stability.py)
 
 Prints the run's metrics as JSON; exits 1 with the log's tail if the build or run fails.
 """
@@ -13,7 +15,7 @@ import sys
 
 from ics.kernels import DEFAULT_KERNEL, SUPPORT_OVER_H
 
-from . import compare, perf, sweep
+from . import compare, perf, stability, sweep, tradeoff
 from .run_setup import METHOD_FLAGS
 from .runner import make_setup, run_scene
 from .scenes import SCENES
@@ -50,10 +52,13 @@ def main(argv=None):
     compare.add_parser(subparsers)
     perf.add_parser(subparsers)
     sweep.add_parser(subparsers)
+    tradeoff.add_parser(subparsers)
+    stability.add_parser(subparsers)
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     try:
         return {"run": command_run, "compare": compare.command, "perf": perf.command,
-                "sweep": sweep.command}[args.command](args)
+                "sweep": sweep.command, "tradeoff": tradeoff.command,
+                "stability": stability.command}[args.command](args)
     except (RuntimeError, ValueError) as err:
         print(f"benchmarks {args.command}: {err}", file=sys.stderr)
         return 1
