@@ -152,27 +152,42 @@ static inline __attribute__((always_inline)) void cell_work(struct sim *S, enum 
     }
 }
 
-/* Visit every interacting pair once. With OPENMP the cells are taken in 3^d colours
- * (cell index mod 3 per dimension): two cells of one colour are three or more cells
- * apart, so the particles they update never overlap and threads need no locks; the
- * order in which each particle's sums are added does not depend on the thread count. */
+/* All pairs owned by the cells of layers [l0, l1) along the grid's last axis (y in 2D, z in 3D). */
+static inline __attribute__((always_inline)) void layer_work(struct sim *S, enum loop_kind kind, int l0, int l1)
+{
+    const struct cell_grid *G = &S->G;
+#if DIM == 3
+    for (int cz = l0; cz < l1; cz++)
+        for (int cy = 0; cy < G->n[1]; cy++)
+            for (int cx = 0; cx < G->n[0]; cx++) cell_work(S, kind, cx, cy, cz);
+#else
+    for (int cy = l0; cy < l1; cy++)
+        for (int cx = 0; cx < G->n[0]; cx++) cell_work(S, kind, cx, cy, 0);
+#endif
+}
+
+/* Visit every interacting pair once. With OPENMP the cell layers along the last axis are
+ * grouped in slabs of two, taken in two colours (even slabs, then odd): a cell touches
+ * particles of its own layer and the next one on either side, so slab s reaches layers
+ * 2s-1 .. 2s+2 and never meets what slab s+2 reaches (from 2s+3). Threads take whole slabs,
+ * which keeps each thread's particles contiguous in memory, and need no locks; every
+ * particle is touched by at most one slab of each colour, in a fixed cell order, so its
+ * sums are added in the same order at any thread count. */
 static inline __attribute__((always_inline)) void neighbour_loop(struct sim *S, enum loop_kind kind)
 {
     const struct cell_grid *G = &S->G;
+    const int layers = G->n[DIM - 1];
 #ifdef OPENMP
-    const int ncolours = DIM == 3 ? 27 : 9;
-    for (int colour = 0; colour < ncolours; colour++) {
-        const int ox = colour % 3, oy = (colour / 3) % 3, oz = colour / 9;
-        const int nx = (G->n[0] - ox + 2) / 3, ny = (G->n[1] - oy + 2) / 3, nz = (G->n[2] - oz + 2) / 3;
-#pragma omp parallel for collapse(3) schedule(dynamic, 2)
-        for (int kz = 0; kz < nz; kz++)
-            for (int ky = 0; ky < ny; ky++)
-                for (int kx = 0; kx < nx; kx++) cell_work(S, kind, ox + 3 * kx, oy + 3 * ky, oz + 3 * kz);
+    const int nslab = (layers + 1) / 2;
+    for (int colour = 0; colour < 2; colour++) {
+#pragma omp parallel for schedule(dynamic, 1)
+        for (int slab = colour; slab < nslab; slab += 2) {
+            const int l0 = 2 * slab, l1 = 2 * slab + 2 < layers ? 2 * slab + 2 : layers;
+            layer_work(S, kind, l0, l1);
+        }
     }
 #else
-    for (int cz = 0; cz < G->n[2]; cz++)
-        for (int cy = 0; cy < G->n[1]; cy++)
-            for (int cx = 0; cx < G->n[0]; cx++) cell_work(S, kind, cx, cy, cz);
+    layer_work(S, kind, 0, layers);
 #endif
 }
 
