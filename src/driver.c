@@ -433,6 +433,9 @@ static double global_timestep(struct sim *S)
 {
     const double t0 = MPI_Wtime();
     double dt = S->rp.MaxSizeTimestep, dtg;
+#ifdef OPENMP
+#pragma omp parallel for reduction(min : dt)
+#endif
     for (size_t i = 0; i < S->P.n_local; i++) {
         dt = fmin(dt, timestep_particle(&S->P, &S->rp, i));
         dt = fmin(dt, surften_timestep(&S->P, &S->rp, &S->st, i));
@@ -445,6 +448,7 @@ static double global_timestep(struct sim *S)
 /* Half kick v += a dt/2 of the local particles. */
 static void kick(struct particles *P, double half_dt)
 {
+PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++)
         for (int k = 0; k < DIM; k++) P->vel[i][k] += P->acc[i][k] * half_dt;
 }
@@ -452,6 +456,7 @@ static void kick(struct particles *P, double half_dt)
 /* Drift x += v dt, and predict the velocity at the end of the step for the forces. */
 static void drift(struct particles *P, double dt)
 {
+PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++)
         for (int k = 0; k < DIM; k++) {
             P->pos[i][k] += P->vel[i][k] * dt;

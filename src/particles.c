@@ -92,15 +92,23 @@ void particles_unpack(struct particles *P, size_t i, const char *buf)
 
 void particles_permute(struct particles *P, size_t first, size_t n, const size_t *order)
 {
+    /* Only the stretch between the first and the last slot that moves: a step moves few
+     * particles across cells, and the stable sort leaves the rest where they are (a
+     * permutation that fixes every slot outside [lo, hi] maps [lo, hi] onto itself). */
+    size_t lo = 0, hi = n;
+    while (lo < n && order[lo] == lo) lo++;
+    if (lo == n) return;
+    while (hi > lo && order[hi - 1] == hi - 1) hi--;
+    const size_t m = hi - lo;
     size_t maxs = 0;
     for (int f = 0; f < P->nfields; f++)
         if (P->field[f].elem_size > maxs) maxs = P->field[f].elem_size;
-    char *tmp = malloc(n * maxs + 1);
+    char *tmp = malloc(m * maxs + 1);
     for (int f = 0; f < P->nfields; f++) {
         const size_t s = P->field[f].elem_size;
         char *a = (char *)*P->field[f].array + first * s;
-        for (size_t k = 0; k < n; k++) memcpy(tmp + k * s, a + order[k] * s, s);
-        memcpy(a, tmp, n * s);
+        for (size_t k = lo; k < hi; k++) memcpy(tmp + (k - lo) * s, a + order[k] * s, s);
+        memcpy(a + lo * s, tmp, m * s);
     }
     free(tmp);
 }
