@@ -51,10 +51,9 @@ static size_t *sort_range(struct cell_grid *G, struct particles *P, size_t first
         G->cell_of = realloc(G->cell_of, G->cap * sizeof(size_t));
     }
     memset(start, 0, (G->ncells + 1) * sizeof(size_t));
-    for (size_t k = 0; k < n; k++) {
-        G->cell_of[k] = cells_index(G, P->pos[first + k]);
-        start[G->cell_of[k] + 1]++;
-    }
+PARALLEL_FOR
+    for (size_t k = 0; k < n; k++) G->cell_of[k] = cells_index(G, P->pos[first + k]);
+    for (size_t k = 0; k < n; k++) start[G->cell_of[k] + 1]++;
     for (size_t c = 0; c < G->ncells; c++) start[c + 1] += start[c];
     size_t *order = malloc((n + 1) * sizeof(size_t));
     size_t *fill = malloc((G->ncells + 1) * sizeof(size_t));

@@ -19,6 +19,13 @@
 #endif
 
 /* Largest number of phases a run may define. */
+/* Loops over particles run on all threads of an OPENMP build. */
+#ifdef OPENMP
+#define PARALLEL_FOR _Pragma("omp parallel for")
+#else
+#define PARALLEL_FOR
+#endif
+
 #define MAX_PHASES 8
 
 #define MFMSPH_VERSION "0.1"

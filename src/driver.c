@@ -34,12 +34,6 @@
 #include "timestep.h"
 
 #define HAS_GRADIENT_LOOP (HYDRO_HAS_GRADIENT_LOOP || SURFTEN_HAS_GRADIENT_LOOP)
-/* Loops over local particles run on all threads of an OPENMP build. */
-#ifdef OPENMP
-#define PARALLEL_FOR _Pragma("omp parallel for")
-#else
-#define PARALLEL_FOR
-#endif
 #define ERRLEN 2048
 /* Smoothing-length iteration: relative tolerance on the neighbour number, and passes. */
 #define H_ITER_TOL 1e-4
@@ -173,18 +167,28 @@ static inline __attribute__((always_inline)) void layer_work(struct sim *S, enum
  * which keeps each thread's particles contiguous in memory, and need no locks; every
  * particle is touched by at most one slab of each colour, in a fixed cell order, so its
  * sums are added in the same order at any thread count. */
+#ifdef OPENMP
+/* The slab loop for one loop kind, written out per kind so that each outlined parallel
+ * region sees its kind as a constant (one region taking the kind as a variable kept the
+ * per-pair switch and lost the inlining). */
+#define SLAB_LOOP(KIND)                                                                    \
+    for (int colour = 0; colour < 2; colour++) {                                          \
+        _Pragma("omp parallel for schedule(dynamic, 1)")                                  \
+        for (int slab = colour; slab < nslab; slab += 2)                                  \
+            layer_work(S, KIND, 2 * slab, 2 * slab + 2 < layers ? 2 * slab + 2 : layers); \
+    }
+#endif
+
 static inline __attribute__((always_inline)) void neighbour_loop(struct sim *S, enum loop_kind kind)
 {
     const struct cell_grid *G = &S->G;
     const int layers = G->n[DIM - 1];
 #ifdef OPENMP
     const int nslab = (layers + 1) / 2;
-    for (int colour = 0; colour < 2; colour++) {
-#pragma omp parallel for schedule(dynamic, 1)
-        for (int slab = colour; slab < nslab; slab += 2) {
-            const int l0 = 2 * slab, l1 = 2 * slab + 2 < layers ? 2 * slab + 2 : layers;
-            layer_work(S, kind, l0, l1);
-        }
+    switch (kind) {
+    case LOOP_DENSITY: SLAB_LOOP(LOOP_DENSITY) break;
+    case LOOP_GRADIENT: SLAB_LOOP(LOOP_GRADIENT) break;
+    case LOOP_FORCE: SLAB_LOOP(LOOP_FORCE) break;
     }
 #else
     layer_work(S, kind, 0, layers);

@@ -1,5 +1,6 @@
 /* Particle storage; see particles.h. */
 #include "particles.h"
+#include "common.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -107,6 +108,7 @@ void particles_permute(struct particles *P, size_t first, size_t n, const size_t
     for (int f = 0; f < P->nfields; f++) {
         const size_t s = P->field[f].elem_size;
         char *a = (char *)*P->field[f].array + first * s;
+PARALLEL_FOR
         for (size_t k = lo; k < hi; k++) memcpy(tmp + (k - lo) * s, a + order[k] * s, s);
         memcpy(a + lo * s, tmp, m * s);
     }
