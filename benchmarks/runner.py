@@ -14,7 +14,7 @@ from ics.kernels import DEFAULT_KERNEL
 
 from .build import build, config_text
 from .launch import mpirun_command, run_logged
-from .params import write_params
+from .params import params_text, write_params
 from .run_setup import METHOD_FLAGS, RunSetup, default_run_dir
 from .scenes import scene_module
 
@@ -117,12 +117,28 @@ def resumable(setup):
         return True  # killed before it wrote a summary
 
 
+def finished(setup):
+    """True when `setup`'s OutputDir holds a finished run of the params.txt the setup writes
+    (its analysis may not have run: the driver was stopped)."""
+    try:
+        done = read_summary(setup.output_dir).get("status") == "ok"
+        with open(os.path.join(setup.run_dir, "params.txt")) as f:
+            same = f.read() == params_text(run_params(setup))
+    except (OSError, ValueError):
+        return False
+    return done and same
+
+
 def run_scene(setup, timeout=None, resume=False):
     """Prepare, run and analyse `setup`; write run_dir/metrics.json and return the metrics.
 
-    resume: where the OutputDir holds the restart files of an unfinished run of the same
-    Config.sh and params.txt, continue it (`mfmsph params.txt 1`) instead of starting over."""
-    if resume and resumable(setup):
+    resume: a finished run of the same params.txt is only analysed; where the OutputDir
+    holds the restart files of an unfinished one, it is continued (`mfmsph params.txt 1`)
+    instead of started over."""
+    if resume and finished(setup):
+        executable = build(config_text(run_flags(setup)))
+        print(f"   finished earlier, analysing {setup.output_dir}", flush=True)
+    elif resume and resumable(setup):
         executable = build(config_text(run_flags(setup)))
         params_file = os.path.join(setup.run_dir, "params.txt")
         print(f"   resuming from {os.path.join(setup.output_dir, 'restartfiles')}", flush=True)

@@ -91,3 +91,9 @@ def test_cut_short_run_resumes_to_the_same_state(tmp_path):
         assert np.array_equal(a[key], b[key]), key
     assert metrics["decay_rate_rel_error"] == json.loads((tmp_path / "whole" / "metrics.json").read_text())[
         "decay_rate_rel_error"]
+    # a finished run whose analysis never ran (its driver was stopped) is analysed, not rerun
+    log = (tmp_path / "cut" / "run.log").read_text()
+    (tmp_path / "cut" / "metrics.json").unlink()
+    again = run_scene(cut, resume=True)
+    assert (tmp_path / "cut" / "run.log").read_text() == log
+    assert again["decay_rate_rel_error"] == metrics["decay_rate_rel_error"]
