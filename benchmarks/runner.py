@@ -53,17 +53,20 @@ def run_params(setup):
     return params
 
 
-def prepare(setup):
-    """Write Config.sh, build, write ic.hdf5 and params.txt; return (executable, params)."""
+def prepare(setup, flags=run_flags, params=run_params, make_ic=None):
+    """Write Config.sh, build, write ic.hdf5 and params.txt; return (executable, params).
+
+    flags, params, make_ic: functions of the setup giving the Config.sh flags, the tags and
+    the IC particles (default: the scene's own; benchmarks.variant passes altered ones)."""
     os.makedirs(setup.run_dir, exist_ok=True)
-    text = config_text(run_flags(setup))
+    text = config_text(flags(setup))
     with open(os.path.join(setup.run_dir, "Config.sh"), "w") as f:
         f.write(text)
     executable = build(text)
-    write_particles(os.path.join(setup.run_dir, "ic.hdf5"),
-                    scene_module(setup.scene).make_ic(setup))
+    particles = make_ic(setup) if make_ic else scene_module(setup.scene).make_ic(setup)
+    write_particles(os.path.join(setup.run_dir, "ic.hdf5"), particles)
     params_file = os.path.join(setup.run_dir, "params.txt")
-    write_params(params_file, run_params(setup))
+    write_params(params_file, params(setup))
     return executable, params_file
 
 

@@ -23,12 +23,10 @@ import warnings
 from dataclasses import dataclass, field
 
 from analysis.snapshot import list_snapshots, read_conservation, read_snapshot, read_summary
-from ics.gizmo_hdf5 import write_particles
 
-from .build import build, config_text
 from .compare import SceneSetup
 from .launch import MPI_ENV, log_tail, mpirun_command
-from .params import write_params
+from . import runner
 from .runner import collect_metrics, run_flags, run_params
 from .scenes import scene_module
 
@@ -86,16 +84,8 @@ def variant_ic(setup):
 
 
 def prepare(setup):
-    """Write Config.sh, build, write ic.hdf5 and params.txt; return (executable, params file)."""
-    os.makedirs(setup.run_dir, exist_ok=True)
-    text = config_text(variant_flags(setup))
-    with open(os.path.join(setup.run_dir, "Config.sh"), "w") as f:
-        f.write(text)
-    executable = build(text)
-    write_particles(os.path.join(setup.run_dir, "ic.hdf5"), variant_ic(setup))
-    params_file = os.path.join(setup.run_dir, "params.txt")
-    write_params(params_file, variant_params(setup))
-    return executable, params_file
+    """Write Config.sh, build, write ic.hdf5 and params.txt of the variant; return (executable, params file)."""
+    return runner.prepare(setup, variant_flags, variant_params, variant_ic)
 
 
 def engine_failure(log_text):
