@@ -17,6 +17,8 @@ import numpy as np
 from analysis import kh_jet as analysis
 from ics import kh_jet as ic
 
+from .capillary import flags, surface_tension_on  # noqa: F401 - flags is the scene interface
+
 DEFAULT_N = ic.DEFAULT_N
 """Default particles per side."""
 DEFAULT_TMAX = 0.6e-3
@@ -29,11 +31,6 @@ SNAPSHOTS_SHORT_RUN = 8
 """Snapshots over a run shorter than a few SNAPSHOT_INTERVALs."""
 MIN_STEP_FRACTION = 1e-2
 """MinSizeTimestep as a fraction of the initial acoustic step: a run whose step collapses stops."""
-
-
-def surface_tension_on(setup):
-    """Return False only for a setup that switches surface tension off."""
-    return bool(getattr(setup, "surface_tension", True))
 
 
 def snapshot_interval(setup):
@@ -51,11 +48,6 @@ def acoustic_step(N, dims):
     dx = ic.BOX_SIZE / N
     speed = max(a + ic.U_GAS * 0.5 + ic.AMPLITUDE * 3 for a in ic.SOUND_SPEED)
     return COURANT * 1.5 * dx / speed
-
-
-def flags(setup):
-    """Config.sh flags: viscosity, and surface tension unless switched off."""
-    return ["VISCOSITY"] + (["SURFACE_TENSION"] if surface_tension_on(setup) else [])
 
 
 def params(setup):

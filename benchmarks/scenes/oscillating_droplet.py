@@ -17,6 +17,8 @@ from analysis import droplet as analysis
 from analysis.droplet_figures import fig_oscillation
 from ics import oscillating_droplet as ic
 
+from .capillary import flags, surface_tension_on  # noqa: F401 - flags is the scene interface
+
 DEFAULT_N = ic.DEFAULT_N
 """Default particles per side (14400 particles in 2D)."""
 SIGMA = 1.0
@@ -48,16 +50,6 @@ def end_time(sigma, dims, periods=PERIODS):
 
 DEFAULT_TMAX = end_time(SIGMA, 2)
 """Default end time: PERIODS Lamb periods of the 2D drop at sigma = 1."""
-
-
-def surface_tension_on(setup):
-    """Return False only for a setup that switches surface tension off."""
-    return bool(getattr(setup, "surface_tension", True))
-
-
-def flags(setup):
-    """Config.sh flags: viscosity, and surface tension unless switched off."""
-    return ["VISCOSITY"] + (["SURFACE_TENSION"] if surface_tension_on(setup) else [])
 
 
 def params(setup):

@@ -17,6 +17,8 @@ from analysis import droplet as analysis
 from analysis.droplet_figures import fig1_square_droplet
 from ics import square_droplet as ic
 
+from .capillary import flags, surface_tension_on  # noqa: F401 - flags is the scene interface
+
 DEFAULT_N = ic.DEFAULT_N
 """Default particles per side (3600 particles in 2D)."""
 DEFAULT_TMAX = 3.0
@@ -41,16 +43,6 @@ SNAPSHOT_INTERVAL = 0.01
 def sigma_of(setup):
     """Return the run's sigma (setup.sigma if set, else SIGMA)."""
     return float(getattr(setup, "sigma", None) or SIGMA)
-
-
-def surface_tension_on(setup):
-    """Return False only for a setup that switches surface tension off."""
-    return bool(getattr(setup, "surface_tension", True))
-
-
-def flags(setup):
-    """Config.sh flags: viscosity, and surface tension unless switched off."""
-    return ["VISCOSITY"] + (["SURFACE_TENSION"] if surface_tension_on(setup) else [])
 
 
 def params(setup):
