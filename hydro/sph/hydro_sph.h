@@ -21,6 +21,8 @@
 
 /* SPH's data per particle. */
 struct hydro_part {
+    double V;     /* volume m / rho [length^d], from the density loop */
+    double m_inv; /* 1 / m [1/mass] */
     double div_v; /* SPH estimate of the velocity divergence [1/time] (a diagnostic) */
 };
 
@@ -43,6 +45,10 @@ static inline void hydro_end_density(struct particles *P, const struct run_param
     P->rho[i] = P->mass[i] * P->wsum[i];
     P->pressure[i] = eos_pressure_from_density(e, P->rho[i]);
     P->csound[i] = eos_soundspeed_from_density(e, P->rho[i]);
+    /* per particle, so that the force loop divides once per pair, not five times */
+    struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
+    hp->V = P->mass[i] / P->rho[i];
+    hp->m_inv = 1.0 / P->mass[i];
 }
 
 /* SPH has no gradient loop. */
@@ -74,20 +80,20 @@ static inline void hydro_force_pair(struct particles *P, const struct run_params
                                     const struct pair_geom *g, int both)
 {
     struct hydro_part *hp = P->hydro;
-    const double Vi = P->mass[i] / P->rho[i], Vj = P->mass[j] / P->rho[j];
+    const double Vi = hp[i].V, Vj = hp[j].V;
     /* grad_i W_ij = gbar * (x_i - x_j): mean of the two kernels' gradients */
     const double gbar = 0.5 * (g->dWi + g->dWj) * g->r_inv;
     /* pressure force on i per unit dx, eq. (16) times -V_i */
     const double fp = -Vi * Vj * (P->pressure[i] + P->pressure[j]) * gbar;
-    double ai = fp / P->mass[i], aj = fp / P->mass[j];
+    double ai = fp * hp[i].m_inv, aj = fp * hp[j].m_inv;
     double udotr = 0.0;
     for (int k = 0; k < DIM; k++) udotr += (P->vel_pred[i][k] - P->vel_pred[j][k]) * g->dx[k];
 #ifdef VISCOSITY
     /* eq. (17): acceleration of i per unit m_j and dx */
     const double h_ij = 0.5 * (P->H[i] + P->H[j]) / kernel_gamma(KERNEL_FUNCTION, DIM);
     const double nu_sum = rp->nu[P->phase[i]] + rp->nu[P->phase[j]];
-    const double visc = 2.0 * (DIM + 2) * nu_sum / (P->rho[i] + P->rho[j]) * udotr /
-                        (g->r * g->r + 0.01 * h_ij * h_ij) * gbar;
+    const double visc = 2.0 * (DIM + 2) * nu_sum * udotr * gbar /
+                        ((P->rho[i] + P->rho[j]) * (g->r * g->r + 0.01 * h_ij * h_ij));
     ai += P->mass[j] * visc;
     aj += P->mass[i] * visc;
 #else

@@ -25,6 +25,10 @@ static void setup(struct particles *P)
         P->phase[i] = i;
         P->rho[i] = i ? 0.0011 : 1.02;
         P->pressure[i] = i ? 99.0 : 101.0;
+        /* what hydro_end_density leaves for the force loop */
+        struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
+        hp->V = P->mass[i] / P->rho[i];
+        hp->m_inv = 1.0 / P->mass[i];
     }
 }
 
