@@ -20,7 +20,7 @@ from .scenes import scene_module
 
 
 def make_setup(scene, method, N=None, dims=2, hdx=1.5, kernel=DEFAULT_KERNEL, nranks=1,
-               run_dir=None, tmax=None, extra_flags=(), threads=1):
+               run_dir=None, tmax=None, extra_flags=(), threads=1, restart_every=0.0):
     """Return a RunSetup, filling N, tmax and run_dir from the scene's defaults."""
     if method not in METHOD_FLAGS:
         raise ValueError(f"unknown method {method!r}; known: {', '.join(METHOD_FLAGS)}")
@@ -31,7 +31,7 @@ def make_setup(scene, method, N=None, dims=2, hdx=1.5, kernel=DEFAULT_KERNEL, nr
         nranks=int(nranks),
         run_dir=os.path.abspath(run_dir or default_run_dir(scene, method, dims, n)),
         tmax=float(module.DEFAULT_TMAX if tmax is None else tmax),
-        extra_flags=tuple(extra_flags), threads=int(threads),
+        extra_flags=tuple(extra_flags), threads=int(threads), restart_every=float(restart_every),
     )
 
 

@@ -99,16 +99,17 @@ def plan(args):
             for sigma in sigmas:
                 tmax = module.end_time(sigma, args.dims, periods)
                 base = make_setup(args.scene, method, N=N, dims=args.dims, nranks=args.nranks, tmax=tmax,
-                                  run_dir=os.path.join(work, f"{method}_sigma{sigma:g}"))
-                setups.append(SceneSetup(**dict(base.as_dict(), restart_every=args.restart_every), surface_tension=not args.no_surface_tension,
+                                  run_dir=os.path.join(work, f"{method}_sigma{sigma:g}"),
+                                  restart_every=args.restart_every)
+                setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
                                          options={"sigma": sigma}, label=f"{method.upper()} sigma={sigma:g}",
                                          slug=f"{method}_sigma{sigma:g}"))
     else:
         for method in _methods(args.method):
             base = make_setup(args.scene, method, N=N, dims=args.dims, nranks=args.nranks, tmax=args.tmax,
-                              run_dir=os.path.join(work, method))
+                              run_dir=os.path.join(work, method), restart_every=args.restart_every)
             options = {"sigma": _numbers(args.sigma)[0]} if args.sigma else {}
-            setups.append(SceneSetup(**dict(base.as_dict(), restart_every=args.restart_every), surface_tension=not args.no_surface_tension,
+            setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
                                      options=options, label=method.upper() + st_tag.replace("_", " "),
                                      slug=method))
     return out_dir, setups

@@ -18,7 +18,6 @@
 #define KERNEL_FUNCTION 7
 #endif
 
-/* Largest number of phases a run may define. */
 /* Loops over particles run on all threads of an OPENMP build. */
 #ifdef OPENMP
 #define PARALLEL_FOR _Pragma("omp parallel for")
@@ -26,6 +25,7 @@
 #define PARALLEL_FOR
 #endif
 
+/* Largest number of phases a run may define. */
 #define MAX_PHASES 8
 
 #define MFMSPH_VERSION "0.1"
