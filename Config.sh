@@ -18,6 +18,9 @@ KERNEL_FUNCTION=7               # 3 cubic spline, 6 Wendland C2, 7 Wendland C4 (
 # ---- optional physics ----
 VISCOSITY                       # Newtonian viscosity, PhaseDynamicViscosity per phase
 #SURFACE_TENSION                # Adami et al. (2010) surface tension, SurfaceTensionCoeff
+#SPH_DENSITY_WEIGHTED_PRESSURE  # SPH only: Adami et al. (2010) pressure force (V_i^2+V_j^2) and
+                                # (rho_j p_i + rho_i p_j)/(rho_i + rho_j) instead of the paper's (16);
+                                # the drop scenes use it (density ratio 1000, see hydro/sph/hydro_sph.h)
 
 # ---- parallelism ----
 #OPENMP                        # threads inside each MPI rank (set OMP_NUM_THREADS)

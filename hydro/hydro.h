@@ -29,6 +29,9 @@
 #elif defined(HYDRO_SPH)
 #include "hydro/sph/hydro_sph.h"
 #elif defined(HYDRO_MESHLESS_FINITE_MASS)
+#ifdef SPH_DENSITY_WEIGHTED_PRESSURE
+#error "SPH_DENSITY_WEIGHTED_PRESSURE is an SPH option: remove it from a HYDRO_MESHLESS_FINITE_MASS Config.sh"
+#endif
 #include "hydro/mfm/hydro_mfm.h"
 #else
 #error "Config.sh must set one hydro method: HYDRO_SPH or HYDRO_MESHLESS_FINITE_MASS"

@@ -6,10 +6,14 @@ whose hydro folder builds are tested (MFM is skipped while hydro/mfm/hydro_mfm.h
   - without SURFACE_TENSION (a build without the flag, a parameter file without
     SurfaceTensionCoeff) the square stays a square and no jump builds up;
   - 1 and 2 ranks give the same drop (the ghosts carry the normals);
-  - oscillating drop (N = 40, sigma = 4, density ratio 1000): the mode-2 period is within 5 % of
-    Lamb's. Expected to fail for SPH (xfail): on the square lattice with p0 = 100 the paper's SPH
-    is an elastic solid for the drop's sub-spacing deformations (it oscillates at T ~ 0.29 with
-    no surface tension at all), which shortens its period (-15 % at N = 60, sigma = 1).
+  - oscillating drop (N = 40, density ratio 1000): the mode-2 period is within 5 % of Lamb's,
+    for MFM at sigma = 4 and for SPH (built with SPH_DENSITY_WEIGHTED_PRESSURE, as the scene
+    does) at sigma = 10. SPH is tested at the larger sigma because on the square lattice with
+    p0 = 100 it is an elastic solid for the drop's sub-spacing deformations (T ~ 0.29 with no
+    surface tension at all): that stiffness shortens its period by -5.4 % at sigma = 4 and
+    -16 % at sigma = 1 (N = 60), but is a small share of the restoring force at sigma = 10
+    (+2.4 % here). With the paper's pressure force (16) SPH misses by +23 % at sigma = 10
+    (N = 60), so the test tells the two forms apart.
 """
 
 import os
@@ -92,14 +96,15 @@ def test_one_and_two_ranks_agree(tmp_path):
     assert np.max(np.abs(ends[0]["Velocities"] - ends[1]["Velocities"])) < 1e-8
 
 
-OSC_N, OSC_SIGMA, OSC_PERIODS = 40, 4.0, 2.5
-"""The reduced oscillating drop: 1600 particles, sigma = 4 (T = 0.115), 2.5 periods (MFM: +4.4 %,
-~100 CPU s)."""
+OSC_N, OSC_PERIODS = 40, 2.5
+OSC_SIGMA = {"mfm": 4.0, "sph": 10.0}
+"""The reduced oscillating drop: 1600 particles, 2.5 periods; MFM at sigma = 4 (T = 0.115, +4.4 %,
+~100 CPU s), SPH at sigma = 10 (T = 0.0726, +2.4 %, ~20 CPU s)."""
 
 
 @pytest.fixture(scope="module", params=METHODS)
 def oscillating_run(request, tmp_path_factory):
-    """The oscillating drop at N = 40, sigma = 4, over 2.5 Lamb periods: (method, metrics)."""
+    """The oscillating drop at N = 40 over 2.5 Lamb periods of OSC_SIGMA: (method, metrics)."""
     from benchmarks.scenes import oscillating_droplet as scene
 
     tmp = tmp_path_factory.mktemp(f"osc_{request.param}")
@@ -107,16 +112,15 @@ def oscillating_run(request, tmp_path_factory):
         mp.setattr(scenes, "SCENES", tuple(scenes.SCENES) + tuple(s for s in DROPLET_SCENES
                                                                   if s not in scenes.SCENES))
         setup = droplet_setup(tmp, "oscillating_droplet", request.param, OSC_N,
-                              tmax=scene.end_time(OSC_SIGMA, 2, OSC_PERIODS), sigma=OSC_SIGMA)
+                              tmax=scene.end_time(OSC_SIGMA[request.param], 2, OSC_PERIODS),
+                              sigma=OSC_SIGMA[request.param])
         return request.param, run_scene(setup, timeout=900)
 
 
 def test_oscillation_period(oscillating_run):
     """The fitted mode-2 period is Lamb's (both densities) within 5 %, over at least two periods."""
     method, m = oscillating_run
-    assert m["period_theory"] == pytest.approx(2 * np.pi * np.sqrt(1.001 * 0.2**3 / (6 * OSC_SIGMA)), rel=1e-12)
+    sigma = OSC_SIGMA[method]
+    assert m["period_theory"] == pytest.approx(2 * np.pi * np.sqrt(1.001 * 0.2**3 / (6 * sigma)), rel=1e-12)
     assert m["periods_fitted"] >= 2.0
-    if method == "sph" and abs(m["period_rel_error"]) >= 0.05:
-        pytest.xfail(f"SPH period {m['period_rel_error']:+.3f} off Lamb's: on the square lattice with p0 = 100 "
-                     "the paper's SPH is an elastic solid for sub-spacing deformations, which shortens the period")
     assert abs(m["period_rel_error"]) < 0.05, (method, m["period"], m["period_theory"])

@@ -6,6 +6,10 @@ period_rel_error, period_undamped (the fit with its damping put back), damping,
 periods_fitted, period_quarter (the same fit on the quarter-drop signal), and the time
 series; the run's signal and fit are drawn into run_dir/oscillation.png.
 
+SPH runs are built with SPH_DENSITY_WEIGHTED_PRESSURE (Adami et al. 2010's pressure force):
+at density ratio 1000 the paper's (16) misses the period by +18 % at sigma = 10 with 14400
+particles (hydro/sph/hydro_sph.h). The square drop (density ratio 1) keeps the paper's form.
+
 Options read from the setup when present (benchmarks.sweep.SceneSetup carries them):
   sigma (default SIGMA) and surface_tension (default True). The end time the runner
   fills in is PERIODS Lamb periods of sigma = 1; benchmarks.sweep sets it per sigma.
@@ -17,7 +21,8 @@ from analysis import droplet as analysis
 from analysis.droplet_figures import fig_oscillation
 from ics import oscillating_droplet as ic
 
-from .capillary import flags, surface_tension_on  # noqa: F401 - flags is the scene interface
+from . import capillary
+from .capillary import surface_tension_on
 
 DEFAULT_N = ic.DEFAULT_N
 """Default particles per side (14400 particles in 2D)."""
@@ -31,6 +36,12 @@ FIT_START = 0.25
 """The fit starts this many Lamb periods in: eqs. (19)-(20) are not the n = 2 mode alone, and
 their faster, more damped higher modes dominate the first quarter period (MFM N = 60: fitting
 from t = 0 gives +3.6 %, from T/4 or T/2 -0.5 %)."""
+
+
+def flags(setup):
+    """Config.sh flags: the capillary scenes' ones, and Adami's pressure force for SPH."""
+    extra = ["SPH_DENSITY_WEIGHTED_PRESSURE"] if setup.method == "sph" else []
+    return capillary.flags(setup) + extra
 
 
 def sigma_of(setup):

@@ -4,6 +4,15 @@
  *   viscosity    a_i = sum_j 2 (d+2) m_j (nu_i+nu_j)/(rho_i+rho_j)
  *                      (u_ij . r_ij)/(r_ij^2 + 0.01 h_ij^2) grad_i W_ij   (Szewc et al. 2012)
  * with V = m / rho. The paper's "0.01h" regulariser is taken as 0.01 h^2 (dimensions).
+ *
+ * SPH_DENSITY_WEIGHTED_PRESSURE replaces the pressure force by Adami, Hu & Adams (2010)'s
+ *   F_i = -sum_j (V_i^2 + V_j^2) p~_ij grad_i W_ij,   p~_ij = (rho_j p_i + rho_i p_j) / (rho_i + rho_j),
+ * the momentum equation their surface tension was derived with. The two agree where
+ * neighbours have one density and one volume; across a liquid-gas face p~ is the light
+ * side's pressure, which is what balances the rho-weighted colour gradient of (11)-(12).
+ * At density ratio 1000 the paper's form misses Lamb's drop period by +18 % at sigma = 10
+ * (14400 particles, +23 % at 3600: it does not converge); this one gives -3.4 %, the rest
+ * being the lattice's elasticity under p0 (see tests/test_st_droplets.py).
  * grad_i W_ij is the mean of the gradients with H_i and H_j, so every pair term is
  * antisymmetric and momentum is conserved to round-off. */
 #ifndef MFMSPH_HYDRO_SPH_H
@@ -16,7 +25,11 @@
 #include "particles.h"
 #include "runparams.h"
 
+#ifdef SPH_DENSITY_WEIGHTED_PRESSURE
+#define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17, Adami et al. 2010 pressure force)"
+#else
 #define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17)"
+#endif
 #define HYDRO_HAS_GRADIENT_LOOP 0
 
 /* SPH's data per particle. */
@@ -83,8 +96,13 @@ static inline void hydro_force_pair(struct particles *P, const struct run_params
     const double Vi = hp[i].V, Vj = hp[j].V;
     /* grad_i W_ij = gbar * (x_i - x_j): mean of the two kernels' gradients */
     const double gbar = 0.5 * (g->dWi + g->dWj) * g->r_inv;
-    /* pressure force on i per unit dx, eq. (16) times -V_i */
+    /* pressure force on i per unit dx: eq. (16) times -V_i, or Adami's form */
+#ifdef SPH_DENSITY_WEIGHTED_PRESSURE
+    const double ri = P->rho[i], rj = P->rho[j];
+    const double fp = -(Vi * Vi + Vj * Vj) * (rj * P->pressure[i] + ri * P->pressure[j]) / (ri + rj) * gbar;
+#else
     const double fp = -Vi * Vj * (P->pressure[i] + P->pressure[j]) * gbar;
+#endif
     double ai = fp * hp[i].m_inv, aj = fp * hp[j].m_inv;
     double udotr = 0.0;
     for (int k = 0; k < DIM; k++) udotr += (P->vel_pred[i][k] - P->vel_pred[j][k]) * g->dx[k];

@@ -1,0 +1,7 @@
+# test configuration sph2d_dwp: SPH with Adami et al. (2010) pressure force
+HYDRO_SPH
+SPH_DENSITY_WEIGHTED_PRESSURE
+BOX_SPATIAL_DIMENSION=2
+BOX_PERIODIC
+KERNEL_FUNCTION=7
+VISCOSITY
