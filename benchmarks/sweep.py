@@ -1,7 +1,7 @@
 """The `sweep` command: one droplet scene over methods (and surface tensions), with its figure.
 
     python -m benchmarks sweep oscillating_droplet --method mfm,sph --sigma 1,2,4,7,10
-        [--N 120] [--dims 2] [--periods 3] [--np k] [--out DIR] [--reuse]
+        [--N 120] [--dims 2] [--hdx 1.5] [--periods 3] [--np k] [--out DIR] [--reuse]
     python -m benchmarks sweep square_droplet --method mfm,sph [--N 60] [--dims 2] [--tmax t]
         [--no-surface-tension] [--np k] [--out DIR] [--reuse]
 
@@ -12,7 +12,7 @@ DIR/fig2_period_vs_sigma.png. square_droplet: every method runs once and the pap
 DIR/fig1_square_droplet.png. Both write DIR/sweep.json (each run's setup and metrics without
 the time series), DIR/sweep.md (a table) and DIR/command.txt (every command line that wrote
 into DIR, appended). DIR defaults
-to benchmarks/results/sweep_<scene>_<dims>d_N<N>; the runs' snapshots go to
+to benchmarks/results/sweep_<scene>_<dims>d_N<N>[_hdx<h/dx> unless 1.5]; the runs' snapshots go to
 benchmarks/results/runs/sweep_<...>/ (git-ignored). Runs go one after another; --reuse keeps a
 run whose metrics.json already exists and resumes a run cut short (session end, kill) from
 the restart files every run writes each --restart-every seconds; --collect-only runs nothing and tabulates what exists
@@ -49,6 +49,7 @@ def add_parser(subparsers):
     p.add_argument("--sigma", default=None, help="comma-separated surface tensions (oscillating_droplet)")
     p.add_argument("--N", type=int, default=None, help="particles per side (scene default)")
     p.add_argument("--dims", type=int, choices=(2, 3), default=2)
+    p.add_argument("--hdx", type=float, default=1.5, help="h/dx (Dehnen & Aly h; default 1.5, the paper's)")
     p.add_argument("--periods", type=float, default=None,
                    help="run length in Lamb periods (oscillating_droplet; scene default)")
     p.add_argument("--tmax", type=float, default=None, help="end time (square_droplet)")
@@ -88,7 +89,8 @@ def plan(args):
     module = scene_module(args.scene)
     N = module.DEFAULT_N if args.N is None else args.N
     st_tag = "_nost" if args.no_surface_tension else ""
-    name = f"sweep_{args.scene}_{args.dims}d_N{N}{st_tag}"
+    hdx_tag = "" if args.hdx == 1.5 else f"_hdx{args.hdx:g}"
+    name = f"sweep_{args.scene}_{args.dims}d_N{N}{hdx_tag}{st_tag}"
     out_dir = os.path.abspath(args.out or os.path.join(RESULTS_DIR, name))
     work = os.path.join(RESULTS_DIR, "runs", name) if args.out is None else os.path.join(out_dir, "runs")
     setups = []
@@ -98,7 +100,7 @@ def plan(args):
         for method in _methods(args.method):
             for sigma in sigmas:
                 tmax = module.end_time(sigma, args.dims, periods)
-                base = make_setup(args.scene, method, N=N, dims=args.dims, nranks=args.nranks, tmax=tmax,
+                base = make_setup(args.scene, method, N=N, dims=args.dims, hdx=args.hdx, nranks=args.nranks, tmax=tmax,
                                   run_dir=os.path.join(work, f"{method}_sigma{sigma:g}"),
                                   restart_every=args.restart_every)
                 setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
@@ -106,7 +108,8 @@ def plan(args):
                                          slug=f"{method}_sigma{sigma:g}"))
     else:
         for method in _methods(args.method):
-            base = make_setup(args.scene, method, N=N, dims=args.dims, nranks=args.nranks, tmax=args.tmax,
+            base = make_setup(args.scene, method, N=N, dims=args.dims, hdx=args.hdx, nranks=args.nranks,
+                              tmax=args.tmax,
                               run_dir=os.path.join(work, method), restart_every=args.restart_every)
             options = {"sigma": _numbers(args.sigma)[0]} if args.sigma else {}
             setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
