@@ -20,7 +20,10 @@ VISCOSITY                       # Newtonian viscosity, PhaseDynamicViscosity per
 #SURFACE_TENSION                # Adami et al. (2010) surface tension, SurfaceTensionCoeff
 #SPH_DENSITY_WEIGHTED_PRESSURE  # SPH only: Adami et al. (2010) pressure force (V_i^2+V_j^2) and
                                 # (rho_j p_i + rho_i p_j)/(rho_i + rho_j) instead of the paper's (16);
-                                # the drop scenes use it (density ratio 1000, see hydro/sph/hydro_sph.h)
+                                # (density ratio 1000, see hydro/sph/hydro_sph.h)
+#SPH_TRANSPORT_VELOCITY         # SPH only: Adami et al. (2013) transport velocity: the momentum equation
+                                # sees p - p0, the uniform p0 only moves the particles (no lattice
+                                # elasticity); the oscillating drop uses it
 
 # ---- parallelism ----
 #OPENMP                        # threads inside each MPI rank (set OMP_NUM_THREADS)

@@ -14,6 +14,8 @@
  *   hydro_init_force(P, rp, i)             zero the force sums
  *   hydro_force_pair(P, rp, i, j, g, both) accelerations from pair (i, j)
  *   hydro_end_force(P, rp, i)              finish i's acceleration
+ *   hydro_drift_velocity(P, i, k, dt)      velocity component k that i drifts with (u for a
+ *                                          Lagrangian method)
  *
  * Pair functions add i's share and, when `both` is 1, j's share too (when j is a
  * ghost, `both` is 0 and j's owner computes j's share itself). The engine has
@@ -31,6 +33,9 @@
 #elif defined(HYDRO_MESHLESS_FINITE_MASS)
 #ifdef SPH_DENSITY_WEIGHTED_PRESSURE
 #error "SPH_DENSITY_WEIGHTED_PRESSURE is an SPH option: remove it from a HYDRO_MESHLESS_FINITE_MASS Config.sh"
+#endif
+#ifdef SPH_TRANSPORT_VELOCITY
+#error "SPH_TRANSPORT_VELOCITY is an SPH option: remove it from a HYDRO_MESHLESS_FINITE_MASS Config.sh"
 #endif
 #include "hydro/mfm/hydro_mfm.h"
 #else

@@ -457,13 +457,14 @@ PARALLEL_FOR
         for (int k = 0; k < DIM; k++) P->vel[i][k] += P->acc[i][k] * half_dt;
 }
 
-/* Drift x += v dt, and predict the velocity at the end of the step for the forces. */
+/* Drift x += v dt (v: the method's drift velocity), and predict the velocity at the end of
+ * the step for the forces. */
 static void drift(struct particles *P, double dt)
 {
 PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++)
         for (int k = 0; k < DIM; k++) {
-            P->pos[i][k] += P->vel[i][k] * dt;
+            P->pos[i][k] += hydro_drift_velocity(P, i, k, dt) * dt;
             P->vel_pred[i][k] = P->vel[i][k] + 0.5 * dt * P->acc[i][k];
         }
 }

@@ -6,14 +6,12 @@ whose hydro folder builds are tested (MFM is skipped while hydro/mfm/hydro_mfm.h
   - without SURFACE_TENSION (a build without the flag, a parameter file without
     SurfaceTensionCoeff) the square stays a square and no jump builds up;
   - 1 and 2 ranks give the same drop (the ghosts carry the normals);
-  - oscillating drop (N = 40, density ratio 1000): the mode-2 period is within 5 % of Lamb's,
-    for MFM at sigma = 4 and for SPH (built with SPH_DENSITY_WEIGHTED_PRESSURE, as the scene
-    does) at sigma = 10. SPH is tested at the larger sigma because on the square lattice with
-    p0 = 100 it is an elastic solid for the drop's sub-spacing deformations (T ~ 0.29 with no
-    surface tension at all): that stiffness shortens its period by -5.4 % at sigma = 4 and
-    -16 % at sigma = 1 (N = 60), but is a small share of the restoring force at sigma = 10
-    (+2.4 % here). With the paper's pressure force (16) SPH misses by +23 % at sigma = 10
-    (N = 60), so the test tells the two forms apart.
+  - oscillating drop (N = 40, sigma = 4, density ratio 1000): the mode-2 period is within 5 %
+    of Lamb's, for MFM and for SPH built with SPH_TRANSPORT_VELOCITY as the scene does
+    (+0.8 %). Without the transport velocity, on the square lattice with p0 = 100, SPH is an
+    elastic solid for the drop's sub-spacing deformations (T ~ 0.29 with no surface tension
+    at all) and misses by -5.4 % (Adami's 2010 force) or more (the paper's (16): +23 % at
+    sigma = 10, N = 60), so the test tells the forms apart.
 """
 
 import os
@@ -96,15 +94,14 @@ def test_one_and_two_ranks_agree(tmp_path):
     assert np.max(np.abs(ends[0]["Velocities"] - ends[1]["Velocities"])) < 1e-8
 
 
-OSC_N, OSC_PERIODS = 40, 2.5
-OSC_SIGMA = {"mfm": 4.0, "sph": 10.0}
-"""The reduced oscillating drop: 1600 particles, 2.5 periods; MFM at sigma = 4 (T = 0.115, +4.4 %,
-~100 CPU s), SPH at sigma = 10 (T = 0.0726, +2.4 %, ~20 CPU s)."""
+OSC_N, OSC_SIGMA, OSC_PERIODS = 40, 4.0, 2.5
+"""The reduced oscillating drop: 1600 particles, sigma = 4 (T = 0.115), 2.5 periods (MFM: +4.4 %,
+~100 CPU s; SPH: +0.8 %, ~30 CPU s)."""
 
 
 @pytest.fixture(scope="module", params=METHODS)
 def oscillating_run(request, tmp_path_factory):
-    """The oscillating drop at N = 40 over 2.5 Lamb periods of OSC_SIGMA: (method, metrics)."""
+    """The oscillating drop at N = 40, sigma = 4, over 2.5 Lamb periods: (method, metrics)."""
     from benchmarks.scenes import oscillating_droplet as scene
 
     tmp = tmp_path_factory.mktemp(f"osc_{request.param}")
@@ -112,15 +109,13 @@ def oscillating_run(request, tmp_path_factory):
         mp.setattr(scenes, "SCENES", tuple(scenes.SCENES) + tuple(s for s in DROPLET_SCENES
                                                                   if s not in scenes.SCENES))
         setup = droplet_setup(tmp, "oscillating_droplet", request.param, OSC_N,
-                              tmax=scene.end_time(OSC_SIGMA[request.param], 2, OSC_PERIODS),
-                              sigma=OSC_SIGMA[request.param])
+                              tmax=scene.end_time(OSC_SIGMA, 2, OSC_PERIODS), sigma=OSC_SIGMA)
         return request.param, run_scene(setup, timeout=900)
 
 
 def test_oscillation_period(oscillating_run):
     """The fitted mode-2 period is Lamb's (both densities) within 5 %, over at least two periods."""
     method, m = oscillating_run
-    sigma = OSC_SIGMA[method]
-    assert m["period_theory"] == pytest.approx(2 * np.pi * np.sqrt(1.001 * 0.2**3 / (6 * sigma)), rel=1e-12)
+    assert m["period_theory"] == pytest.approx(2 * np.pi * np.sqrt(1.001 * 0.2**3 / (6 * OSC_SIGMA)), rel=1e-12)
     assert m["periods_fitted"] >= 2.0
     assert abs(m["period_rel_error"]) < 0.05, (method, m["period"], m["period_theory"])

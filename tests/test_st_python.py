@@ -153,7 +153,7 @@ def test_sweep_plan():
     assert [(s.method, s.sigma) for s in setups] == [("mfm", 1.0), ("mfm", 4.0), ("sph", 1.0), ("sph", 4.0)]
     assert setups[1].tmax == pytest.approx(2.5 * droplet.lamb_period(4.0, 0.2, 1.0, 0.001, 2))
     assert len({s.run_dir for s in setups}) == 4
-    assert "SPH_DENSITY_WEIGHTED_PRESSURE" not in osc_flags(setups[0])  # an SPH option only
+    assert "SPH_TRANSPORT_VELOCITY" not in osc_flags(setups[0])  # an SPH option only
     args = parser.parse_args(["sweep", "square_droplet", "--method", "sph", "--no-surface-tension"])
     out, setups = sweep.plan(args)
     assert out.endswith("sweep_square_droplet_2d_N60_nost") and not setups[0].surface_tension
@@ -161,4 +161,4 @@ def test_sweep_plan():
     args = parser.parse_args(["sweep", "oscillating_droplet", "--method", "sph", "--sigma", "1", "--hdx", "3"])
     out, setups = sweep.plan(args)
     assert out.endswith("sweep_oscillating_droplet_2d_N120_hdx3") and setups[0].hdx == 3.0
-    assert "SPH_DENSITY_WEIGHTED_PRESSURE" in osc_flags(setups[0])
+    assert "SPH_TRANSPORT_VELOCITY" in osc_flags(setups[0])

@@ -6,9 +6,12 @@ period_rel_error, period_undamped (the fit with its damping put back), damping,
 periods_fitted, period_quarter (the same fit on the quarter-drop signal), and the time
 series; the run's signal and fit are drawn into run_dir/oscillation.png.
 
-SPH runs are built with SPH_DENSITY_WEIGHTED_PRESSURE (Adami et al. 2010's pressure force):
-at density ratio 1000 the paper's (16) misses the period by +18 % at sigma = 10 with 14400
-particles (hydro/sph/hydro_sph.h). The square drop (density ratio 1) keeps the paper's form.
+SPH runs are built with SPH_TRANSPORT_VELOCITY (Adami et al. 2010's pressure force on p - p0,
+and Adami et al. 2013's transport velocity for the uniform p0; hydro/sph/hydro_sph.h). At
+density ratio 1000 the paper's (16) misses the period by +18 % at sigma = 10 with 14400
+particles; the 2010 force alone by -3.4 %, and by -16 % at sigma = 1 (3600 particles), where
+p0 makes the particle lattice an elastic solid. The square drop (density ratio 1) and the
+KH jet keep the paper's SPH.
 
 Options read from the setup when present (benchmarks.sweep.SceneSetup carries them):
   sigma (default SIGMA) and surface_tension (default True). The end time the runner
@@ -39,8 +42,8 @@ from t = 0 gives +3.6 %, from T/4 or T/2 -0.5 %)."""
 
 
 def flags(setup):
-    """Config.sh flags: the capillary scenes' ones, and Adami's pressure force for SPH."""
-    extra = ["SPH_DENSITY_WEIGHTED_PRESSURE"] if setup.method == "sph" else []
+    """Config.sh flags: the capillary scenes' ones, and Adami's transport velocity for SPH."""
+    extra = ["SPH_TRANSPORT_VELOCITY"] if setup.method == "sph" else []
     return capillary.flags(setup) + extra
 
 

@@ -354,4 +354,11 @@ static inline void hydro_end_force(struct particles *P, const struct run_params 
     (void)P, (void)rp, (void)i;
 }
 
+/* Particles move with the fluid. */
+static inline double hydro_drift_velocity(const struct particles *P, size_t i, int k, double dt)
+{
+    (void)dt;
+    return P->vel[i][k];
+}
+
 #endif

@@ -13,6 +13,19 @@
  * At density ratio 1000 the paper's form misses Lamb's drop period by +18 % at sigma = 10
  * (14400 particles, +23 % at 3600: it does not converge); this one gives -3.4 %, the rest
  * being the lattice's elasticity under p0 (see tests/test_st_droplets.py).
+ *
+ * SPH_TRANSPORT_VELOCITY (Adami, Hu & Adams 2013) removes that elasticity. With p0 > 0,
+ * the force of the uniform part of the pressure, -p0 sum_j (V_i^2 + V_j^2) grad_i W_ij,
+ * vanishes on a regular arrangement and pushes the particles back towards one: the
+ * particle set is an elastic solid for deformations under a spacing (the oscillating
+ * drop at 3600 particles, sigma = 1, T 16 % short). Here the momentum equation takes
+ * Adami's form with p - p0 only, and that uniform part moves the particles instead:
+ *   du_i/dt = -(1/m_i) sum_j (V_i^2 + V_j^2) (p~_ij - p0) grad_i W_ij + viscosity,
+ *   dx_i/dt = u_i + dt/2 b_i,   b_i = -(p0/m_i) sum_j (V_i^2 + V_j^2) grad_i W_ij,
+ * so p0 keeps the particles ordered (no tensile clumping) without acting on the flow.
+ * Adami's extra stress rho u (u~ - u) is left out: second order in the shift. The shift
+ * moves no momentum (the particles carry their velocities); it is recomputed with the
+ * forces, so restarts stay exact. Drop period at sigma = 1: +2.5 % (3600 particles). 
  * grad_i W_ij is the mean of the gradients with H_i and H_j, so every pair term is
  * antisymmetric and momentum is conserved to round-off. */
 #ifndef MFMSPH_HYDRO_SPH_H
@@ -25,7 +38,9 @@
 #include "particles.h"
 #include "runparams.h"
 
-#ifdef SPH_DENSITY_WEIGHTED_PRESSURE
+#if defined(SPH_TRANSPORT_VELOCITY)
+#define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17, Adami et al. 2013 transport velocity)"
+#elif defined(SPH_DENSITY_WEIGHTED_PRESSURE)
 #define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17, Adami et al. 2010 pressure force)"
 #else
 #define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17)"
@@ -37,6 +52,9 @@ struct hydro_part {
     double V;     /* volume m / rho [length^d], from the density loop */
     double m_inv; /* 1 / m [1/mass] */
     double div_v; /* SPH estimate of the velocity divergence [1/time] (a diagnostic) */
+#ifdef SPH_TRANSPORT_VELOCITY
+    double shift[3]; /* b_i = -(p0/m_i) sum_j (V_i^2 + V_j^2) grad_i W_ij [length/time^2] */
+#endif
 };
 
 /* Nothing to add to the engine's kernel sum. */
@@ -85,7 +103,11 @@ static inline void hydro_init_force(struct particles *P, const struct run_params
 {
     (void)rp;
     P->acc[i][0] = P->acc[i][1] = P->acc[i][2] = 0.0;
-    ((struct hydro_part *)P->hydro)[i].div_v = 0.0;
+    struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
+    hp->div_v = 0.0;
+#ifdef SPH_TRANSPORT_VELOCITY
+    hp->shift[0] = hp->shift[1] = hp->shift[2] = 0.0;
+#endif
 }
 
 /* Pressure (16) and viscous (17) accelerations of pair (i, j). */
@@ -97,7 +119,15 @@ static inline void hydro_force_pair(struct particles *P, const struct run_params
     /* grad_i W_ij = gbar * (x_i - x_j): mean of the two kernels' gradients */
     const double gbar = 0.5 * (g->dWi + g->dWj) * g->r_inv;
     /* pressure force on i per unit dx: eq. (16) times -V_i, or Adami's form */
-#ifdef SPH_DENSITY_WEIGHTED_PRESSURE
+#ifdef SPH_TRANSPORT_VELOCITY
+    const double ri = P->rho[i], rj = P->rho[j], p0 = rp->BackgroundPressure;
+    const double vv = (Vi * Vi + Vj * Vj) * gbar;
+    const double fp = -vv * (rj * (P->pressure[i] - p0) + ri * (P->pressure[j] - p0)) / (ri + rj);
+    for (int k = 0; k < DIM; k++) {
+        hp[i].shift[k] -= p0 * vv * hp[i].m_inv * g->dx[k];
+        if (both) hp[j].shift[k] += p0 * vv * hp[j].m_inv * g->dx[k];
+    }
+#elif defined(SPH_DENSITY_WEIGHTED_PRESSURE)
     const double ri = P->rho[i], rj = P->rho[j];
     const double fp = -(Vi * Vi + Vj * Vj) * (rj * P->pressure[i] + ri * P->pressure[j]) / (ri + rj) * gbar;
 #else
@@ -128,6 +158,17 @@ static inline void hydro_force_pair(struct particles *P, const struct run_params
 static inline void hydro_end_force(struct particles *P, const struct run_params *rp, size_t i)
 {
     (void)P, (void)rp, (void)i;
+}
+
+/* Velocity component k that particle i drifts with over a step dt: u, or the transport velocity. */
+static inline double hydro_drift_velocity(const struct particles *P, size_t i, int k, double dt)
+{
+#ifdef SPH_TRANSPORT_VELOCITY
+    return P->vel[i][k] + 0.5 * dt * ((const struct hydro_part *)P->hydro)[i].shift[k];
+#else
+    (void)dt;
+    return P->vel[i][k];
+#endif
 }
 
 #endif

@@ -1,0 +1,7 @@
+# test configuration sph2d_tv: SPH with Adami et al. (2013) transport velocity
+HYDRO_SPH
+SPH_TRANSPORT_VELOCITY
+BOX_SPATIAL_DIMENSION=2
+BOX_PERIODIC
+KERNEL_FUNCTION=7
+VISCOSITY
