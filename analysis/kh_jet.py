@@ -8,6 +8,8 @@ Per snapshot:
   uy_rms_gas       RMS of u_y over gas particles (m/s): the magnitude the paper's Fig. 5 shows;
   ke_gas           gas kinetic energy sum 1/2 m |u|^2 (J; per metre of depth in 2D);
   ke_gas_transverse  the same with u_y, u_z only (J);
+  ke_small_scale   kinetic energy of all particles' velocity about its kernel-smoothed field
+                   (the smoothing of uy_noise_gas, every component): 1/2 sum m |u - u~|^2 (J);
   interface        interface length (2D, m; per metre depth: m^2/m) or area (3D, m^2) of
                    the 0.5 level of the gridded liquid fraction (marching squares in 2D,
                    the co-area integral of |grad f| in 3D);
@@ -16,6 +18,11 @@ Per snapshot:
   fragments        friends-of-friends clusters of liquid particles (analysis.fragments).
 From conservation.txt, per step: the total kinetic energy E(t) and the energy dissipated
 E(0) - E(t) (isothermal flow: kinetic energy is what viscosity and the scheme remove).
+resolved_energy_lost_fraction = 1 - E_r(t) / E_r(0), E_r = E - ke_small_scale the kinetic
+energy of the kernel-resolved flow: what has left it, dissipated or parked in particle noise
+on its way to being dissipated (the paper's "dissipation due to small scale velocity noise");
+a scheme whose noise holds energy looks less dissipative by E(t) alone. (At t = 0 the jet's
+shear layers, a few spacings thick, put 0.2 % of E into ke_small_scale at N = 100.)
 
 The equivalent radius: liquid volume sum m/rho in each lattice column along x (width dx)
 and each of SECTORS azimuthal sectors about the jet axis (2D: the upper and lower half)
@@ -84,6 +91,19 @@ def velocity_noise(snap, dims, N, hdx=NOISE_HDX):
     gas = snap["CompositionType"] == GAS_PHASE
     return (float(np.sqrt(np.mean((uy[gas] - smooth[gas]) ** 2))),
             float(np.sqrt(np.mean(uy[gas] ** 2))))
+
+
+def small_scale_kinetic_energy(snap, dims, N, hdx=NOISE_HDX):
+    """Return 1/2 sum m |u - u~|^2 over all particles (J), u~ the kernel-smoothed velocity."""
+    pos = snap["Coordinates"][:, :dims]
+    volume = snap["Masses"] / snap["Density"]
+    H = support_over_h(KERNEL, dims) * hdx * BOX_SIZE / N
+    total = 0.0
+    for k in range(dims):
+        u = snap["Velocities"][:, k]
+        du = u - smoothed_at_particles(pos, u, volume, snap["box_size"], H, dims)
+        total += 0.5 * float(np.sum(snap["Masses"] * du * du))
+    return total
 
 
 def gas_kinetic_energy(snap, dims):
@@ -260,6 +280,7 @@ def snapshot_metrics(snap, dims, N):
         "uy_rms_gas": rms,
         "ke_gas": ke,
         "ke_gas_transverse": ke_t,
+        "ke_small_scale": small_scale_kinetic_energy(snap, dims, N),
         "interface": interface_measure(snap, dims, N),
         "wave_amplitude": amp,
         "wave_wavelength": wavelength,
@@ -291,7 +312,7 @@ def nearest_snapshot(times, target, tolerance):
     return k if abs(times[k] - target) <= tolerance else None
 
 
-SCALAR_KEYS = ("uy_noise_gas", "uy_rms_gas", "ke_gas", "ke_gas_transverse", "interface",
+SCALAR_KEYS = ("uy_noise_gas", "uy_rms_gas", "ke_gas", "ke_gas_transverse", "ke_small_scale", "interface",
                "wave_amplitude", "wave_wavelength", "fragments", "fragments_displayed",
                "solitary_particles", "largest_cluster_fraction")
 """Per-snapshot numbers that also appear as scalars (final, and at the paper's times)."""
@@ -301,7 +322,7 @@ def analyse(outdir, dims, N):
     """Return the jet metrics: per-snapshot series, scalars at the end and at the paper's times.
 
     Top-level scalars: <key>_final for SCALAR_KEYS, energy_dissipated_fraction_final,
-    interface_initial. "at_times" maps each paper output time the run reached ("0.3 ms") to
+    resolved_energy_lost_fraction_final, interface_initial. "at_times" maps each paper output time the run reached ("0.3 ms") to
     that snapshot's scalars; "series" holds the per-snapshot lists; "energy" the per-step
     kinetic energy of conservation.txt."""
     paths = list_snapshots(outdir)
@@ -316,6 +337,14 @@ def analyse(outdir, dims, N):
     result["interface_initial"] = rows[0]["interface"]
     result["interface_growth_final"] = rows[-1]["interface"] / rows[0]["interface"]
     result["energy_dissipated_fraction_final"] = energy["dissipated_fraction"][-1]
+    e0 = energy["kinetic_energy"][0]
+
+    def resolved_lost(k):
+        e = float(np.interp(times[k], energy["times"], energy["kinetic_energy"]))
+        return 1.0 - (e - rows[k]["ke_small_scale"]) / (e0 - rows[0]["ke_small_scale"])
+
+    series["resolved_energy_lost_fraction"] = [resolved_lost(k) for k in range(len(rows))]
+    result["resolved_energy_lost_fraction_final"] = series["resolved_energy_lost_fraction"][-1]
     spacing = float(np.median(np.diff(times))) if len(times) > 1 else 0.0
     at = {}
     for target in OUTPUT_TIMES:
@@ -324,6 +353,7 @@ def analyse(outdir, dims, N):
             at[f"{target * 1e3:g} ms"] = {key: rows[k][key] for key in SCALAR_KEYS}
             at[f"{target * 1e3:g} ms"]["energy_dissipated_fraction"] = float(
                 np.interp(times[k], energy["times"], energy["dissipated_fraction"]))
+            at[f"{target * 1e3:g} ms"]["resolved_energy_lost_fraction"] = series["resolved_energy_lost_fraction"][k]
     result["at_times"] = at
     result["series"] = series
     result["energy"] = energy

@@ -77,3 +77,20 @@ def test_metrics_of_the_initial_jet():
     assert row["uy_noise_gas"] < 0.25 * row["uy_rms_gas"]
     gas = p.phase == 1
     assert row["ke_gas"] == pytest.approx(0.5 * np.sum(p.mass[gas] * np.sum(p.vel[gas] ** 2, axis=1)))
+
+
+def test_small_scale_energy_of_uniform_flow_and_of_a_checkerboard():
+    """1/2 sum m |u - u~|^2: zero for a uniform flow (the Shepard average reproduces a
+    constant exactly); for a lattice checkerboard of +-d on top of it, the kernel average of
+    the checkerboard is nearly zero, so the energy is 1/2 sum m d^2 within a few per cent."""
+    N, L = 32, 4e-3
+    snap = particle_snapshot(N, 2, lambda pos: pos[:, 1] < 0.5 * L)
+    snap["Velocities"][:, 0] = 7.0
+    assert metrics.small_scale_kinetic_energy(snap, 2, N) < 1e-20
+    ij = np.rint(snap["Coordinates"][:, :2] / (L / N) - 0.5).astype(int)
+    d = 0.3 * np.where((ij[:, 0] + ij[:, 1]) % 2 == 0, 1.0, -1.0)
+    snap["Velocities"][:, 1] = d
+    expected = 0.5 * np.sum(snap["Masses"] * d * d)
+    got = metrics.small_scale_kinetic_energy(snap, 2, N)
+    print(f"checkerboard: {got:.4e} of {expected:.4e}")
+    assert got == pytest.approx(expected, rel=0.05)

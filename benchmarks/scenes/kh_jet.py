@@ -108,6 +108,8 @@ TABLE_ROWS = (
     ("uy_rms_gas", "gas u_y RMS (m/s)"),
     ("ke_gas_transverse", "gas transverse kinetic energy (J)"),
     ("energy_dissipated_fraction", "kinetic energy dissipated (fraction of E0)"),
+    ("ke_small_scale", "kinetic energy about the kernel-smoothed velocity (J)"),
+    ("resolved_energy_lost_fraction", "kinetic energy lost by the kernel-resolved flow (fraction)"),
     ("interface", "interface length (m) / area (m^2)"),
     ("wave_amplitude", "dominant wave amplitude (m)"),
     ("wave_wavelength", "dominant wavelength (m)"),
@@ -132,7 +134,7 @@ def compare_tables(runs):
         tables.append((f"Jet metrics at t = {t}", header, rows))
     final = []
     for key, text in TABLE_ROWS:
-        name = "energy_dissipated_fraction_final" if key == "energy_dissipated_fraction" else f"{key}_final"
+        name = f"{key}_final"
         final.append([text] + [m.get(name) for _, _, m in runs])
     ends = {f"{m.get('time_final', float('nan')) * 1e3:.4g} ms" for _, _, m in runs}
     tables.append((f"Jet metrics at the end (t = {', '.join(sorted(ends))})", header, final))
