@@ -4,6 +4,8 @@
  *   viscosity    a_i = sum_j 2 (d+2) m_j (nu_i+nu_j)/(rho_i+rho_j)
  *                      (u_ij . r_ij)/(r_ij^2 + 0.01 h_ij^2) grad_i W_ij   (Szewc et al. 2012)
  * with V = m / rho. The paper's "0.01h" regulariser is taken as 0.01 h^2 (dimensions).
+ * grad_i W_ij is the mean of the gradients with H_i and H_j, so every pair term is
+ * antisymmetric and momentum is conserved to round-off.
  *
  * SPH_DENSITY_WEIGHTED_PRESSURE replaces the pressure force by Adami, Hu & Adams (2010)'s
  *   F_i = -sum_j (V_i^2 + V_j^2) p~_ij grad_i W_ij,   p~_ij = (rho_j p_i + rho_i p_j) / (rho_i + rho_j),
@@ -25,9 +27,7 @@
  * so p0 keeps the particles ordered (no tensile clumping) without acting on the flow.
  * Adami's extra stress rho u (u~ - u) is left out: second order in the shift. The shift
  * moves no momentum (the particles carry their velocities); it is recomputed with the
- * forces, so restarts stay exact. Drop period at sigma = 1: +2.5 % (3600 particles). 
- * grad_i W_ij is the mean of the gradients with H_i and H_j, so every pair term is
- * antisymmetric and momentum is conserved to round-off. */
+ * forces, so restarts stay exact. Drop period at sigma = 1: +2.5 % (3600 particles). */
 #ifndef MFMSPH_HYDRO_SPH_H
 #define MFMSPH_HYDRO_SPH_H
 
@@ -119,17 +119,19 @@ static inline void hydro_force_pair(struct particles *P, const struct run_params
     /* grad_i W_ij = gbar * (x_i - x_j): mean of the two kernels' gradients */
     const double gbar = 0.5 * (g->dWi + g->dWj) * g->r_inv;
     /* pressure force on i per unit dx: eq. (16) times -V_i, or Adami's form */
-#ifdef SPH_TRANSPORT_VELOCITY
-    const double ri = P->rho[i], rj = P->rho[j], p0 = rp->BackgroundPressure;
+#if defined(SPH_TRANSPORT_VELOCITY) || defined(SPH_DENSITY_WEIGHTED_PRESSURE)
+    const double ri = P->rho[i], rj = P->rho[j];
     const double vv = (Vi * Vi + Vj * Vj) * gbar;
-    const double fp = -vv * (rj * (P->pressure[i] - p0) + ri * (P->pressure[j] - p0)) / (ri + rj);
+#ifdef SPH_TRANSPORT_VELOCITY
+    const double p0 = rp->BackgroundPressure; /* moves the particles instead (shift) */
     for (int k = 0; k < DIM; k++) {
         hp[i].shift[k] -= p0 * vv * hp[i].m_inv * g->dx[k];
         if (both) hp[j].shift[k] += p0 * vv * hp[j].m_inv * g->dx[k];
     }
-#elif defined(SPH_DENSITY_WEIGHTED_PRESSURE)
-    const double ri = P->rho[i], rj = P->rho[j];
-    const double fp = -(Vi * Vi + Vj * Vj) * (rj * P->pressure[i] + ri * P->pressure[j]) / (ri + rj) * gbar;
+#else
+    const double p0 = 0.0;
+#endif
+    const double fp = -vv * (rj * (P->pressure[i] - p0) + ri * (P->pressure[j] - p0)) / (ri + rj);
 #else
     const double fp = -Vi * Vj * (P->pressure[i] + P->pressure[j]) * gbar;
 #endif
