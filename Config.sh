@@ -23,7 +23,7 @@ VISCOSITY                       # Newtonian viscosity, PhaseDynamicViscosity per
                                 # (density ratio 1000, see hydro/sph/hydro_sph.h)
 #SPH_TRANSPORT_VELOCITY         # SPH only: Adami et al. (2013) transport velocity: the momentum equation
                                 # sees p - p0, the uniform p0 only moves the particles (no lattice
-                                # elasticity); the oscillating drop uses it
+                                # elasticity); the oscillating drop uses it. Unstable on the KH jet.
 
 # ---- parallelism ----
 #OPENMP                        # threads inside each MPI rank (set OMP_NUM_THREADS)

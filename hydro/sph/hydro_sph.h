@@ -27,7 +27,9 @@
  * so p0 keeps the particles ordered (no tensile clumping) without acting on the flow.
  * Adami's extra stress rho u (u~ - u) is left out: second order in the shift. The shift
  * moves no momentum (the particles carry their velocities); it is recomputed with the
- * forces, so restarts stay exact. Drop period at sigma = 1: +2.5 % (3600 particles). */
+ * forces, so restarts stay exact. Drop period at sigma = 1: +2.5 % (3600 particles).
+ * Not a general fix: on the KH jet (N = 64, to 0.1 ms) it is unstable, the kinetic energy
+ * growing tenfold (the paper's form: 1.4 % dissipated), so that scene does not use it. */
 #ifndef MFMSPH_HYDRO_SPH_H
 #define MFMSPH_HYDRO_SPH_H
 
