@@ -68,42 +68,49 @@ SERIES_POINTS = 400
 def smoothed_at_particles(pos, values, volume, box_size, H, dims):
     """Return sum_j V_j W_ij f_j / sum_j V_j W_ij at every particle (self included).
 
-    pos: (n, dims); values: (n,) f; volume: (n,) V; H: kernel support radius (length)."""
+    pos: (n, dims); values: (n,) or (n, k) f, every column smoothed with one pair search;
+    volume: (n,) V; H: kernel support radius (length)."""
     i, j, d = pairs_within(pos, box_size, H)
     w = kernel_value(KERNEL, dims, np.sqrt(np.einsum("ij,ij->i", d, d)), H)
     w0 = float(kernel_value(KERNEL, dims, 0.0, H))
-    num = volume * w0 * values
-    den = volume * w0
-    num += np.bincount(i, weights=volume[j] * w * values[j], minlength=len(pos))
-    num += np.bincount(j, weights=volume[i] * w * values[i], minlength=len(pos))
-    den += np.bincount(i, weights=volume[j] * w, minlength=len(pos))
-    den += np.bincount(j, weights=volume[i] * w, minlength=len(pos))
-    return num / den
+    n = len(pos)
+    den = volume * w0 + np.bincount(i, weights=volume[j] * w, minlength=n) \
+        + np.bincount(j, weights=volume[i] * w, minlength=n)
+    columns = values.reshape(n, -1)
+    out = np.empty(columns.shape)
+    for c in range(columns.shape[1]):
+        f = columns[:, c]
+        num = volume * w0 * f
+        num += np.bincount(i, weights=volume[j] * w * f[j], minlength=n)
+        num += np.bincount(j, weights=volume[i] * w * f[i], minlength=n)
+        out[:, c] = num / den
+    return out.reshape(values.shape)
 
 
-def velocity_noise(snap, dims, N, hdx=NOISE_HDX):
-    """Return (uy_noise_gas, uy_rms_gas) (m/s); see the module docstring."""
-    pos = snap["Coordinates"][:, :dims]
-    uy = snap["Velocities"][:, 1]
-    volume = snap["Masses"] / snap["Density"]
+def smoothed_velocity(snap, dims, N, hdx=NOISE_HDX):
+    """Return (u, u~): the velocities (n, dims) and their kernel-smoothed field (h = hdx L/N)."""
+    u = snap["Velocities"][:, :dims]
     H = support_over_h(KERNEL, dims) * hdx * BOX_SIZE / N
-    smooth = smoothed_at_particles(pos, uy, volume, snap["box_size"], H, dims)
+    volume = snap["Masses"] / snap["Density"]
+    return u, smoothed_at_particles(snap["Coordinates"][:, :dims], u, volume, snap["box_size"], H, dims)
+
+
+def velocity_noise(snap, dims, N, hdx=NOISE_HDX, smoothed=None):
+    """Return (uy_noise_gas, uy_rms_gas) (m/s); see the module docstring.
+
+    smoothed: (u, u~) of smoothed_velocity when the caller has it already."""
+    u, smooth = smoothed or smoothed_velocity(snap, dims, N, hdx)
     gas = snap["CompositionType"] == GAS_PHASE
-    return (float(np.sqrt(np.mean((uy[gas] - smooth[gas]) ** 2))),
-            float(np.sqrt(np.mean(uy[gas] ** 2))))
+    return (float(np.sqrt(np.mean((u[gas, 1] - smooth[gas, 1]) ** 2))),
+            float(np.sqrt(np.mean(u[gas, 1] ** 2))))
 
 
-def small_scale_kinetic_energy(snap, dims, N, hdx=NOISE_HDX):
-    """Return 1/2 sum m |u - u~|^2 over all particles (J), u~ the kernel-smoothed velocity."""
-    pos = snap["Coordinates"][:, :dims]
-    volume = snap["Masses"] / snap["Density"]
-    H = support_over_h(KERNEL, dims) * hdx * BOX_SIZE / N
-    total = 0.0
-    for k in range(dims):
-        u = snap["Velocities"][:, k]
-        du = u - smoothed_at_particles(pos, u, volume, snap["box_size"], H, dims)
-        total += 0.5 * float(np.sum(snap["Masses"] * du * du))
-    return total
+def small_scale_kinetic_energy(snap, dims, N, hdx=NOISE_HDX, smoothed=None):
+    """Return 1/2 sum m |u - u~|^2 over all particles (J), u~ the kernel-smoothed velocity.
+
+    smoothed: (u, u~) of smoothed_velocity when the caller has it already."""
+    u, smooth = smoothed or smoothed_velocity(snap, dims, N, hdx)
+    return 0.5 * float(np.sum(snap["Masses"] * np.sum((u - smooth) ** 2, axis=1)))
 
 
 def gas_kinetic_energy(snap, dims):
@@ -270,7 +277,8 @@ def dominant_wave(eta, box_size):
 
 def snapshot_metrics(snap, dims, N):
     """Return the per-snapshot metrics of the module docstring as a dict."""
-    noise, rms = velocity_noise(snap, dims, N)
+    smoothed = smoothed_velocity(snap, dims, N)  # one pair search for both noise metrics
+    noise, rms = velocity_noise(snap, dims, N, smoothed=smoothed)
     ke, ke_t = gas_kinetic_energy(snap, dims)
     amp, wavelength, modes = dominant_wave(equivalent_radius(snap, dims, N), snap["box_size"])
     _, frag = snapshot_fragments(snap, dims, LIQUID_PHASE, LINK_DX, MIN_DISPLAY_SIZE)
@@ -280,7 +288,7 @@ def snapshot_metrics(snap, dims, N):
         "uy_rms_gas": rms,
         "ke_gas": ke,
         "ke_gas_transverse": ke_t,
-        "ke_small_scale": small_scale_kinetic_energy(snap, dims, N),
+        "ke_small_scale": small_scale_kinetic_energy(snap, dims, N, smoothed=smoothed),
         "interface": interface_measure(snap, dims, N),
         "wave_amplitude": amp,
         "wave_wavelength": wavelength,
