@@ -18,8 +18,9 @@ import subprocess
 import numpy as np
 import pytest
 
-from tests.cbuild import REPO
-from tests.engine_run import run_case
+from tests.cbuild import REPO, mpirun
+from tests.engine_run import binary, read_sorted, run_case
+from tests.test_engine_ranks import PHASES, disordered_flow
 from tests.test_mfm_runs import DROP_PHASES, P0, conservation, drop_ic, last_snapshot
 
 pytestmark = pytest.mark.skipif(shutil.which("mpicc") is None, reason="mpicc not found")
@@ -78,10 +79,6 @@ def test_flag_refused_for_mfm(tmp_path, flag):
 def test_transport_velocity_restart_is_bitwise(tmp_path):
     """The shift is recomputed with the forces, so a run stopped by TimeLimitCPU and resumed
     ends bit for bit where the uninterrupted one ends (2 ranks, disordered two-phase flow)."""
-    from tests.cbuild import mpirun
-    from tests.engine_run import binary, read_sorted
-    from tests.test_engine_ranks import PHASES, disordered_flow
-
     def case(tmp, **extra):
         pos, vel, mass, phase, H = disordered_flow(n_side=40)
         proc, out = run_case(tmp, "sph2d_tv", pos, vel, mass, phase, H, nranks=2, tmax=0.06, dt_snap=0.02,
