@@ -350,18 +350,24 @@ PARALLEL_FOR
     timer_add(S, T_FORCE, t0);
 }
 
-/* First non-finite quantity of particle i, or NULL. */
-static const char *nonfinite_quantity(const struct particles *P, size_t i)
+/* The quantities a step computes, in the order it computes them. */
+static const char *const STEP_QUANTITY[] = {"position", "smoothing length", "density", "pressure", "acceleration",
+                                             "velocity"};
+enum { N_STEP_QUANTITY = sizeof STEP_QUANTITY / sizeof STEP_QUANTITY[0] };
+
+/* Index into STEP_QUANTITY of particle i's first non-finite quantity, or N_STEP_QUANTITY. */
+static int nonfinite_quantity(const struct particles *P, size_t i)
 {
-    for (int k = 0; k < 3; k++) {
-        if (!isfinite(P->pos[i][k])) return "position";
-        if (!isfinite(P->vel[i][k])) return "velocity";
-        if (!isfinite(P->acc[i][k])) return "acceleration";
-    }
-    if (!isfinite(P->rho[i]) || !(P->rho[i] > 0.0)) return "density";
-    if (!isfinite(P->pressure[i])) return "pressure";
-    if (!isfinite(P->H[i])) return "smoothing length";
-    return NULL;
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(P->pos[i][k])) return 0;
+    if (!isfinite(P->H[i])) return 1;
+    if (!isfinite(P->rho[i]) || !(P->rho[i] > 0.0)) return 2;
+    if (!isfinite(P->pressure[i])) return 3;
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(P->acc[i][k])) return 4;
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(P->vel[i][k])) return 5;
+    return N_STEP_QUANTITY;
 }
 
 /* Stop the run cleanly: report on the first rank that saw the problem, write a
@@ -382,16 +388,24 @@ static int fail_run(struct sim *S, int mine, const char *msg)
     return 3;
 }
 
-/* Any non-finite value among the local particles stops the run, naming step, particle and quantity. */
+/* Any non-finite value among the particles stops the run, naming step, particle and
+ * quantity. The particle named is one whose failure comes earliest in the step's chain
+ * (an infinite pressure, not the NaN accelerations it gives its neighbours), on any rank. */
 static int check_finite(struct sim *S)
 {
     const struct particles *P = &S->P;
+    int first = N_STEP_QUANTITY;
+    size_t i = 0;
+    for (size_t j = 0; j < P->n_local && first > 0; j++) {
+        const int q = nonfinite_quantity(P, j);
+        if (q < first) first = q, i = j;
+    }
+    int global_first;
+    MPI_Allreduce(&first, &global_first, 1, MPI_INT, MPI_MIN, S->comm);
+    if (global_first == N_STEP_QUANTITY) return 0;
+    const int mine = first == global_first;
     char msg[ERRLEN] = "";
-    int bad = 0;
-    for (size_t i = 0; i < P->n_local && !bad; i++) {
-        const char *q = nonfinite_quantity(P, i);
-        if (!q) continue;
-        bad = 1;
+    if (mine) {
         /* a summary of the neighbours, by brute force: this is the failure path */
         int nngb = 0, nother = 0;
         double rmin = INFINITY;
@@ -408,13 +422,11 @@ static int check_finite(struct sim *S)
         snprintf(msg, sizeof msg,
                  "step %ld, t = %.9g: particle ID %llu has a non-finite %s (x = %g %g %g, v = %g %g %g, a = %g %g %g, "
                  "rho = %g, p = %g, H = %g, phase %d; %d neighbours, %d of another phase, nearest at %g)",
-                 S->step, S->t, (unsigned long long)P->id[i], q, P->pos[i][0], P->pos[i][1], P->pos[i][2],
-                 P->vel[i][0], P->vel[i][1], P->vel[i][2], P->acc[i][0], P->acc[i][1], P->acc[i][2], P->rho[i],
-                 P->pressure[i], P->H[i], P->phase[i], nngb, nother, rmin);
+                 S->step, S->t, (unsigned long long)P->id[i], STEP_QUANTITY[first], P->pos[i][0], P->pos[i][1],
+                 P->pos[i][2], P->vel[i][0], P->vel[i][1], P->vel[i][2], P->acc[i][0], P->acc[i][1], P->acc[i][2],
+                 P->rho[i], P->pressure[i], P->H[i], P->phase[i], nngb, nother, rmin);
     }
-    int any;
-    MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, S->comm);
-    return any ? fail_run(S, bad, msg) : 0;
+    return fail_run(S, mine, msg);
 }
 
 /* Density, gradients and forces at the current positions; 0 or the exit status of a failure. */

@@ -57,7 +57,8 @@ def test_nonfinite_pressure_stops_with_step_particle_and_quantity(tmp_path):
     proc, out = run_case(tmp_path, "sph2d", pos, vel, mass, phase, H, tmax=0.1, dt_snap=0.01,
                          phases=[(1e-7, 10.0, 100.0, 0.01)])
     assert proc.returncode == 3, proc.stderr
-    assert "step 0" in proc.stderr and "particle ID" in proc.stderr and "non-finite" in proc.stderr
+    assert "step 0" in proc.stderr and "particle ID" in proc.stderr
+    assert "non-finite pressure" in proc.stderr  # the cause, not the NaN acceleration it gives
     assert "neighbours" in proc.stderr
     assert (out / "snapshot_failed_step0.hdf5").exists()
     assert '"status": "failed' in (out / "run_summary.json").read_text()
