@@ -3,7 +3,7 @@
   fig1_square_droplet(panels, path)     paper Fig. 1: particles coloured by phase at t = 0 and
                                         at equilibrium, one row per method
   fig2_period_vs_sigma(results, path)   paper Fig. 2: oscillation period against sigma for each
-                                        method with Lamb's curve
+                                        method with Lamb's curve, and the error against it
   fig_oscillation(times, signal, path)  one run's semi-axis signal and its fit (diagnostic)
   fig_oscillation_compare(runs, path)   several runs' signals, time in Lamb periods
 
@@ -73,28 +73,39 @@ def fig1_square_droplet(panels, path, dims=2, zoom=0.45):
     return path
 
 
-def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.001, dims=2):
-    """Draw paper Fig. 2 to `path`.
+def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.001, dims=2, tolerance=0.03):
+    """Draw paper Fig. 2 to `path`, with the error against Lamb below it.
 
-    results: {method label: [(sigma, period), ...]}. The solid curve is Lamb's mode-2 period
-    with both densities; the dashed one the paper's eq. (21), its rho_outer -> 0 limit."""
-    fig, ax = plt.subplots(figsize=(5.5, 4.0))
+    results: {method label: [(sigma, period), ...]}. Top: the periods, Lamb's mode-2 period
+    with both densities (solid) and the paper's eq. (21), its rho_outer -> 0 limit (dashed), on
+    log axes as in the paper. Bottom: (T - T_Lamb) / T_Lamb in per cent with the band
+    +-tolerance shaded: on the log panel a few per cent is hard to see."""
+    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(5.5, 6.0), sharex=True, gridspec_kw={"height_ratios": (3, 2)})
     sig_all = [s for pts in results.values() for s, _ in pts]
     s_grid = np.geomspace(0.8 * min(sig_all), 1.25 * max(sig_all), 200)
     ax.plot(s_grid, [lamb_period(s, radius, rho_drop, rho_outer, dims) for s in s_grid], "k-",
             label=r"Lamb, $\rho_d+\rho_o$")
     ax.plot(s_grid, [lamb_period(s, radius, rho_drop, 0.0, dims) for s in s_grid], "k--", lw=0.8,
             label=r"eq. (21), $\rho_o \to 0$")
+    ax_err.axhspan(-100.0 * tolerance, 100.0 * tolerance, color="0.9", label=f"$\\pm${100 * tolerance:g} %")
+    ax_err.axhline(0.0, color="k", lw=0.8)
     markers = iter(("o", "s", "^", "D", "v"))
     for label, pts in results.items():
         pts = sorted(pts)
-        ax.plot([s for s, _ in pts], [p for _, p in pts], next(markers), mfc="none", label=label)
+        marker = next(markers)
+        line = ax.plot([s for s, _ in pts], [p for _, p in pts], marker, mfc="none", label=label)[0]
+        errors = [100.0 * (p / lamb_period(s, radius, rho_drop, rho_outer, dims) - 1.0) for s, p in pts]
+        ax_err.plot([s for s, _ in pts], errors, marker + "-", mfc="none", lw=0.6, color=line.get_color(),
+                    label=label)
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel(r"surface tension $\sigma$")
     ax.set_ylabel("oscillation period T")
     ax.legend(fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
+    ax_err.set_xlabel(r"surface tension $\sigma$")
+    ax_err.set_ylabel(r"$T / T_{\rm Lamb} - 1$ (%)")
+    ax_err.legend(fontsize=8, ncol=3)
+    ax_err.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=150)
     plt.close(fig)
@@ -167,7 +178,8 @@ def main(argv=None):
             sweep = json.load(f)
         results = {}
         for run in sweep["runs"]:
-            results.setdefault(run["method"].upper(), []).append((run["sigma"], run["period"]))
+            if run.get("period") is not None:  # runs not run or failed have no period
+                results.setdefault(run["method"].upper(), []).append((run["sigma"], run["period"]))
         fig2_period_vs_sigma(results, args.output, dims=sweep.get("dims", 2))
     print(args.output)
     return 0
