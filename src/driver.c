@@ -659,6 +659,11 @@ static int resume_setup(struct sim *S, int periodic)
         fprintf(stderr, "error: cannot reopen the logs in OutputDir '%s'\n", S->rp.OutputDir);
         return 1;
     }
+    S->L.cpu_before = rs.cpu_seconds;
+    S->L.wall_before = rs.wall_seconds;
+    S->L.step_start = rs.step;
+    S->L.t_start = rs.t;
+    memcpy(S->L.t_total, rs.phase_seconds, sizeof S->L.t_total);
     S->last_restart = MPI_Wtime();
     if (S->rank == 0)
         printf("resumed %lld particles at step %ld, t = %.9g, from %s/restartfiles\n", S->ntot, S->step, S->t,
@@ -711,6 +716,7 @@ static int setup(struct sim *S, const char *paramfile)
         return 1;
     }
     S->t = S->rp.TimeBegin;
+    S->L.t_start = S->t;
     S->step = 0;
     S->last_restart = MPI_Wtime();
     const double hmax = global_max_H(S);
@@ -723,9 +729,16 @@ static int setup(struct sim *S, const char *paramfile)
 
 /* ------------------------------------------------------------- the run */
 
+static void resource_totals(const struct sim *S, double *cpu, double *rss);
+
+/* The state a restart carries (collective: it sums the ranks' CPU seconds). */
 static void restart_state_of(const struct sim *S, struct restart_state *rs)
 {
-    *rs = (struct restart_state){S->step, S->t, S->next_out, S->snap, S->width};
+    double cpu, rss;
+    resource_totals(S, &cpu, &rss);
+    *rs = (struct restart_state){S->step, S->t, S->next_out, S->snap, S->width, S->L.cpu_before + cpu,
+                                 S->L.wall_before + MPI_Wtime() - S->L.wall_start, {0}};
+    memcpy(rs->phase_seconds, S->L.t_total, sizeof rs->phase_seconds);
 }
 
 static int write_restart(struct sim *S)
@@ -858,9 +871,11 @@ int driver_run(const char *paramfile, int resume, MPI_Comm comm)
     const char *word = status ? "failed (see the run's stderr)" : interrupted ? "interrupted (restart written)" : "ok";
     log_summary(&S->L, S->rp.OutputDir, word, S->step, S->ntot, S->nranks, S->ntot * (long long)S->step, cpu, rss);
     log_close(&S->L);
-    if (S->rank == 0 && status == 0 && !interrupted)
+    if (S->rank == 0 && status == 0 && !interrupted) {
+        const double whole = S->L.cpu_before + cpu; /* over the resumed parts too */
         printf("done: %ld steps, %lld particle updates, %.2f CPU s, %.3g updates per CPU second\n", S->step,
-               S->ntot * (long long)S->step, cpu, cpu > 0 ? S->ntot * (double)S->step / cpu : 0.0);
+               S->ntot * (long long)S->step, whole, whole > 0 ? S->ntot * (double)S->step / whole : 0.0);
+    }
     domain_free(&S->D);
     cells_free(&S->G);
     particles_free(&S->P);

@@ -75,7 +75,8 @@ void log_progress(struct runlog *L, long step, double t, double dt, double t0, d
     L->last_print = now;
     L->last_step_printed = step;
     const double done = (t - t0) / (t1 - t0);
-    const double eta = done > 0.0 ? (now - L->wall_start) * (1.0 - done) / done : 0.0;
+    const double done_here = (t - L->t_start) / (t1 - L->t_start); /* of what this process had left */
+    const double eta = done_here > 0.0 ? (now - L->wall_start) * (1.0 - done_here) / done_here : 0.0;
     printf("step %8ld  t = %.6e  dt = %.4e  %5.1f%%  ETA %.0f s\n", step, t, dt, 100.0 * done, eta);
     fflush(stdout);
     fflush(L->cons); /* a script watching the logs sees them as often as the progress line */
@@ -97,8 +98,11 @@ void log_summary(const struct runlog *L, const char *outdir, const char *status,
         fputc(*s, f);
     }
     fprintf(f, "\",\n  \"steps\": %ld,\n  \"n_particles\": %lld,\n  \"nranks\": %d,\n", steps, nparts, nranks);
+    const double part_wall = MPI_Wtime() - L->wall_start;
     fprintf(f, "  \"particle_updates\": %lld,\n  \"wall_seconds\": %.6f,\n  \"cpu_seconds\": %.6f,\n", updates,
-            MPI_Wtime() - L->wall_start, cpu_seconds);
+            L->wall_before + part_wall, L->cpu_before + cpu_seconds);
+    fprintf(f, "  \"part_from_step\": %ld,\n  \"part_wall_seconds\": %.6f,\n  \"part_cpu_seconds\": %.6f,\n",
+            L->step_start, part_wall, cpu_seconds);
     fprintf(f, "  \"max_rss_bytes\": %.0f,\n", max_rss_bytes);
     fprintf(f, "  \"particle_record_bytes\": %zu,\n  \"ghosts_per_step\": %.1f,\n", L->record_bytes,
             L->ghosts_per_step);

@@ -34,6 +34,10 @@ struct runlog {
     double t_phase[T_NPHASES]; /* wall seconds per phase in the current step */
     double t_total[T_NPHASES]; /* summed over the run */
     double wall_start;         /* MPI_Wtime at start */
+    double wall_before;        /* wall seconds of the run's earlier parts (a resumed run) */
+    double cpu_before;         /* CPU seconds (all ranks) of the run's earlier parts */
+    long step_start;           /* step this part started from (0, or the restart's) */
+    double t_start;            /* simulation time at start: the ETA is from this part's progress */
     double last_print;         /* MPI_Wtime of the last progress line */
     long last_step_printed;    /* step of the last progress line */
     double ghosts_per_step;    /* ghost copies summed over ranks, per force computation */
@@ -53,7 +57,9 @@ void log_step(struct runlog *L, long step, double t, double dt, const struct con
 /* Print the progress line (throttled to a few per second; `force` prints anyway). */
 void log_progress(struct runlog *L, long step, double t, double dt, double t0, double t1, int force);
 
-/* Write run_summary.json; status is "ok" or an error message. */
+/* Write run_summary.json; status is "ok" or an error message. cpu_seconds is this
+ * process's part (all ranks); the summary reports the whole run's cost, earlier parts of a
+ * resumed run included, and this part's beside it. */
 void log_summary(const struct runlog *L, const char *outdir, const char *status, long steps, long long nparts,
                  int nranks, long long updates, double cpu_seconds, double max_rss_bytes);
 

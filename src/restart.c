@@ -9,7 +9,7 @@
 #include "common.h"
 #include "mpiutil.h"
 
-#define RESTART_MAGIC "MFMSPH-RESTART-1"
+#define RESTART_MAGIC "MFMSPH-RESTART-2" /* 2: the state carries the cost so far */
 
 /* Fixed-size header at the start of every restart file. */
 struct restart_header {

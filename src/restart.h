@@ -8,6 +8,7 @@
 #include <mpi.h>
 #include <stddef.h>
 #include "domain.h"
+#include "log.h"
 #include "particles.h"
 
 /* The driver's scalar state that a restart carries. */
@@ -17,6 +18,10 @@ struct restart_state {
     double next_out;  /* time of the next snapshot */
     int snap;         /* number of the next snapshot */
     double width;     /* ghost layer / cell width */
+    /* cost of the run so far, so that a resumed run reports the whole run's */
+    double cpu_seconds;                    /* CPU seconds of all ranks */
+    double wall_seconds;                   /* wall seconds */
+    double phase_seconds[T_NPHASES];       /* rank 0's wall seconds per loop */
 };
 
 /* Write the restart files of all ranks; 0 or -1 with err set (same on all ranks). */

@@ -68,10 +68,19 @@ def test_time_limit_then_resume_is_bitwise(tmp_path, reference, time_limit):
     assert proc.returncode == 0, proc.stderr
     assert "stopped at step" in proc.stdout and "TimeLimitCPU" in proc.stdout
     assert (out / "restartfiles" / "restart.0").exists() and (out / "restartfiles" / "restart.1").exists()
+    first = json.loads((out / "run_summary.json").read_text())
     resume(tmp_path, 2)
     snaps, state = final_state(out)
     assert [s.name for s in snaps] == [s.name for s in reference[0]]
     assert_same(reference[1], state)
+    # the summary's cost is the whole run's, over all its parts, not the last part's
+    whole = json.loads((out / "run_summary.json").read_text())
+    assert whole["status"] == "ok" and whole["part_from_step"] >= first["steps"] > first["part_from_step"] == 0
+    for cost in ("cpu_seconds", "wall_seconds"):
+        assert first[cost] == first["part_" + cost]
+        assert whole[cost] >= first[cost] + whole["part_" + cost] > whole["part_" + cost]
+    phases = lambda summary: sum(summary["phase_seconds"].values())  # noqa: E731
+    assert phases(first) < phases(whole) <= whole["wall_seconds"]
     cons = np.loadtxt(out / "conservation.txt")
     assert np.array_equal(cons[:, 0], np.arange(len(cons)))  # one row per step, none twice
 
