@@ -87,7 +87,14 @@ int restart_read(const char *outdir, MPI_Comm comm, struct restart_state *rs, st
                               "ranks?)", path, strerror(errno), D->nranks);
         return mpi_agree_on_error(comm, 1, err, errlen);
     }
-    if (fread(&h, sizeof h, 1, f) != 1 || memcmp(h.magic, RESTART_MAGIC, sizeof h.magic) != 0) {
+    const size_t nread = fread(&h, 1, sizeof h, f);
+    if (nread >= sizeof h.magic && memcmp(h.magic, RESTART_MAGIC, sizeof h.magic - 1) == 0 &&
+        h.magic[sizeof h.magic - 1] != RESTART_MAGIC[sizeof h.magic - 1]) {
+        snprintf(err, errlen, "restart file '%s' has format %c, this build reads format %c: resume it with the build "
+                              "that wrote it, or start the run again", path, h.magic[sizeof h.magic - 1],
+                 RESTART_MAGIC[sizeof h.magic - 1]);
+        failed = 1;
+    } else if (nread != sizeof h || memcmp(h.magic, RESTART_MAGIC, sizeof h.magic) != 0) {
         snprintf(err, errlen, "restart file '%s' is not an mfmsph restart file (or is truncated)", path);
         failed = 1;
     } else if (h.nranks != D->nranks || h.rank != D->rank) {

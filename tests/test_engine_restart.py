@@ -129,3 +129,19 @@ def test_restart_needs_same_rank_count(tmp_path, time_limit):
     proc = mpirun(3, binary("sph2d"), tmp_path / "params.txt", 1, timeout=600)
     assert proc.returncode == 1
     assert "restart" in proc.stderr
+
+
+def test_restart_of_another_format_is_refused(tmp_path, time_limit):
+    """A restart file of an older layout (its magic's format digit differs) is refused
+    naming both formats, instead of being read into the wrong fields."""
+    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=time_limit)
+    assert proc.returncode == 0
+    for rank in (0, 1):
+        path = out / "restartfiles" / f"restart.{rank}"
+        data = bytearray(path.read_bytes())
+        assert data[:15] == b"MFMSPH-RESTART-"
+        data[15:16] = b"1"
+        path.write_bytes(bytes(data))
+    proc = mpirun(2, binary("sph2d"), tmp_path / "params.txt", 1, timeout=600)
+    assert proc.returncode == 1
+    assert "has format 1, this build reads format 2" in proc.stderr, proc.stderr
