@@ -201,6 +201,28 @@ def lamb_period(sigma, radius, rho_drop, rho_outer, dims, mode=2):
     return float(2.0 * np.pi / np.sqrt(omega2))
 
 
+def viscous_damping_rate(nu, radius, dims, mode=2):
+    """Return the amplitude decay rate of a drop's mode n from its own viscosity (1/time).
+
+    The dissipation of the mode's irrotational flow, 2 mu e_ij e_ij, over twice its energy:
+    2D 2 n (n-1) nu / R**2, 3D (n-1)(2n+1) nu / R**2 (Lamb's). The outer fluid's share is left
+    out (its viscosity over the drop's: 1 % in the paper's III-B)."""
+    n = mode
+    factor = 2.0 * n * (n - 1) if dims == 2 else (n - 1) * (2.0 * n + 1)
+    return float(factor * nu / radius**2)
+
+
+def viscous_lamb_period(sigma, radius, rho_drop, rho_outer, nu_drop, dims, mode=2):
+    """Return the period of the damped mode n, 2 pi / sqrt(omega_Lamb**2 - lam**2) (time).
+
+    Lamb's frequency and viscous_damping_rate lam in the damped-oscillator relation of
+    viscous potential flow: what a correct viscous drop's period is, longer than Lamb's inviscid
+    one by 1 / sqrt(1 - (lam/omega)**2). NaN when the mode is overdamped."""
+    omega = 2.0 * np.pi / lamb_period(sigma, radius, rho_drop, rho_outer, dims, mode)
+    lam = viscous_damping_rate(nu_drop, radius, dims, mode)
+    return float(2.0 * np.pi / np.sqrt(omega**2 - lam**2)) if omega > lam else float("nan")
+
+
 def deformation_series(outdir, dims):
     """Return (times, axes, quarter): two n = 2 deformation signals per snapshot (length).
 

@@ -23,7 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend choice)
 import numpy as np  # noqa: E402
 
-from .droplet import DROP_PHASE, lamb_period  # noqa: E402
+from .droplet import DROP_PHASE, lamb_period, viscous_lamb_period  # noqa: E402
 from .snapshot import list_snapshots, read_snapshot  # noqa: E402
 
 PHASE_COLOURS = ("tab:blue", "lightgrey")
@@ -73,13 +73,16 @@ def fig1_square_droplet(panels, path, dims=2, zoom=0.45):
     return path
 
 
-def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.001, dims=2, tolerance=0.03):
+def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.001, dims=2, tolerance=0.03,
+                         nu_drop=None):
     """Draw paper Fig. 2 to `path`, with the error against Lamb below it.
 
     results: {method label: [(sigma, period), ...]}. Top: the periods, Lamb's mode-2 period
     with both densities (solid) and the paper's eq. (21), its rho_outer -> 0 limit (dashed), on
     log axes as in the paper. Bottom: (T - T_Lamb) / T_Lamb in per cent with the band
-    +-tolerance shaded: on the log panel a few per cent is hard to see."""
+    +-tolerance shaded: on the log panel a few per cent is hard to see. With nu_drop (the drop's
+    kinematic viscosity) the bottom panel also draws where a correct viscous drop lies,
+    viscous_lamb_period over Lamb's."""
     fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(5.5, 6.0), sharex=True, gridspec_kw={"height_ratios": (3, 2)})
     sig_all = [s for pts in results.values() for s, _ in pts]
     s_grid = np.geomspace(0.8 * min(sig_all), 1.25 * max(sig_all), 200)
@@ -89,6 +92,10 @@ def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.00
             label=r"eq. (21), $\rho_o \to 0$")
     ax_err.axhspan(-100.0 * tolerance, 100.0 * tolerance, color="0.9", label=f"$\\pm${100 * tolerance:g} %")
     ax_err.axhline(0.0, color="k", lw=0.8)
+    if nu_drop is not None:
+        shift = [100.0 * (viscous_lamb_period(s, radius, rho_drop, rho_outer, nu_drop, dims) /
+                          lamb_period(s, radius, rho_drop, rho_outer, dims) - 1.0) for s in s_grid]
+        ax_err.plot(s_grid, shift, "k:", lw=1.0, label="a correct viscous drop")
     markers = iter(("o", "s", "^", "D", "v"))
     for label, pts in results.items():
         pts = sorted(pts)
@@ -104,7 +111,7 @@ def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.00
     ax.grid(True, which="both", alpha=0.3)
     ax_err.set_xlabel(r"surface tension $\sigma$")
     ax_err.set_ylabel(r"$T / T_{\rm Lamb} - 1$ (%)")
-    ax_err.legend(fontsize=8, ncol=3)
+    ax_err.legend(fontsize=7, ncol=2)
     ax_err.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=150)

@@ -16,8 +16,9 @@ to benchmarks/results/sweep_<scene>_<dims>d_N<N>[_hdx<h/dx> unless 1.5]; the run
 benchmarks/results/runs/sweep_<...>/ (git-ignored). Runs go one after another; --reuse keeps a
 run whose metrics.json already exists and resumes a run cut short (session end, kill) from
 the restart files every run writes each --restart-every seconds; --collect-only runs nothing and tabulates what exists
-(so a sweep can be run in parts, e.g. one method at a time, and drawn at the end). A failed
-run is recorded with its error and the others go on.
+(so a sweep can be run in parts, e.g. one method at a time, and drawn at the end);
+--reanalyse recomputes the kept runs' scene metrics from their snapshots. A failed run is
+recorded with its error and the others go on.
 
 Register in benchmarks/__main__.py with `sweep.add_parser(subparsers)` and
 {"sweep": sweep.command}.
@@ -31,6 +32,7 @@ import sys
 from .compare import SceneSetup
 from .run_setup import METHOD_FLAGS, PACKAGE_DIR
 from .runner import make_setup, run_scene
+from .scenes import scene_module
 
 RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
 """benchmarks/results: the sweep's figure and tables; snapshots under its git-ignored runs/."""
@@ -63,6 +65,9 @@ def add_parser(subparsers):
                    help="seconds between each run's restart files (CpuTimeBetRestartFile; 0: none)")
     p.add_argument("--collect-only", action="store_true",
                    help="run nothing: tabulate and draw the runs whose metrics.json exists, list the rest as not run")
+    p.add_argument("--reanalyse", action="store_true",
+                   help="with --reuse or --collect-only: recompute the scene's metrics of finished runs from "
+                        "their snapshots (after an analysis change; cost figures are kept)")
 
 
 def _numbers(text):
@@ -84,8 +89,6 @@ def _methods(text):
 
 def plan(args):
     """Return (out_dir, [SceneSetup, ...]) of the sweep the arguments ask for."""
-    from .scenes import scene_module
-
     module = scene_module(args.scene)
     N = module.DEFAULT_N if args.N is None else args.N
     st_tag = "_nost" if args.no_surface_tension else ""
@@ -118,19 +121,30 @@ def plan(args):
     return out_dir, setups
 
 
-def run_all(setups, reuse=False, collect_only=False):
+def reanalysed(setup, metrics):
+    """Return metrics with the scene's own figures recomputed from the run's snapshots; write
+    them back to the run's metrics.json."""
+    metrics = dict(metrics, **scene_module(setup.scene).analyse(setup.output_dir, setup))
+    with open(os.path.join(setup.run_dir, "metrics.json"), "w") as f:
+        json.dump(metrics, f, indent=2)
+        f.write("\n")
+    return metrics
+
+
+def run_all(setups, reuse=False, collect_only=False, reanalyse=False):
     """Run every setup in turn; return [(setup, metrics or None, error or None), ...].
 
     reuse: keep a run whose metrics.json exists; collect_only: run nothing, and record a run
-    without metrics.json as "not run"."""
+    without metrics.json as "not run"; reanalyse: recompute a kept run's scene metrics."""
     results = []
     for k, setup in enumerate(setups, 1):
         path = os.path.join(setup.run_dir, "metrics.json")
         print(f"== [{k}/{len(setups)}] {setup.label}: {setup.run_dir}", flush=True)
         if (reuse or collect_only) and os.path.exists(path):
             with open(path) as f:
-                results.append((setup, json.load(f), None))
-            print("   reused", flush=True)
+                metrics = json.load(f)
+            results.append((setup, reanalysed(setup, metrics) if reanalyse else metrics, None))
+            print("   reanalysed" if reanalyse else "   reused", flush=True)
             continue
         if collect_only:
             results.append((setup, None, "not run"))
@@ -158,7 +172,8 @@ def _summary(setup, metrics, error):
 
 TABLE_COLUMNS = {
     "oscillating_droplet": ("method", "sigma", "period", "period_theory", "period_rel_error",
-                            "period_undamped_rel_error", "damping", "periods_fitted", "steps", "cpu_seconds"),
+                            "period_viscous_rel_error", "period_undamped_rel_error", "damping",
+                            "damping_theory", "periods_fitted", "steps", "cpu_seconds"),
     "square_droplet": ("method", "pressure_jump", "pressure_jump_laplace", "pressure_jump_rel_error",
                        "pressure_jump_block_std", "max_spurious_speed", "radius_spread", "steps",
                        "cpu_seconds"),
@@ -200,7 +215,8 @@ def figure(scene, entries, out_dir, dims):
             results.setdefault(e["method"].upper(), []).append((e["sigma"], e["period"]))
         return droplet_figures.fig2_period_vs_sigma(results, os.path.join(out_dir, "fig2_period_vs_sigma.png"),
                                                     radius=ic.RADIUS, rho_drop=ic.DENSITY[0],
-                                                    rho_outer=ic.DENSITY[1], dims=dims)
+                                                    rho_outer=ic.DENSITY[1], dims=dims,
+                                                    nu_drop=ic.VISCOSITY[0] / ic.DENSITY[0])
     panels = [(e["label"], e["output_dir"]) for e in done]
     return droplet_figures.fig1_square_droplet(panels, os.path.join(out_dir, "fig1_square_droplet.png"), dims=dims)
 
@@ -212,7 +228,7 @@ def command(args):
     cmdline = "python -m benchmarks " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     with open(os.path.join(out_dir, "command.txt"), "a") as f:
         f.write(cmdline + "\n")
-    results = run_all(setups, reuse=args.reuse, collect_only=args.collect_only)
+    results = run_all(setups, reuse=args.reuse, collect_only=args.collect_only, reanalyse=args.reanalyse)
     entries = [_summary(s, m, e) for s, m, e in results]
     fig = figure(args.scene, entries, out_dir, args.dims)
     record = {"scene": args.scene, "dims": args.dims, "command": cmdline, "figure": fig, "runs": entries}

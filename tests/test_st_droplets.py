@@ -110,12 +110,35 @@ def oscillating_run(request, tmp_path_factory):
                                                                   if s not in scenes.SCENES))
         setup = droplet_setup(tmp, "oscillating_droplet", request.param, OSC_N,
                               tmax=scene.end_time(OSC_SIGMA, 2, OSC_PERIODS), sigma=OSC_SIGMA)
-        return request.param, run_scene(setup, timeout=900)
+        return request.param, run_scene(setup, timeout=900), setup
 
 
 def test_oscillation_period(oscillating_run):
     """The fitted mode-2 period is Lamb's (both densities) within 5 %, over at least two periods."""
-    method, m = oscillating_run
+    method, m, _ = oscillating_run
     assert m["period_theory"] == pytest.approx(2 * np.pi * np.sqrt(1.001 * 0.2**3 / (6 * OSC_SIGMA)), rel=1e-12)
     assert m["periods_fitted"] >= 2.0
     assert abs(m["period_rel_error"]) < 0.05, (method, m["period"], m["period_theory"])
+
+
+def test_sweep_reanalyse_recomputes_scene_metrics_only(oscillating_run):
+    """`sweep --reanalyse` refits a kept run from its snapshots: a spoilt period comes back to the
+    run's own value, the cost figures stay, and the viscous reference is the damped Lamb period."""
+    import json
+
+    from analysis import droplet
+    from benchmarks import sweep
+
+    method, m, setup = oscillating_run
+    spoilt = dict(m, period=0.0, period_rel_error=1.0)
+    with open(os.path.join(setup.run_dir, "metrics.json"), "w") as f:
+        json.dump(spoilt, f)
+    (_, again, error), = sweep.run_all([setup], collect_only=True, reanalyse=True)
+    assert error is None
+    assert again["period"] == m["period"] and again["period_rel_error"] == m["period_rel_error"]
+    assert again["cpu_seconds"] == m["cpu_seconds"] and again["steps"] == m["steps"]
+    viscous = droplet.viscous_lamb_period(OSC_SIGMA, 0.2, 1.0, 0.001, 0.05, 2)
+    assert again["period_theory_viscous"] == pytest.approx(viscous, rel=1e-12) and viscous > m["period_theory"]
+    assert again["period_viscous_rel_error"] == pytest.approx((m["period"] - viscous) / viscous, rel=1e-12)
+    with open(os.path.join(setup.run_dir, "metrics.json")) as f:
+        assert json.load(f)["period"] == m["period"]  # written back

@@ -83,6 +83,32 @@ def test_lamb_periods():
         2 * np.pi * np.sqrt((3 * 1.0 + 2 * 0.001) * 0.008 / 24), rel=1e-12)
 
 
+def test_viscous_damping_rate_is_the_dissipation_of_the_mode():
+    """2D: the decay rate 2 n (n-1) nu / R^2 equals <dissipation> / (2 energy) of the mode's
+    irrotational flow phi = r^n cos(n theta), both integrated by brute force over the disc;
+    3D n = 2 is Lamb's 5 nu / R^2. The viscous period is Lamb's frequency damped by it."""
+    R, nu, n = 0.2, 0.05, 2
+    r = np.linspace(0.0, R, 801)[1:]
+    th = np.linspace(0.0, 2 * np.pi, 721)[:-1]
+    rr, tt = np.meshgrid(r, th, indexing="ij")
+    x, y = rr * np.cos(tt), rr * np.sin(tt)
+    # phi = Re (x + i y)^n: for n = 2, phi = x^2 - y^2; strain e = Hessian of phi, velocity grad phi
+    exx, eyy, exy = 2.0 * np.ones_like(x), -2.0 * np.ones_like(x), np.zeros_like(x)
+    u2 = (2 * x) ** 2 + (2 * y) ** 2
+    dA = rr * (r[1] - r[0]) * (th[1] - th[0])
+    dissipation = np.sum(2.0 * nu * (exx**2 + eyy**2 + 2 * exy**2) * dA)  # per unit density
+    energy = np.sum(0.5 * u2 * dA)  # kinetic energy at maximum speed = the mode's energy
+    lam_numeric = 0.5 * dissipation / (2.0 * energy)  # the cycle averages half the peak dissipation
+    assert droplet.viscous_damping_rate(nu, R, 2, n) == pytest.approx(lam_numeric, rel=5e-3)
+    assert droplet.viscous_damping_rate(nu, R, 2, n) == pytest.approx(4 * nu / R**2, rel=1e-12)
+    assert droplet.viscous_damping_rate(nu, R, 3, n) == pytest.approx(5 * nu / R**2, rel=1e-12)
+    lam = 4 * nu / R**2
+    omega = 2 * np.pi / droplet.lamb_period(0.5, R, 1.0, 0.001, 2)
+    assert droplet.viscous_lamb_period(0.5, R, 1.0, 0.001, nu, 2) == pytest.approx(
+        2 * np.pi / np.sqrt(omega**2 - lam**2), rel=1e-12)
+    assert np.isnan(droplet.viscous_lamb_period(0.5, R, 1.0, 0.001, 10.0, 2))  # overdamped
+
+
 def test_damped_fit_recovers_a_known_signal():
     """A damped cosine with drift and 1 % noise: period and damping back to 0.2 % and 3 %."""
     rng = np.random.default_rng(3)

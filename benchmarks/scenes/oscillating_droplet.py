@@ -4,7 +4,10 @@ Metrics (analysis.droplet.analyse_oscillating): period (damped-cosine fit of the
 signal from FIT_START to PERIODS Lamb periods), period_theory (Lamb with both densities, R = 0.2),
 period_rel_error, period_undamped (the fit with its damping put back), damping,
 periods_fitted, period_quarter (the same fit on the quarter-drop signal), and the time
-series; the run's signal and fit are drawn into run_dir/oscillation.png.
+series; the run's signal and fit are drawn into run_dir/oscillation.png. Beside Lamb's
+inviscid period: damping_theory (the drop viscosity's decay rate of the mode, 4 nu / R^2 in
+2D), period_theory_viscous (Lamb's frequency damped by it, the period a correct viscous drop
+has: +3.5 % over Lamb's at sigma = 0.5, +0.2 % at 10) and period_viscous_rel_error.
 
 SPH runs are built with SPH_TRANSPORT_VELOCITY (Adami et al. 2010's pressure force on p - p0,
 and Adami et al. 2013's transport velocity for the uniform p0; hydro/sph/hydro_sph.h). At
@@ -104,6 +107,12 @@ def analyse(outdir, setup):
     result["radius_lattice"] = r_area
     result["period_theory_lattice_radius"] = analysis.lamb_period(sigma, r_area, ic.DENSITY[0],
                                                                   ic.DENSITY[1], setup.dims)
+    # the drop is viscous: its physical period is longer than Lamb's inviscid one
+    nu = ic.VISCOSITY[0] / ic.DENSITY[0]
+    viscous = analysis.viscous_lamb_period(sigma, ic.RADIUS, ic.DENSITY[0], ic.DENSITY[1], nu, setup.dims)
+    result["damping_theory"] = analysis.viscous_damping_rate(nu, ic.RADIUS, setup.dims)
+    result["period_theory_viscous"] = viscous
+    result["period_viscous_rel_error"] = (result["period"] - viscous) / viscous
     figure = os.path.join(setup.run_dir, "oscillation.png")
     fig_oscillation(result["times"], result["axes_signal"], figure, fit=result.get("fit"),
                     title=f"{setup.method.upper()}, sigma = {sigma:g}, N = {setup.N}")
