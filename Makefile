@@ -56,7 +56,7 @@ UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 VENV := .venv
 PY   := $(VENV)/bin/python
 
-.PHONY: all check-config print-build unit-tests deps venv test compare fuzz clean
+.PHONY: all check-config print-build unit-tests deps venv test compare fuzz fuzz-build fuzz-replay clean
 all: $(EXEC)
 
 check-config:
@@ -111,18 +111,32 @@ compare: venv
 	$(PY) -m benchmarks compare --preset small --out benchmarks/results/compare_small
 
 # Fuzzing (libFuzzer, clang): the parameter parser and the IC reader, FUZZ_SECONDS each,
-# corpora in tests/fuzz/corpus_*; findings would be written to build/fuzz/.
+# corpora in tests/fuzz/corpus_*; findings would be written to build/fuzz/. fuzz-build only
+# builds the two harnesses (the test suite builds them and replays the corpora).
 FUZZ_SECONDS ?= 600
 FUZZ_BUILD := build/fuzz
-FUZZ_SRC := src/params.c src/runparams.c src/io.c src/particles.c
-fuzz: deps
+FUZZ_SRC := src/params.c src/runparams.c src/io.c src/particles.c src/mpiutil.c
+FUZZ_CC = OMPI_CC=clang mpicc -g -O1 -fsanitize=fuzzer,address,undefined -D_DEFAULT_SOURCE -I$(FUZZ_BUILD) -Isrc -I. \
+	  $(shell pkg-config --cflags $(PKGS))
+fuzz-build: deps
 	@command -v clang >/dev/null || { echo "make fuzz needs clang (apt-get install clang libclang-rt-14-dev)"; exit 1; }
 	@mkdir -p $(FUZZ_BUILD) tests/fuzz/corpus_params tests/fuzz/corpus_ic
 	sh src/make_config.sh tests/configs/sph2d.sh > $(FUZZ_BUILD)/config.h
-	OMPI_CC=clang mpicc -g -O1 -fsanitize=fuzzer,address,undefined -D_DEFAULT_SOURCE -I$(FUZZ_BUILD) -Isrc -I. \
-	  $(shell pkg-config --cflags $(PKGS)) tests/fuzz/fuzz_params.c $(FUZZ_SRC) -o $(FUZZ_BUILD)/fuzz_params $(LDLIBS)
-	OMPI_CC=clang mpicc -g -O1 -fsanitize=fuzzer,address,undefined -D_DEFAULT_SOURCE -I$(FUZZ_BUILD) -Isrc -I. \
-	  $(shell pkg-config --cflags $(PKGS)) tests/fuzz/fuzz_ic.c $(FUZZ_SRC) -o $(FUZZ_BUILD)/fuzz_ic $(LDLIBS)
+	$(FUZZ_CC) tests/fuzz/fuzz_params.c $(FUZZ_SRC) -o $(FUZZ_BUILD)/fuzz_params $(LDLIBS)
+	$(FUZZ_CC) tests/fuzz/fuzz_ic.c $(FUZZ_SRC) -o $(FUZZ_BUILD)/fuzz_ic $(LDLIBS)
+
+# The same harnesses with gcc and a replay main() instead of libFuzzer: tests/test_fuzz_corpora.py
+# runs the committed corpora through them under AddressSanitizer and UBSan (no clang needed).
+FUZZ_REPLAY_BUILD := build/fuzz-replay
+FUZZ_REPLAY_CC = mpicc -g -O1 -fsanitize=address,undefined -fno-omit-frame-pointer -D_DEFAULT_SOURCE \
+	  -I$(FUZZ_REPLAY_BUILD) -Isrc -I. $(shell pkg-config --cflags $(PKGS))
+fuzz-replay: deps
+	@mkdir -p $(FUZZ_REPLAY_BUILD)
+	sh src/make_config.sh tests/configs/sph2d.sh > $(FUZZ_REPLAY_BUILD)/config.h
+	$(FUZZ_REPLAY_CC) tests/fuzz/fuzz_params.c tests/fuzz/replay_main.c $(FUZZ_SRC) -o $(FUZZ_REPLAY_BUILD)/replay_params $(LDLIBS)
+	$(FUZZ_REPLAY_CC) tests/fuzz/fuzz_ic.c tests/fuzz/replay_main.c $(FUZZ_SRC) -o $(FUZZ_REPLAY_BUILD)/replay_ic $(LDLIBS)
+
+fuzz: fuzz-build
 	cd $(FUZZ_BUILD) && ./fuzz_params -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=./ $(CURDIR)/tests/fuzz/corpus_params
 	cd $(FUZZ_BUILD) && ASAN_OPTIONS=detect_leaks=0 ./fuzz_ic -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=./ \
 	  $(CURDIR)/tests/fuzz/corpus_ic
