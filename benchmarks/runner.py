@@ -150,7 +150,12 @@ def run_scene(setup, timeout=None, resume=False):
         executable, params_file = prepare(setup)
         execute(setup, executable, params_file, timeout=timeout)
     metrics = collect_metrics(setup, executable)
+    write_metrics(setup, metrics)
+    return metrics
+
+
+def write_metrics(setup, metrics):
+    """Write metrics to run_dir/metrics.json."""
     with open(os.path.join(setup.run_dir, "metrics.json"), "w") as f:
         json.dump(metrics, f, indent=2)
         f.write("\n")
-    return metrics

@@ -31,7 +31,7 @@ import sys
 
 from .compare import SceneSetup
 from .run_setup import METHOD_FLAGS, PACKAGE_DIR
-from .runner import make_setup, run_scene
+from .runner import make_setup, run_scene, write_metrics
 from .scenes import scene_module
 
 RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
@@ -125,9 +125,7 @@ def reanalysed(setup, metrics):
     """Return metrics with the scene's own figures recomputed from the run's snapshots; write
     them back to the run's metrics.json."""
     metrics = dict(metrics, **scene_module(setup.scene).analyse(setup.output_dir, setup))
-    with open(os.path.join(setup.run_dir, "metrics.json"), "w") as f:
-        json.dump(metrics, f, indent=2)
-        f.write("\n")
+    write_metrics(setup, metrics)
     return metrics
 
 
@@ -216,7 +214,7 @@ def figure(scene, entries, out_dir, dims):
         return droplet_figures.fig2_period_vs_sigma(results, os.path.join(out_dir, "fig2_period_vs_sigma.png"),
                                                     radius=ic.RADIUS, rho_drop=ic.DENSITY[0],
                                                     rho_outer=ic.DENSITY[1], dims=dims,
-                                                    nu_drop=ic.VISCOSITY[0] / ic.DENSITY[0])
+                                                    nu_drop=ic.DROP_KINEMATIC_VISCOSITY)
     panels = [(e["label"], e["output_dir"]) for e in done]
     return droplet_figures.fig1_square_droplet(panels, os.path.join(out_dir, "fig1_square_droplet.png"), dims=dims)
 

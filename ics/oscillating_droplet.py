@@ -34,6 +34,8 @@ POLYTROPIC_INDEX = (7.0, 1.0)
 """Tait exponents gamma of the drop and the outer fluid."""
 VISCOSITY = (0.05, 0.0005)
 """Dynamic viscosities mu (mass / (length time)): ratio 100."""
+DROP_KINEMATIC_VISCOSITY = VISCOSITY[0] / DENSITY[0]
+"""nu of the drop (length^2 / time): what damps its modes."""
 BACKGROUND_PRESSURE = 100.0
 """p0 of the Tait EOS (pressure)."""
 U0 = 1.0

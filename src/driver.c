@@ -729,8 +729,6 @@ static int setup(struct sim *S, const char *paramfile)
 
 /* ------------------------------------------------------------- the run */
 
-static void resource_totals(const struct sim *S, double *cpu, double *rss);
-
 /* The state a restart carries (collective: it sums the ranks' CPU seconds). */
 static void restart_state_of(const struct sim *S, struct restart_state *rs)
 {

@@ -10,6 +10,7 @@
 #include "mpiutil.h"
 
 #define RESTART_MAGIC "MFMSPH-RESTART-2" /* 2: the state carries the cost so far */
+enum { FORMAT_AT = sizeof RESTART_MAGIC - 2 }; /* index of the format digit, the magic's last character */
 
 /* Fixed-size header at the start of every restart file. */
 struct restart_header {
@@ -88,11 +89,10 @@ int restart_read(const char *outdir, MPI_Comm comm, struct restart_state *rs, st
         return mpi_agree_on_error(comm, 1, err, errlen);
     }
     const size_t nread = fread(&h, 1, sizeof h, f);
-    if (nread >= sizeof h.magic && memcmp(h.magic, RESTART_MAGIC, sizeof h.magic - 1) == 0 &&
-        h.magic[sizeof h.magic - 1] != RESTART_MAGIC[sizeof h.magic - 1]) {
+    if (nread >= sizeof h.magic && memcmp(h.magic, RESTART_MAGIC, FORMAT_AT) == 0 &&
+        h.magic[FORMAT_AT] != RESTART_MAGIC[FORMAT_AT]) {
         snprintf(err, errlen, "restart file '%s' has format %c, this build reads format %c: resume it with the build "
-                              "that wrote it, or start the run again", path, h.magic[sizeof h.magic - 1],
-                 RESTART_MAGIC[sizeof h.magic - 1]);
+                              "that wrote it, or start the run again", path, h.magic[FORMAT_AT], RESTART_MAGIC[FORMAT_AT]);
         failed = 1;
     } else if (nread != sizeof h || memcmp(h.magic, RESTART_MAGIC, sizeof h.magic) != 0) {
         snprintf(err, errlen, "restart file '%s' is not an mfmsph restart file (or is truncated)", path);

@@ -108,7 +108,7 @@ def analyse(outdir, setup):
     result["period_theory_lattice_radius"] = analysis.lamb_period(sigma, r_area, ic.DENSITY[0],
                                                                   ic.DENSITY[1], setup.dims)
     # the drop is viscous: its physical period is longer than Lamb's inviscid one
-    nu = ic.VISCOSITY[0] / ic.DENSITY[0]
+    nu = ic.DROP_KINEMATIC_VISCOSITY
     viscous = analysis.viscous_lamb_period(sigma, ic.RADIUS, ic.DENSITY[0], ic.DENSITY[1], nu, setup.dims)
     result["damping_theory"] = analysis.viscous_damping_rate(nu, ic.RADIUS, setup.dims)
     result["period_theory_viscous"] = viscous
