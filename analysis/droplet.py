@@ -4,6 +4,8 @@ Command line (prints JSON):
   python -m analysis.droplet square OUTDIR [--sigma 1] [--dims 2] [--t-eq 0.4]
   python -m analysis.droplet oscillating OUTDIR [--sigma 1] [--dims 2] [--radius 0.2]
         [--rho-drop 1] [--rho-outer 0.001]
+  python -m analysis.droplet windows METRICS_JSON [--windows 0.25-2.5,0.25-5,...]
+        (refits a finished oscillating-drop run's semi-axis signal over windows in Lamb periods)
 
 Phase 0 is the drop, phase 1 the fluid around it (ics.square_droplet,
 ics.oscillating_droplet). Lengths, times and pressures are in code units.
@@ -375,6 +377,45 @@ def analyse_oscillating(outdir, sigma, dims, radius, rho_drop, rho_outer, t_fit_
     }
 
 
+def fit_windows(times, signal, period_theory, windows):
+    """Fit the damped cosine (fit_damped_oscillation) over each window of the series; return a
+    list of dicts: start and end (in periods_theory), period, period_rel_error against
+    period_theory, damping (1/time), residual (rms over amplitude) and the number of samples.
+
+    windows: [(start, end), ...] in units of period_theory, each end > start; a window with
+    fewer than eight samples is an error (no fit of five parameters means anything there)."""
+    times = np.asarray(times, float)
+    signal = np.asarray(signal, float)
+    rows = []
+    for start, end in windows:
+        if not end > start:
+            raise ValueError(f"fit window {start:g}-{end:g}: the end must come after the start")
+        sel = (times >= start * period_theory - 1e-12) & (times <= end * period_theory + 1e-12)
+        if np.count_nonzero(sel) < 8:
+            raise ValueError(f"fit window {start:g}-{end:g} (Lamb periods) holds {np.count_nonzero(sel)} "
+                             f"samples of the series (t = {times[0]:g} .. {times[-1]:g}); it needs 8")
+        fit = fit_damped_oscillation(times[sel], signal[sel], period_theory)
+        rows.append({"start": start, "end": end, "period": fit["period"],
+                     "period_rel_error": (fit["period"] - period_theory) / period_theory,
+                     "damping": fit["damping"], "residual": fit["residual"],
+                     "samples": int(np.count_nonzero(sel))})
+    return rows
+
+
+def parse_windows(text):
+    """Return [(start, end), ...] from 'a-b,c-d' (Lamb periods)."""
+    windows = []
+    for item in text.split(","):
+        parts = item.strip().split("-")
+        try:
+            if len(parts) != 2:
+                raise ValueError
+            windows.append((float(parts[0]), float(parts[1])))
+        except ValueError:
+            raise ValueError(f"--windows: '{item}' is not START-END in Lamb periods (e.g. 0.25-2.5)") from None
+    return windows
+
+
 # ---------------------------------------------------------------- command line
 
 def main(argv=None):
@@ -383,6 +424,11 @@ def main(argv=None):
     sub = parser.add_subparsers(dest="case", required=True)
     sq = sub.add_parser("square", help="square droplet: Laplace jump, spurious speed, roundness")
     osc = sub.add_parser("oscillating", help="oscillating drop: period against Lamb's")
+    win = sub.add_parser("windows", help="refit a finished oscillating-drop run over windows; "
+                                         "prints a Markdown table and the rows as JSON")
+    win.add_argument("metrics", help="the run's metrics.json (with times, axes_signal, period_theory)")
+    win.add_argument("--windows", default="0.25-2.5,0.25-5,0.5-5,1-5,2.5-5",
+                     help="comma-separated START-END, in Lamb periods")
     for p in (sq, osc):
         p.add_argument("outdir", help="run OutputDir holding snapshot_NNN.hdf5")
         p.add_argument("--sigma", type=float, default=1.0, help="surface tension coefficient")
@@ -392,12 +438,35 @@ def main(argv=None):
     osc.add_argument("--rho-drop", type=float, default=1.0)
     osc.add_argument("--rho-outer", type=float, default=0.001)
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    if args.case == "windows":
+        return _print_windows(args)
     if args.case == "square":
         result = analyse_square(args.outdir, args.sigma, args.dims, t_eq=args.t_eq)
     else:
         result = analyse_oscillating(args.outdir, args.sigma, args.dims, args.radius, args.rho_drop,
                                      args.rho_outer)
     print(json.dumps(result, indent=2))
+    return 0
+
+
+def _print_windows(args):
+    """The windows subcommand: refit the series of args.metrics; print the table and JSON."""
+    with open(args.metrics) as f:
+        metrics = json.load(f)
+    for key in ("times", "axes_signal", "period_theory"):
+        if key not in metrics:
+            raise SystemExit(f"error: {args.metrics} has no '{key}': not an oscillating-drop metrics.json")
+    try:
+        rows = fit_windows(metrics["times"], metrics["axes_signal"], metrics["period_theory"],
+                           parse_windows(args.windows))
+    except ValueError as err:
+        raise SystemExit(f"error: {args.metrics}: {err}") from None
+    print("| fit window (Lamb periods) | period error vs Lamb | fitted damping (1/time) | rms residual / amplitude |")
+    print("|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['start']:g}–{r['end']:g} | {100 * r['period_rel_error']:+.2f} % | "
+              f"{r['damping']:.2f} | {r['residual']:.3f} |")
+    print(json.dumps(rows, indent=2))
     return 0
 
 

@@ -1,6 +1,7 @@
 """The droplet ICs, analyses, scenes and sweep without running the binary (fast)."""
 
 import argparse
+import json
 
 import numpy as np
 import pytest
@@ -118,6 +119,29 @@ def test_damped_fit_recovers_a_known_signal():
     fit = droplet.fit_damped_oscillation(t, s, 0.25)
     assert fit["period"] == pytest.approx(0.23, rel=2e-3)
     assert fit["damping"] == pytest.approx(3.5, rel=3e-2)
+
+
+def test_fit_windows_agree_on_a_single_mode_and_the_cli_reads_metrics(tmp_path, capsys):
+    """A pure damped cosine: every window, short or late, gives its period to 1e-6 and its
+    damping to 1e-4; the windows subcommand prints the same rows from a metrics.json."""
+    T = 0.07
+    t = np.linspace(0, 5 * T, 201)
+    s = 2e-5 + 1e-4 * t + 9e-4 * np.exp(-5.0 * t) * np.cos(2 * np.pi * t / (1.02 * T) + 0.3)
+    rows = droplet.fit_windows(t, s, T, [(0.25, 2.5), (0.25, 5), (1, 5), (2.5, 5)])
+    for r in rows:
+        assert r["period_rel_error"] == pytest.approx(0.02, abs=1e-6)
+        assert r["damping"] == pytest.approx(5.0, rel=1e-4)
+        assert r["residual"] < 1e-6
+    assert [r["samples"] for r in rows] == [91, 191, 161, 101]
+    metrics = tmp_path / "metrics.json"
+    metrics.write_text(json.dumps({"times": t.tolist(), "axes_signal": s.tolist(), "period_theory": T}))
+    assert droplet.main(["windows", str(metrics), "--windows", "0.25-2.5,2.5-5"]) == 0
+    out = capsys.readouterr().out
+    assert "| 0.25–2.5 | +2.00 % | 5.00 |" in out and "| 2.5–5 | +2.00 % | 5.00 |" in out
+    with pytest.raises(SystemExit, match="'1-x' is not START-END"):
+        droplet.main(["windows", str(metrics), "--windows", "1-x"])
+    with pytest.raises(SystemExit, match="window 4.9-5 .* holds 5 samples"):
+        droplet.main(["windows", str(metrics), "--windows", "4.9-5"])
 
 
 def synthetic_drop_snapshot(p_in, p_out, N=60):
