@@ -379,7 +379,7 @@ def analyse_oscillating(outdir, sigma, dims, radius, rho_drop, rho_outer, t_fit_
 
 def fit_windows(times, signal, period_theory, windows):
     """Fit the damped cosine (fit_damped_oscillation) over each window of the series; return a
-    list of dicts: start and end (in periods_theory), period, period_rel_error against
+    list of dicts: start and end (in units of period_theory), period, period_rel_error against
     period_theory, damping (1/time), residual (rms over amplitude) and the number of samples.
 
     windows: [(start, end), ...] in units of period_theory, each end > start; a window with
