@@ -116,8 +116,8 @@ compare: venv
 FUZZ_SECONDS ?= 600
 FUZZ_BUILD := build/fuzz
 FUZZ_SRC := src/params.c src/runparams.c src/io.c src/particles.c src/mpiutil.c
-FUZZ_CC = OMPI_CC=clang mpicc -g -O1 -fsanitize=fuzzer,address,undefined -D_DEFAULT_SOURCE -I$(FUZZ_BUILD) -Isrc -I. \
-	  $(shell pkg-config --cflags $(PKGS))
+FUZZ_COMMON = -g -O1 -D_DEFAULT_SOURCE -Isrc -I. $(shell pkg-config --cflags $(PKGS))
+FUZZ_CC = OMPI_CC=clang mpicc -fsanitize=fuzzer,address,undefined -I$(FUZZ_BUILD) $(FUZZ_COMMON)
 fuzz-build: deps
 	@command -v clang >/dev/null || { echo "make fuzz needs clang (apt-get install clang libclang-rt-14-dev)"; exit 1; }
 	@mkdir -p $(FUZZ_BUILD) tests/fuzz/corpus_params tests/fuzz/corpus_ic
@@ -128,8 +128,7 @@ fuzz-build: deps
 # The same harnesses with gcc and a replay main() instead of libFuzzer: tests/test_fuzz_corpora.py
 # runs the committed corpora through them under AddressSanitizer and UBSan (no clang needed).
 FUZZ_REPLAY_BUILD := build/fuzz-replay
-FUZZ_REPLAY_CC = mpicc -g -O1 -fsanitize=address,undefined -fno-omit-frame-pointer -D_DEFAULT_SOURCE \
-	  -I$(FUZZ_REPLAY_BUILD) -Isrc -I. $(shell pkg-config --cflags $(PKGS))
+FUZZ_REPLAY_CC = mpicc -fsanitize=address,undefined -fno-omit-frame-pointer -I$(FUZZ_REPLAY_BUILD) $(FUZZ_COMMON)
 fuzz-replay: deps
 	@mkdir -p $(FUZZ_REPLAY_BUILD)
 	sh src/make_config.sh tests/configs/sph2d.sh > $(FUZZ_REPLAY_BUILD)/config.h

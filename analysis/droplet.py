@@ -391,14 +391,15 @@ def fit_windows(times, signal, period_theory, windows):
         if not end > start:
             raise ValueError(f"fit window {start:g}-{end:g}: the end must come after the start")
         sel = (times >= start * period_theory - 1e-12) & (times <= end * period_theory + 1e-12)
-        if np.count_nonzero(sel) < 8:
-            raise ValueError(f"fit window {start:g}-{end:g} (Lamb periods) holds {np.count_nonzero(sel)} "
+        samples = int(np.count_nonzero(sel))
+        if samples < 8:
+            raise ValueError(f"fit window {start:g}-{end:g} (Lamb periods) holds {samples} "
                              f"samples of the series (t = {times[0]:g} .. {times[-1]:g}); it needs 8")
         fit = fit_damped_oscillation(times[sel], signal[sel], period_theory)
         rows.append({"start": start, "end": end, "period": fit["period"],
                      "period_rel_error": (fit["period"] - period_theory) / period_theory,
                      "damping": fit["damping"], "residual": fit["residual"],
-                     "samples": int(np.count_nonzero(sel))})
+                     "samples": samples})
     return rows
 
 
