@@ -9,15 +9,11 @@ import pathlib
 import re
 import tempfile
 
-import h5py
 
 from tests.cbuild import mpirun
 from tests.engine_run import binary, params_text, run_case
-from tests.test_engine_bad_ic import CASES, good_ic
+from tests.test_engine_bad_ic import CASES, PHASE, bad_ic, good_ic
 from tests.test_engine_neighbours import random_particles
-
-PHASE = [(1.0, 10.0, 1.0, 0.01)]
-"""The one phase of the bad-IC runs: reference density, sound speed, gamma, viscosity."""
 
 
 def first_error_line(proc):
@@ -38,15 +34,10 @@ def bad_ic_rows(root):
     """One row per bad IC of tests/test_engine_bad_ic.py, then a truncated and a non-HDF5 file."""
     rows = []
     for case in sorted(CASES):
-        change, _ = CASES[case]
         folder = root / case.replace(" ", "_")
         folder.mkdir()
         ic = folder / "ic.hdf5"
-        good_ic(ic)
-        with h5py.File(ic, "r+") as f:
-            if case == "same position":
-                f["PartType0"]["Coordinates"][4] = [0.25, 0.25, 0.0]
-            change(f)
+        bad_ic(ic, case)
         rows.append((f"IC: {case}", run_ic(folder, ic)))
     for name, spoil in (("truncated file", lambda data: data[: len(data) // 2]),
                         ("not an HDF5 file", lambda data: b"not hdf5 at all\n")):

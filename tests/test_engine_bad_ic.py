@@ -12,12 +12,17 @@ from tests.test_engine_neighbours import random_particles
 from ics.gizmo_hdf5 import write_ic
 
 
+PHASE = [(1.0, 10.0, 1.0, 0.01)]
+"""The one phase of the bad-IC runs: reference density, sound speed, gamma, viscosity."""
+
+
 def good_ic(path):
     pos, vel, mass, phase, H = random_particles(200, 2, seed=11)
     write_ic(path, pos, vel, mass, phase, H, box_size=1.0)
 
 
 def set_value(name, row, value):
+    """row: one row, or a list of rows that all get value."""
     def change(f):
         data = f["PartType0"][name][:]
         data[row] = value
@@ -48,7 +53,7 @@ CASES = {
     "NaN coordinate": (set_value("Coordinates", 7, [np.nan, 0.5, 0.0]), ["PartType0/Coordinates", "ParticleID 8"]),
     "Inf velocity": (set_value("Velocities", 9, [0.0, np.inf, 0.0]), ["PartType0/Velocities", "ParticleID 10"]),
     "outside the box": (set_value("Coordinates", 3, [1.2, 0.5, 0.0]), ["outside the periodic box", "ParticleID 4"]),
-    "same position": (set_value("Coordinates", 5, [0.25, 0.25, 0.0]), ["share the position"]),
+    "same position": (set_value("Coordinates", [4, 5], [0.25, 0.25, 0.0]), ["share the position"]),
     "zero mass": (set_value("Masses", 12, 0.0), ["PartType0/Masses", "ParticleID 13"]),
     "negative mass": (set_value("Masses", 2, -1.0), ["PartType0/Masses", "ParticleID 3"]),
     "undefined phase": (set_value("CompositionType", 0, 5), ["PartType0/CompositionType", "ParticleID 1"]),
@@ -58,20 +63,23 @@ CASES = {
 }
 
 
+def bad_ic(path, case):
+    """Write the good IC to path and spoil it as CASES[case] says."""
+    good_ic(path)
+    with h5py.File(path, "r+") as f:
+        CASES[case][0](f)
+
+
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_bad_ic_is_refused(tmp_path, case):
-    change, words = CASES[case]
+    words = CASES[case][1]
     ic = tmp_path / "ic.hdf5"
-    good_ic(ic)
-    with h5py.File(ic, "r+") as f:
-        if case == "same position":
-            f["PartType0"]["Coordinates"][4] = [0.25, 0.25, 0.0]
-        change(f)
+    bad_ic(ic, case)
     out = tmp_path / "out"
     out.mkdir()
     (out / "snapshot_000.hdf5").write_text("an earlier run's output")
     par = tmp_path / "params.txt"
-    par.write_text(params_text(out, ic, 0.01, 0.01, [(1.0, 10.0, 1.0, 0.01)]))
+    par.write_text(params_text(out, ic, 0.01, 0.01, PHASE))
     proc = mpirun(2, binary("sph2d"), par, timeout=300)
     assert proc.returncode == 1, proc.stdout + proc.stderr
     for w in words:
@@ -85,7 +93,7 @@ def test_truncated_ic_is_refused(tmp_path):
     data = ic.read_bytes()
     ic.write_bytes(data[: len(data) // 2])
     par = tmp_path / "params.txt"
-    par.write_text(params_text(tmp_path / "out", ic, 0.01, 0.01, [(1.0, 10.0, 1.0, 0.01)]))
+    par.write_text(params_text(tmp_path / "out", ic, 0.01, 0.01, PHASE))
     proc = mpirun(1, binary("sph2d"), par, timeout=300)
     assert proc.returncode == 1
     assert str(ic) in proc.stderr and ("truncated" in proc.stderr or "not an HDF5" in proc.stderr)
