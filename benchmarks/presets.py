@@ -74,6 +74,12 @@ PRESETS = {
         "doc": "2D kh_jet, N = 100, to 0.6 ms: MFM h/dx 1.5, SPH h/dx 1.5, 2, 3",
         "blocks": [dict(scene="kh_jet", dims=2, tmax=0.6e-3, nranks=2, runs=_runs(100))],
     },
+    "kh2d_N100_2ms": {
+        "doc": "2D kh_jet, N = 100, to the paper's 2.0 ms: MFM and SPH at h/dx 1.5 (the low end of the "
+               "N = 100 / 200 convergence series), 1 rank each, one after the other",
+        "blocks": [dict(scene="kh_jet", dims=2, tmax=2e-3, nranks=1,
+                        runs=[("mfm", 100, 1.5), ("sph", 100, 1.5)])],
+    },
     "kh3d_N40_short": {
         "doc": "3D kh_jet, N = 40, to 10 us (about 400 steps), MFM and SPH at h/dx 1.5, on 2 ranks",
         "blocks": [dict(scene="kh_jet", dims=3, tmax=1e-5, nranks=2, options={"snapshot_interval": 2.5e-6},
