@@ -42,6 +42,7 @@ import numpy as np
 from ics.kernels import kernel_value, support_over_h
 from ics.kh_jet import BOX_SIZE, GAS_PHASE, JET_DIAMETER, LIQUID_PHASE, OUTPUT_TIMES
 
+from . import energy_budget, kh_growth
 from .fragments import LINK_DX, MIN_DISPLAY_SIZE, pairs_within, snapshot_fragments
 from .snapshot import list_snapshots, read_conservation, read_snapshot
 
@@ -280,7 +281,8 @@ def snapshot_metrics(snap, dims, N):
     smoothed = smoothed_velocity(snap, dims, N)  # one pair search for both noise metrics
     noise, rms = velocity_noise(snap, dims, N, smoothed=smoothed)
     ke, ke_t = gas_kinetic_energy(snap, dims)
-    amp, wavelength, modes = dominant_wave(equivalent_radius(snap, dims, N), snap["box_size"])
+    eta = equivalent_radius(snap, dims, N)
+    amp, wavelength, modes = dominant_wave(eta, snap["box_size"])
     _, frag = snapshot_fragments(snap, dims, LIQUID_PHASE, LINK_DX, MIN_DISPLAY_SIZE)
     return {
         "time": snap["time"],
@@ -293,6 +295,7 @@ def snapshot_metrics(snap, dims, N):
         "wave_amplitude": amp,
         "wave_wavelength": wavelength,
         "wave_modes": modes,
+        "seeded_mode_amplitudes": kh_growth.mode_amplitudes(eta, snap["box_size"]),
         "fragments": frag["count"],
         "fragments_displayed": frag["count_displayed"],
         "solitary_particles": frag["solitary"],
@@ -326,17 +329,31 @@ SCALAR_KEYS = ("uy_noise_gas", "uy_rms_gas", "ke_gas", "ke_gas_transverse", "ke_
 """Per-snapshot numbers that also appear as scalars (final, and at the paper's times)."""
 
 
-def analyse(outdir, dims, N):
+def analyse(outdir, dims, N, params=None):
     """Return the jet metrics: per-snapshot series, scalars at the end and at the paper's times.
 
     Top-level scalars: <key>_final for SCALAR_KEYS, energy_dissipated_fraction_final,
     resolved_energy_lost_fraction_final, interface_initial. "at_times" maps each paper output time the run reached ("0.3 ms") to
     that snapshot's scalars; "series" holds the per-snapshot lists; "energy" the per-step
-    kinetic energy of conservation.txt."""
+    kinetic energy of conservation.txt; "growth" the seeded modes' amplitudes and growth rates
+    (analysis.kh_growth; also growth_rate_mode<k> at the top level); "budget" the energy budget
+    (analysis.energy_budget; its *_fraction_final numbers also at the top level) when the run's
+    parameters are known (params: a dict of params.txt tags, or None to read the params.txt
+    beside OUTDIR; without one the budget is left out with the reason)."""
     paths = list_snapshots(outdir)
     if not paths:
         raise ValueError(f"{outdir}: no snapshots")
-    rows = [snapshot_metrics(read_snapshot(p), dims, N) for p in paths]
+    if params is None:
+        try:
+            params = energy_budget.read_params(energy_budget.find_params(outdir))
+        except FileNotFoundError:
+            params = None
+    rows, budget_rows = [], []
+    for p in paths:
+        snap = read_snapshot(p)
+        rows.append(snapshot_metrics(snap, dims, N))
+        if params is not None:
+            budget_rows.append(energy_budget.snapshot_energies(snap, dims, params, rows[-1]["interface"]))
     series = {key: [row[key] for row in rows] for key in rows[0]}
     times = series["time"]
     energy = energy_series(outdir)
@@ -363,6 +380,16 @@ def analyse(outdir, dims, N):
                 np.interp(times[k], energy["times"], energy["dissipated_fraction"]))
             at[f"{target * 1e3:g} ms"]["resolved_energy_lost_fraction"] = series["resolved_energy_lost_fraction"][k]
     result["at_times"] = at
+    result["growth"] = kh_growth.growth_metrics(times, series["seeded_mode_amplitudes"])
+    result.update({key: value for key, value in result["growth"].items() if key.startswith("growth_rate_mode")})
+    if len(budget_rows) >= 2:
+        budget = energy_budget.budget(budget_rows)
+        budget["snapshots"] = budget_rows
+        result["budget"] = budget
+        result.update({key: value for key, value in budget.items() if key.endswith("_final")})
+    else:
+        result["budget"] = {"reason": "no params.txt beside the output folder" if params is None
+                            else "fewer than two snapshots"}
     result["series"] = series
     result["energy"] = energy
     return result

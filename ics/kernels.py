@@ -68,6 +68,28 @@ def shape(kernel, q):
     return None
 
 
+def shape_derivative(kernel, q):
+    """dw/dq of the kernel shape w(q), zero for q >= 1."""
+    q = np.minimum(np.asarray(q, dtype=float), 1.0)
+    u = 1.0 - q
+    if kernel == 3:
+        return np.where(q < 0.5, -12.0 * q + 18.0 * q**2, -6.0 * u**2)
+    if kernel == 6:
+        return -20.0 * q * u**3
+    if kernel == 7:
+        return -56.0 / 3.0 * q * (1.0 + 5.0 * q) * u**5
+    if kernel == 9:
+        return -22.0 * q * (1.0 + 7.0 * q + 16.0 * q * q) * u**7
+    support_over_h(kernel, 2)  # raises the unknown-kernel error
+    return None
+
+
+def kernel_gradient(kernel, dims, r, H):
+    """dW/dr (r, H) with support radius H (1 / length**(dims + 1))."""
+    return NORMALISATION[kernel][dims] / np.asarray(H, dtype=float) ** (dims + 1) \
+        * shape_derivative(kernel, np.asarray(r) / H)
+
+
 def kernel_value(kernel, dims, r, H):
     """W(r, H) with support radius H (1 / length**dims)."""
     return NORMALISATION[kernel][dims] / np.asarray(H, dtype=float) ** dims * shape(kernel, np.asarray(r) / H)
