@@ -221,6 +221,39 @@ def fig_surface_wave(runs, path):
                         "Surface waves of the jet (equivalent radius, Fourier modes along x)")
 
 
+def budget_series(metrics, term):
+    """(t, cumulative term / K0 in %) of a run's energy budget (analysis.energy_budget); t at interval ends."""
+    budget = metrics.get("budget", {})
+    intervals = budget.get("intervals", [])
+    if not intervals:
+        return [], []
+    t = [intervals[0]["t_start"]] + [iv["t_end"] for iv in intervals]
+    values = [iv[term] if not isinstance(term, tuple) else iv[term[0]][term[1]] for iv in intervals]
+    return t, np.concatenate([[0.0], np.cumsum(values)]) / budget["kinetic_initial"] * 100.0
+
+
+def fig_energy_budget(runs, path):
+    """Cumulative kinetic energy lost, physical viscous dissipation (total and by region), and the
+    numerical remainder, as fractions of the initial kinetic energy."""
+    panels = [(lambda m: budget_series(m, "kinetic_lost"), r"kinetic energy lost (% of $K_0$)", False),
+              (lambda m: budget_series(m, "viscous"), r"$\int 2\mu S{:}S\,dV dt$ (% of $K_0$)", False),
+              (lambda m: budget_series(m, ("viscous_by_region", "liquid")), r"viscous, liquid bulk (% of $K_0$)", False),
+              (lambda m: budget_series(m, "numerical"), r"numerical remainder (% of $K_0$)", False)]
+    return _series_plot(runs, path, panels, "Energy budget: lost = viscous + elastic + surface + numerical "
+                        "(cumulative over snapshot intervals)")
+
+
+def fig_mode_growth(runs, path):
+    """Amplitude of each seeded wavelength (k = 0, 1, 2) against time, log scale."""
+    def mode(k):
+        return lambda m: (m["series"]["time"],
+                          np.asarray(m.get("growth", {}).get("mode_amplitudes", {}).get(str(k),
+                                     [np.nan] * len(m["series"]["time"]))) * MM)
+
+    panels = [(mode(k), rf"$\lambda_{k} = {2**k}L/4$ amplitude (mm)", True) for k in range(3)]
+    return _series_plot(runs, path, panels, "Seeded interface modes (Fourier amplitude of the equivalent radius)")
+
+
 def fig_fragments(runs, path):
     """Fragment count against time, and the size distribution at the last common time."""
     fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.4))
@@ -276,6 +309,16 @@ def all_figures(runs, fig_dir):
                 fig_surface_wave(runs, os.path.join(fig_dir, "surface_wave.png"))))
     out.append(("Fragments: count against time and cluster sizes at the end.",
                 fig_fragments(runs, os.path.join(fig_dir, "fragments.png"))))
+    if any(m.get("budget", {}).get("intervals") for _, _, m in runs):
+        out.append(("Energy budget (analysis.energy_budget): kinetic energy lost, physical viscous dissipation "
+                    "from the particles' strain rates (all, and the liquid away from the interface band), and the "
+                    "numerical remainder; intervals whose dissipation rate changes by more than 1.5x between "
+                    "snapshots are not resolved by the snapshot spacing.",
+                    fig_energy_budget(runs, os.path.join(fig_dir, "energy_budget.png"))))
+    if any("growth" in m for _, _, m in runs):
+        out.append(("Seeded interface modes lambda_k = 2^k L/4 against time (growth rates fitted over k A <= 0.1 "
+                    "are in the metrics as growth_rate_mode<k>).",
+                    fig_mode_growth(runs, os.path.join(fig_dir, "mode_growth.png"))))
     return out
 
 
