@@ -29,11 +29,15 @@ MM = 1e3
 """Metres to millimetres."""
 
 
+FIGURE_TIMES = tuple(t for t in OUTPUT_TIMES if t != 1.0e-3)
+"""The columns of the paper's Figs. 4 and 5: 0.3, 0.6 and 2.0 ms (1.0 ms is an output time of ours too)."""
+
+
 def figure_times(runs, count=3):
-    """Return the snapshot times to show: the paper's output times every run reached, else
+    """Return the snapshot times to show: the paper's figure times every run reached, else
     `count` times evenly spread to the shortest run's end (nearest snapshots are drawn)."""
     ends = [metrics["series"]["time"] for _, _, metrics in runs]
-    shared = [t for t in OUTPUT_TIMES if all(np.min(np.abs(np.asarray(s) - t)) < 1e-3 * t + 1e-9 for s in ends)]
+    shared = [t for t in FIGURE_TIMES if all(np.min(np.abs(np.asarray(s) - t)) < 1e-3 * t + 1e-9 for s in ends)]
     if shared:
         return shared
     t_end = min(s[-1] for s in ends)
@@ -66,16 +70,21 @@ def _label_panel(ax, label, t, row, col):
     if row == 0:
         ax.set_title(f"t = {t * MS:.3g} ms", fontsize=9)
     if col == 0 and hasattr(ax, "set_ylabel"):
-        ax.set_ylabel(label, fontsize=8)
+        ax.set_ylabel(f"{label}\ny (mm)", fontsize=8)
 
 
-def _square_panel(ax):
-    """Set a 2D panel to the box in mm, equal aspect, without ticks."""
+def _square_panel(ax, row=0, col=0, rows=1):
+    """Set a 2D panel to the box in mm, equal aspect; mm ticks and axis labels on the bottom row
+    and the first column only."""
     ax.set_xlim(0, BOX_SIZE * MM)
     ax.set_ylim(0, BOX_SIZE * MM)
     ax.set_aspect("equal")
-    ax.set_xticks([])
-    ax.set_yticks([])
+    ticks = np.linspace(0, BOX_SIZE * MM, 5)
+    ax.set_xticks(ticks)
+    ax.set_yticks(ticks)
+    ax.tick_params(labelsize=7, labelbottom=row == rows - 1, labelleft=col == 0)
+    if row == rows - 1:
+        ax.set_xlabel("x (mm)", fontsize=8)
 
 
 def fig4_fluid_distribution(runs, path, times=None):
@@ -90,7 +99,7 @@ def fig4_fluid_distribution(runs, path, times=None):
             liquid = snap["CompositionType"] == LIQUID_PHASE
             x = snap["Coordinates"][liquid] * MM
             ax.scatter(x[:, 0], x[:, 1], s=_marker_size(n_side), c="#1f4e9c", marker="s", linewidths=0)
-            _square_panel(ax)
+            _square_panel(ax, row, col, len(runs))
             _label_panel(ax, label, snap["time"], row, col)
     fig.suptitle("Liquid distribution (cf. paper Fig. 4)", fontsize=10)
     fig.tight_layout()
@@ -122,13 +131,14 @@ def fig5_velocity_y(runs, path, times=None):
             ax = axes[row][col]
             image = ax.scatter(x[:, 0], x[:, 1], c=snap["Velocities"][:, 1], s=_marker_size(n_side), marker="s",
                                linewidths=0, cmap="RdBu_r", vmin=-vmax, vmax=vmax)
-            _square_panel(ax)
+            _square_panel(ax, row, col, len(runs))
             _label_panel(ax, label, snap["time"], row, col)
-    fig.tight_layout(rect=(0, 0, 0.92, 0.96))
-    cax = fig.add_axes((0.93, 0.15, 0.015, 0.7))
-    fig.colorbar(image, cax=cax, label=r"$u_y$ (m/s)")
-    fig.suptitle("Transverse velocity u_y (cf. paper Fig. 5)", fontsize=10)
-    fig.savefig(path, dpi=120)
+    fig.tight_layout(rect=(0, 0, 0.88, 0.96))
+    cax = fig.add_axes((0.89, 0.15, 0.015, 0.7))
+    fig.colorbar(image, cax=cax, label=r"$u_y$ (m/s)", extend="both")
+    fig.suptitle(f"Transverse velocity u_y (cf. paper Fig. 5); colour scale clipped at the 99th percentile of "
+                 f"|u_y|, {vmax:.3g} m/s", fontsize=9)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return path
 
