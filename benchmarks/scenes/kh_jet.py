@@ -121,6 +121,58 @@ TABLE_ROWS = (
 """Rows of the per-time tables: metric key and its description."""
 
 
+BUDGET_ROWS = (
+    ("kinetic_lost_fraction_final", "kinetic energy lost between the first and last snapshot (fraction of K0)"),
+    ("viscous_dissipation_fraction_final", "physical viscous dissipation, all particles (fraction of K0)"),
+    ("viscous_dissipation_fraction_liquid_final", "  of which the liquid outside the interface band"),
+    ("viscous_dissipation_fraction_gas_final", "  of which the gas outside the interface band"),
+    ("viscous_dissipation_fraction_interface_final", "  of which the interface band"),
+    ("surface_energy_change_fraction_final", "surface energy gained, sigma x interface (fraction of K0)"),
+    ("elastic_energy_change_fraction_final", "elastic (compression) energy gained (fraction of K0)"),
+    ("numerical_dissipation_fraction_final", "numerical remainder (fraction of K0)"),
+    ("numerical_dissipation_fraction_resolved_final", "numerical remainder over the resolved intervals (fraction of K0)"),
+    ("growth_rate_mode0", "growth rate of lambda_0 = L/4 (1/s)"),
+    ("growth_rate_mode1", "growth rate of lambda_1 = L/2 (1/s)"),
+    ("growth_rate_mode2", "growth rate of lambda_2 = L (1/s)"),
+)
+"""Rows of the energy-budget and growth table (analysis.energy_budget, analysis.kh_growth)."""
+
+CONVERGENCE_KEYS = ("uy_noise_gas_final", "energy_dissipated_fraction_final", "interface_growth_final",
+                    "numerical_dissipation_fraction_final", "viscous_dissipation_fraction_final",
+                    "fragments_final", "largest_cluster_fraction_final")
+"""Metrics of the convergence table (values at the end of each run)."""
+
+
+def convergence_table(runs):
+    """Return (title, header, rows) of each metric against N per (method, h/dx) that has two or more N
+    at the same end time, with the apparent order where three N give one, else None.
+
+    The apparent order of f at N1 < N2 < N3 with ratio r = N2/N1 = N3/N2 is
+    ln(|f1 - f2| / |f2 - f3|) / ln r; with two N the table gives the relative change."""
+    groups = {}
+    for label, _, m in runs:
+        key = (m.get("method"), m.get("hdx"), round(float(m.get("time_final", 0.0)), 9))
+        groups.setdefault(key, []).append(m)
+    rows = []
+    for (method, hdx, t_end), ms in sorted(groups.items(), key=lambda kv: str(kv[0])):
+        ms = sorted(ms, key=lambda m: m.get("N", 0))
+        if len(ms) < 2:
+            continue
+        Ns = [m["N"] for m in ms]
+        for key in CONVERGENCE_KEYS:
+            f = [m.get(key) for m in ms]
+            if any(v is None for v in f):
+                continue
+            note = f"change {f[-1] / f[-2] - 1:+.1%}" if f[-2] else ""
+            if len(f) >= 3 and f[-2] != f[-1] and f[-3] != f[-2] and abs(Ns[-1] / Ns[-2] - Ns[-2] / Ns[-3]) < 1e-9:
+                note = f"apparent order {np.log(abs(f[-3] - f[-2]) / abs(f[-2] - f[-1])) / np.log(Ns[-1] / Ns[-2]):.2f}"
+            rows.append([f"{method} h/dx {hdx}, t = {t_end * 1e3:.3g} ms", key,
+                         " / ".join(f"{v:.4g}" for v in f) + f"  (N = {' / '.join(map(str, Ns))})", note])
+    if not rows:
+        return None
+    return ("Convergence with N", ["runs", "metric", "values", "trend"], rows)
+
+
 def compare_tables(runs):
     """Return [(title, header, rows)]: the jet metrics side by side at each paper output time the
     runs reached, and at the end. runs: list of (label, outdir, metrics)."""
@@ -138,4 +190,10 @@ def compare_tables(runs):
         final.append([text] + [m.get(name) for _, _, m in runs])
     ends = {f"{m.get('time_final', float('nan')) * 1e3:.4g} ms" for _, _, m in runs}
     tables.append((f"Jet metrics at the end (t = {', '.join(sorted(ends))})", header, final))
+    if any("numerical_dissipation_fraction_final" in m for _, _, m in runs):
+        tables.append(("Energy budget over the run and growth of the seeded modes", header,
+                       [[text] + [m.get(key) for _, _, m in runs] for key, text in BUDGET_ROWS]))
+    convergence = convergence_table(runs)
+    if convergence:
+        tables.append(convergence)
     return tables
