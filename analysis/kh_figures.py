@@ -266,9 +266,10 @@ def fig_mode_growth(runs, path):
 
 def fig_fragments(runs, path):
     """Fragment count against time, and the size distribution at the last common time."""
-    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.4))
+    fig, axes = plt.subplots(1, 3, figsize=(13.0, 3.4))
     for label, _, m in runs:
         t = np.asarray(m["series"]["time"]) * MS
+        axes[2].plot(t, np.asarray(m["series"]["largest_cluster_fraction"]) * 100.0, "-o", ms=3, lw=1.2, label=label)
         axes[0].plot(t, np.asarray(m["series"]["fragments"]) - 1, "-o", ms=3, lw=1.2, label=f"{label}, all")
         axes[0].plot(t, np.asarray(m["series"]["fragments_displayed"]) - 1, "--", lw=1.0,
                      label=f"{label}, >= {MIN_DISPLAY_SIZE} particles")
@@ -287,6 +288,10 @@ def fig_fragments(runs, path):
     axes[1].set_xlabel("cluster size bin k: [2^k, 2^(k+1)) particles")
     axes[1].set_ylabel("clusters at the end")
     axes[1].legend(fontsize=6)
+    axes[2].set_xlabel("t (ms)")
+    axes[2].set_ylabel("liquid in the largest cluster (%)")
+    axes[2].grid(alpha=0.3)
+    axes[2].legend(fontsize=6)
     fig.suptitle("Liquid fragments (friends-of-friends, link 1.5 dx)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -317,7 +322,7 @@ def all_figures(runs, fig_dir):
                 fig_interface(runs, os.path.join(fig_dir, "interface.png"))))
     out.append(("Amplitude of the dominant surface wave and of the seeded wavelengths L and L/4.",
                 fig_surface_wave(runs, os.path.join(fig_dir, "surface_wave.png"))))
-    out.append(("Fragments: count against time and cluster sizes at the end.",
+    out.append(("Fragments: count against time, cluster sizes at the end, and the share of the liquid in the largest cluster.",
                 fig_fragments(runs, os.path.join(fig_dir, "fragments.png"))))
     if any(m.get("budget", {}).get("intervals") for _, _, m in runs):
         out.append(("Energy budget (analysis.energy_budget): kinetic energy lost, physical viscous dissipation "
