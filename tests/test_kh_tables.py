@@ -22,3 +22,28 @@ def test_two_resolutions_give_the_change_and_one_gives_no_table():
     (_, _, rows) = kh_jet.convergence_table(runs_of([2.0, 1.5], Ns=(100, 200)))
     assert rows[0][3] == "change -25.0%"
     assert kh_jet.convergence_table(runs_of([2.0], Ns=(100,)) + runs_of([1.0], Ns=(100,), method="sph")) is None
+
+
+def jet_metrics(method, N, hdx, noise, dissipated, interface, rate):
+    """Metrics of one run at 2.0 ms as analysis.kh_jet.analyse returns them (the verdict's keys)."""
+    return {"method": method, "N": N, "hdx": hdx, "interface_initial": 1.0, "growth_rate_mode0": rate,
+            "at_times": {"2 ms": {"uy_noise_gas": noise, "energy_dissipated_fraction": dissipated,
+                                  "interface": interface}}}
+
+
+def test_verdict_judges_each_claim_by_its_number():
+    """MFM quieter and less dissipative, SPH's growth faster: 'holds'; MFM's interface shorter:
+    'fails'; convergence: MFM changes 1 % with N, SPH 20 % with h/dx: 'holds'."""
+    runs = [(m["method"], None, m) for m in (
+        jet_metrics("mfm", 100, 1.5, 0.3, 0.04, 1.20, 1e4), jet_metrics("sph", 100, 1.5, 6.0, 0.05, 1.30, 2e4),
+        jet_metrics("mfm", 200, 1.5, 0.2, 0.03, 1.212, 1e4), jet_metrics("sph", 100, 2.0, 6.0, 0.05, 1.56, 2e4))]
+    title, _, rows = kh_jet.verdict(runs)
+    verdicts = {(row[0].split(" (")[0], row[1]): row[2] for row in rows}
+    assert verdicts[("MFM is less noisy", "N = 100, t = 2 ms")] == "holds"
+    assert verdicts[("MFM is less dissipative", "N = 100, t = 2 ms")] == "holds"
+    assert verdicts[("MFM forms longer, more delicate ligaments", "N = 100, t = 2 ms")] == "fails"
+    assert verdicts[("SPH's early growth is faster", "N = 100, linear phase")] == "holds"
+    assert verdicts[("MFM converges with N where SPH depends on h/dx", "t = 2 ms")] == "holds"
+    # without the second N the convergence claim is undecided and says what is missing
+    _, _, rows = kh_jet.verdict(runs[:2])
+    assert rows[-1][2] == "undecided" and "two N" in rows[-1][3]

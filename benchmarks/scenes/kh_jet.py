@@ -173,14 +173,103 @@ def convergence_table(runs):
     return ("Convergence with N", ["runs", "metric", "values", "trend"], rows)
 
 
+def _latest_common(ms):
+    """Return the paper output time ("0.6 ms") all metrics ms reached, the latest one, or None."""
+    common = None
+    for m in ms:
+        times = set(m.get("at_times", {}))
+        common = times if common is None else common & times
+    if not common:
+        return None
+    return max(common, key=lambda t: float(t.split()[0]))
+
+
+def _at(m, when, key):
+    """Metric `key` of m at paper time `when` (None if absent)."""
+    return m.get("at_times", {}).get(when, {}).get(key)
+
+
+def _fastest_mode(m):
+    """(k, rate) of the fastest-growing seeded mode with a fitted rate, or (None, None)."""
+    rates = [(k, m.get(f"growth_rate_mode{k}")) for k in range(3)]
+    rates = [(k, r) for k, r in rates if r is not None]
+    return max(rates, key=lambda kr: kr[1]) if rates else (None, None)
+
+
+def verdict(runs):
+    """Return (title, header, rows): each claim of the paper (section IV) judged on the runs, with
+    the number that decides it. Pairs MFM and SPH runs of the same N at h/dx 1.5; a claim without
+    the runs it needs says which are missing. runs: list of (label, outdir, metrics)."""
+    by = {}
+    for _, _, m in runs:
+        by[(m.get("method"), m.get("N"), m.get("hdx"))] = m
+    rows = []
+    for N in sorted({m.get("N") for _, _, m in runs if m.get("N")}):
+        mfm, sph = by.get(("mfm", N, 1.5)), by.get(("sph", N, 1.5))
+        if not (mfm and sph):
+            continue
+        when = _latest_common([mfm, sph])
+        if when is None:
+            continue
+        tag = f"N = {N}, t = {when}"
+        nm, ns = _at(mfm, when, "uy_noise_gas"), _at(sph, when, "uy_noise_gas")
+        if nm and ns:
+            rows.append(["MFM is less noisy (gas u_y about its smoothed field)", tag, "holds" if nm < ns else "fails",
+                         f"MFM {nm:.3g} m/s, SPH {ns:.3g} m/s: SPH/MFM = {ns / nm:.3g}"])
+        dm, ds = _at(mfm, when, "energy_dissipated_fraction"), _at(sph, when, "energy_dissipated_fraction")
+        if dm is not None and ds is not None:
+            extra = ""
+            if mfm.get("numerical_dissipation_fraction_final") is not None and \
+                    sph.get("numerical_dissipation_fraction_final") is not None:
+                extra = (f"; numerical remainder over the run MFM {mfm['numerical_dissipation_fraction_final']:+.2%}, "
+                         f"SPH {sph['numerical_dissipation_fraction_final']:+.2%}, physical viscous MFM "
+                         f"{mfm['viscous_dissipation_fraction_final']:.2%}, SPH {sph['viscous_dissipation_fraction_final']:.2%}")
+            rows.append(["MFM is less dissipative", tag, "holds" if dm < ds else "fails",
+                         f"kinetic energy dissipated MFM {dm:.2%}, SPH {ds:.2%}{extra}"])
+        im, is_ = _at(mfm, when, "interface"), _at(sph, when, "interface")
+        if im and is_ and mfm.get("interface_initial") and sph.get("interface_initial"):
+            gm, gs = im / mfm["interface_initial"], is_ / sph["interface_initial"]
+            rows.append(["MFM forms longer, more delicate ligaments (interface growth)", tag,
+                         "holds" if gm > gs else "fails", f"interface / initial MFM {gm:.3g}, SPH {gs:.3g}"])
+        km, rm = _fastest_mode(mfm)
+        ks, rs = _fastest_mode(sph)
+        if rm is not None and rs is not None:
+            rows.append(["SPH's early growth is faster", f"N = {N}, linear phase", "holds" if rs > rm else "fails",
+                         f"fastest seeded mode: MFM lambda_{km} {rm:.3g} /s, SPH lambda_{ks} {rs:.3g} /s"])
+        else:
+            rows.append(["SPH's early growth is faster", f"N = {N}", "undecided",
+                         "no fitted linear-phase growth rate (too few snapshots with k A <= 0.1)"])
+    # convergence: MFM's change with N against SPH's change with h/dx at the coarser N
+    Ns = sorted({N for (meth, N, hdx) in by if meth == "mfm" and hdx == 1.5})
+    sph_hdx = sorted({hdx for (meth, N, hdx) in by if meth == "sph" and Ns and N == Ns[0]})
+    if len(Ns) >= 2 and len(sph_hdx) >= 2:
+        a, b = by[("mfm", Ns[0], 1.5)], by[("mfm", Ns[-1], 1.5)]
+        c, d = by[("sph", Ns[0], sph_hdx[0])], by[("sph", Ns[0], sph_hdx[-1])]
+        when = _latest_common([a, b, c, d])
+        key = "interface"
+        if when and all(_at(m, when, key) for m in (a, b, c, d)):
+            change_n = abs(_at(b, when, key) / _at(a, when, key) - 1)
+            change_h = abs(_at(d, when, key) / _at(c, when, key) - 1)
+            rows.append(["MFM converges with N where SPH depends on h/dx", f"t = {when}",
+                         "holds" if change_n < change_h else "fails",
+                         f"interface length: MFM N = {Ns[0]} -> {Ns[-1]} changes {change_n:.1%}; SPH at N = {Ns[0]}, "
+                         f"h/dx {sph_hdx[0]} -> {sph_hdx[-1]} changes {change_h:.1%}"])
+    else:
+        rows.append(["MFM converges with N where SPH depends on h/dx", "", "undecided",
+                     f"needs MFM at two N (have {Ns or 'none'}) and SPH at two h/dx at the coarser N "
+                     f"(have {sph_hdx or 'none'})"])
+    return ("Verdict on the paper's claims (section IV)", ["claim", "where", "verdict", "deciding numbers"], rows)
+
+
 def compare_tables(runs):
     """Return [(title, header, rows)]: the jet metrics side by side at each paper output time the
     runs reached, and at the end. runs: list of (label, outdir, metrics)."""
     header = ["metric"] + [label for label, _, _ in runs]
+    verdict_table = verdict(runs)
     times = []
     for _, _, m in runs:
         times += [t for t in m.get("at_times", {}) if t not in times]
-    tables = []
+    tables = [verdict_table] if verdict_table[2] else []
     for t in times:
         rows = [[text] + [m.get("at_times", {}).get(t, {}).get(key) for _, _, m in runs] for key, text in TABLE_ROWS]
         tables.append((f"Jet metrics at t = {t}", header, rows))
