@@ -95,9 +95,12 @@ unit-tests: $(UNIT_TESTS)
 deps:
 	@sh .ci/install-deps
 
-$(PY): requirements.txt
+# The pinned packages, then the project itself in editable mode (pyproject.toml): ics, analysis
+# and benchmarks import from any directory, and read this checkout's files.
+$(PY): requirements.txt pyproject.toml
 	python3 -m venv $(VENV)
 	$(VENV)/bin/pip install -q -r requirements.txt
+	$(VENV)/bin/pip install -q --no-deps -e .
 	@touch $(PY)
 
 venv: deps $(PY)
