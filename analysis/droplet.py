@@ -3,9 +3,11 @@
 Command line (prints JSON):
   python -m analysis.droplet square OUTDIR [--sigma 1] [--dims 2] [--t-eq 0.4]
   python -m analysis.droplet oscillating OUTDIR [--sigma 1] [--dims 2] [--radius 0.2]
-        [--rho-drop 1] [--rho-outer 0.001]
+        [--rho-drop 1] [--rho-outer 0.001] [--params PARAMS_TXT]
+        (with --params: against the exact linear theory of analysis.normal_modes, else Lamb's)
   python -m analysis.droplet windows METRICS_JSON [--windows 0.25-2.5,0.25-5,...]
-        (refits a finished oscillating-drop run's semi-axis signal over windows in Lamb periods)
+        (refits a finished oscillating-drop run's semi-axis signal over windows in Lamb periods,
+        period_lamb's where the metrics have it; errors against its period_theory)
 
 Phase 0 is the drop, phase 1 the fluid around it (ics.square_droplet,
 ics.oscillating_droplet). Lengths, times and pressures are in code units.
@@ -203,26 +205,47 @@ def lamb_period(sigma, radius, rho_drop, rho_outer, dims, mode=2):
     return float(2.0 * np.pi / np.sqrt(omega2))
 
 
-def viscous_damping_rate(nu, radius, dims, mode=2):
-    """Return the amplitude decay rate of a drop's mode n from its own viscosity (1/time).
+def read_params(path):
+    """Return a run's params.txt as {tag: value text} (lists stay comma-separated text)."""
+    params = {}
+    with open(path) as f:
+        for line in f:
+            parts = line.split(None, 1)
+            if parts and not parts[0].startswith("%"):
+                params[parts[0]] = parts[1].strip() if len(parts) > 1 else ""
+    return params
 
-    The dissipation of the mode's irrotational flow, 2 mu e_ij e_ij, over twice its energy:
-    2D 2 n (n-1) nu / R**2, 3D (n-1)(2n+1) nu / R**2 (Lamb's). The outer fluid's share is left
-    out (its viscosity over the drop's: 1 % in the paper's III-B)."""
-    n = mode
-    factor = 2.0 * n * (n - 1) if dims == 2 else (n - 1) * (2.0 * n + 1)
-    return float(factor * nu / radius**2)
 
+def drop_theory(params, sigma, dims, radius, rho_drop, rho_outer=None, mode=2, nominal_radius=None):
+    """Return the exact linear theory of a drop run (analysis.normal_modes): a dict with
+    period_theory (time), damping_theory (amplitude decay rate, 1/time) and its inputs, and
+    period_lamb, Lamb's inviscid, incompressible period with the phases' reference densities
+    and the nominal radius (the paper's comparison; radius if nominal_radius is None), and
+    period_theory_outer_incompressible / damping_theory_outer_incompressible, the exact theory
+    with the outer fluid's sound speed infinite (no radiation, as in a box much smaller than
+    the wavelength).
 
-def viscous_lamb_period(sigma, radius, rho_drop, rho_outer, nu_drop, dims, mode=2):
-    """Return the period of the damped mode n, 2 pi / sqrt(omega_Lamb**2 - lam**2) (time).
+    params: the run's parameters (read_params or the scene's dict): PhaseReferenceDensity,
+    PhaseSoundSpeed, PhasePolytropicIndex, PhaseDynamicViscosity; radius, rho_drop: the drop's
+    area (volume) radius and mean density; rho_outer: the outer fluid's (its reference
+    density if None). The sound speeds are the Tait EOS's at these densities; the outer fluid
+    is unbounded (the box is periodic: see analysis.normal_modes)."""
+    from . import normal_modes
 
-    Lamb's frequency and viscous_damping_rate lam in the damped-oscillator relation of
-    viscous potential flow: what a correct viscous drop's period is, longer than Lamb's inviscid
-    one by 1 / sqrt(1 - (lam/omega)**2). NaN when the mode is overdamped."""
-    omega = 2.0 * np.pi / lamb_period(sigma, radius, rho_drop, rho_outer, dims, mode)
-    lam = viscous_damping_rate(nu_drop, radius, dims, mode)
-    return float(2.0 * np.pi / np.sqrt(omega**2 - lam**2)) if omega > lam else float("nan")
+    result = normal_modes.drop_mode(params, sigma, radius, rho_drop, dims, mode, rho_outer)
+    # the same with an incompressible outer fluid: how much the unbounded outer fluid's sound
+    # (which a periodic box reflects instead of radiating) moves the answer
+    quiet = normal_modes.drop_mode(params, sigma, radius, rho_drop, dims, mode, rho_outer,
+                                   outer_acoustic="incompressible")
+    rho0 = normal_modes._floats(params, "PhaseReferenceDensity")
+    nominal = radius if nominal_radius is None else nominal_radius
+    return {"period_theory": result.period, "damping_theory": result.damping,
+            "period_lamb": lamb_period(sigma, nominal, rho0[0], rho0[1], dims, mode),
+            "theory_radius": radius, "theory_rho_drop": rho_drop,
+            "theory_rho_outer": rho0[1] if rho_outer is None else rho_outer,
+            "period_theory_outer_incompressible": quiet.period,
+            "damping_theory_outer_incompressible": quiet.damping,
+            "theory_root_method": result.method}
 
 
 def deformation_series(outdir, dims):
@@ -340,62 +363,83 @@ def fit_damped_oscillation(t, s, period_guess):
             "residual": float(np.sqrt(res / len(t)) / amp) if amp > 0 else float("inf")}
 
 
-def analyse_oscillating(outdir, sigma, dims, radius, rho_drop, rho_outer, t_fit_start=0.0):
-    """Oscillating-drop metrics of a run's OutputDir.
+def oscillation_metrics(times, axes, quarter, theory, t_fit_start=0.0):
+    """Oscillating-drop metrics of a deformation series (deformation_series's).
 
-    period: the damped-oscillation period fitted to the semi-axis signal (deformation_series)
-    over the snapshots with t >= t_fit_start (time); period_theory: Lamb's mode-2 period with
-    both densities; period_rel_error; period_undamped: 2 pi / sqrt(w^2 + lam^2), the fit's
-    frequency with its viscous damping lam put back (what the inviscid Lamb period compares
-    with to first order); damping lam (1/time); periods_fitted (>= 2 wanted); period_quarter:
-    the same fit to the quarter-drop signal (biased by its drift, see deformation_series);
-    and the time series."""
-    times, axes, quarter = deformation_series(outdir, dims)
-    theory = lamb_period(sigma, radius, rho_drop, rho_outer, dims)
+    theory: {"period_theory", "damping_theory", "period_lamb"} (drop_theory's; without
+    "period_lamb" the period_theory serves as it). The fit starts at t_fit_start and is guessed
+    from period_lamb. period: the damped-oscillation period fitted to the semi-axis signal
+    (time); period_rel_error against period_theory, the exact linear period; damping, its fitted
+    decay rate lam (1/time), and damping_rel_error against damping_theory; period_lamb_rel_error
+    against Lamb's nominal period (the paper's comparison); periods_fitted (>= 2 wanted);
+    period_quarter: the same fit to the quarter-drop signal (biased by its drift, see
+    deformation_series); and the time series."""
+    times, axes, quarter = (np.asarray(v, float) for v in (times, axes, quarter))
+    T = theory["period_theory"]
+    lamb = theory.get("period_lamb", T)
     sel = times >= t_fit_start
-    fit = fit_damped_oscillation(times[sel], axes[sel], theory)
-    fit_q = fit_damped_oscillation(times[sel], quarter[sel], theory)
+    fit = fit_damped_oscillation(times[sel], axes[sel], lamb)
+    fit_q = fit_damped_oscillation(times[sel], quarter[sel], lamb)
     span = float(times[sel][-1] - times[sel][0])
-    w = 2.0 * np.pi / fit["period"]
-    undamped = float(2.0 * np.pi / np.sqrt(w**2 + fit["damping"] ** 2))
-    return {
+    lam_t = theory.get("damping_theory")
+    result = dict(theory)
+    result.update({
         "period": fit["period"],
-        "period_theory": theory,
-        "period_rel_error": (fit["period"] - theory) / theory,
-        "period_undamped": undamped,
-        "period_undamped_rel_error": (undamped - theory) / theory,
+        "period_theory": T,
+        "period_rel_error": (fit["period"] - T) / T,
+        "period_lamb": lamb,
+        "period_lamb_rel_error": (fit["period"] - lamb) / lamb,
         "damping": fit["damping"],
+        "damping_theory": lam_t,
+        "damping_rel_error": (fit["damping"] - lam_t) / lam_t if lam_t else None,
         "amplitude": fit["amplitude"],
         "fit_residual": fit["residual"],
         "periods_fitted": span / fit["period"],
+        "fit_start": float(t_fit_start),
         "period_quarter": fit_q["period"],
-        "period_quarter_rel_error": (fit_q["period"] - theory) / theory,
+        "period_quarter_rel_error": (fit_q["period"] - T) / T,
         "fit": fit,
         "times": times.tolist(),
         "axes_signal": axes.tolist(),
         "quarter_signal": quarter.tolist(),
-    }
+    })
+    return result
 
 
-def fit_windows(times, signal, period_theory, windows):
+def analyse_oscillating(outdir, sigma, dims, radius, rho_drop, rho_outer, t_fit_start=0.0, theory=None):
+    """Oscillating-drop metrics of a run's OutputDir (oscillation_metrics of its deformation_series).
+
+    theory: drop_theory's dict (the exact linear period and damping). Without it the reference is
+    Lamb's inviscid period with radius and both densities, and no damping_theory: only for
+    runs whose parameters are not at hand."""
+    times, axes, quarter = deformation_series(outdir, dims)
+    if theory is None:
+        lamb = lamb_period(sigma, radius, rho_drop, rho_outer, dims)
+        theory = {"period_theory": lamb, "damping_theory": None, "period_lamb": lamb}
+    return oscillation_metrics(times, axes, quarter, theory, t_fit_start)
+
+
+def fit_windows(times, signal, period_theory, windows, period_unit=None):
     """Fit the damped cosine (fit_damped_oscillation) over each window of the series; return a
-    list of dicts: start and end (in units of period_theory), period, period_rel_error against
-    period_theory, damping (1/time), residual (rms over amplitude) and the number of samples.
+    list of dicts: start and end (in units of period_unit, period_theory if None), period,
+    period_rel_error against period_theory, damping (1/time), residual (rms over amplitude) and
+    the number of samples.
 
     windows: [(start, end), ...] in units of period_theory, each end > start; a window with
     fewer than eight samples is an error (no fit of five parameters means anything there)."""
     times = np.asarray(times, float)
     signal = np.asarray(signal, float)
+    unit = period_theory if period_unit is None else period_unit
     rows = []
     for start, end in windows:
         if not end > start:
             raise ValueError(f"fit window {start:g}-{end:g}: the end must come after the start")
-        sel = (times >= start * period_theory - 1e-12) & (times <= end * period_theory + 1e-12)
+        sel = (times >= start * unit - 1e-12) & (times <= end * unit + 1e-12)
         samples = int(np.count_nonzero(sel))
         if samples < 8:
             raise ValueError(f"fit window {start:g}-{end:g} (Lamb periods) holds {samples} "
                              f"samples of the series (t = {times[0]:g} .. {times[-1]:g}); it needs 8")
-        fit = fit_damped_oscillation(times[sel], signal[sel], period_theory)
+        fit = fit_damped_oscillation(times[sel], signal[sel], unit)
         rows.append({"start": start, "end": end, "period": fit["period"],
                      "period_rel_error": (fit["period"] - period_theory) / period_theory,
                      "damping": fit["damping"], "residual": fit["residual"],
@@ -438,14 +482,21 @@ def main(argv=None):
     osc.add_argument("--radius", type=float, default=0.2)
     osc.add_argument("--rho-drop", type=float, default=1.0)
     osc.add_argument("--rho-outer", type=float, default=0.001)
+    osc.add_argument("--params", default=None,
+                     help="the run's params.txt: compare with the exact linear theory (analysis.normal_modes) "
+                          "at --radius and --rho-drop instead of Lamb's")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     if args.case == "windows":
         return _print_windows(args)
     if args.case == "square":
         result = analyse_square(args.outdir, args.sigma, args.dims, t_eq=args.t_eq)
     else:
+        theory = None
+        if args.params:
+            theory = drop_theory(read_params(args.params), args.sigma, args.dims, args.radius, args.rho_drop,
+                                 args.rho_outer)
         result = analyse_oscillating(args.outdir, args.sigma, args.dims, args.radius, args.rho_drop,
-                                     args.rho_outer)
+                                     args.rho_outer, theory=theory)
     print(json.dumps(result, indent=2))
     return 0
 
@@ -459,10 +510,11 @@ def _print_windows(args):
             raise SystemExit(f"error: {args.metrics} has no '{key}': not an oscillating-drop metrics.json")
     try:
         rows = fit_windows(metrics["times"], metrics["axes_signal"], metrics["period_theory"],
-                           parse_windows(args.windows))
+                           parse_windows(args.windows), period_unit=metrics.get("period_lamb"))
     except ValueError as err:
         raise SystemExit(f"error: {args.metrics}: {err}") from None
-    print("| fit window (Lamb periods) | period error vs Lamb | fitted damping (1/time) | rms residual / amplitude |")
+    against = "exact theory" if "period_lamb" in metrics else "period_theory"
+    print(f"| fit window (Lamb periods) | period error vs {against} | fitted damping (1/time) | rms residual / amplitude |")
     print("|---|---|---|---|")
     for r in rows:
         print(f"| {r['start']:g}–{r['end']:g} | {100 * r['period_rel_error']:+.2f} % | "

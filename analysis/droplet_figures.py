@@ -3,7 +3,8 @@
   fig1_square_droplet(panels, path)     paper Fig. 1: particles coloured by phase at t = 0 and
                                         at equilibrium, one row per method
   fig2_period_vs_sigma(results, path)   paper Fig. 2: oscillation period against sigma for each
-                                        method with Lamb's curve, and the error against it
+                                        method with Lamb's and the exact theory's curves, and the
+                                        errors against both (runs that blew up marked, no period)
   fig_oscillation(times, signal, path)  one run's semi-axis signal and its fit (diagnostic)
   fig_oscillation_compare(runs, path)   several runs' signals, time in Lamb periods
 
@@ -23,7 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend choice)
 import numpy as np  # noqa: E402
 
-from .droplet import DROP_PHASE, lamb_period, viscous_lamb_period  # noqa: E402
+from .droplet import DROP_PHASE, lamb_period  # noqa: E402
 from .snapshot import list_snapshots, read_snapshot  # noqa: E402
 
 PHASE_COLOURS = ("tab:blue", "lightgrey")
@@ -74,49 +75,74 @@ def fig1_square_droplet(panels, path, dims=2, zoom=0.45):
 
 
 def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.001, dims=2, tolerance=0.03,
-                         nu_drop=None):
-    """Draw paper Fig. 2 to `path`, with the error against Lamb below it.
+                         theory=None, unstable=None):
+    """Draw paper Fig. 2 to `path`, with the errors below it.
 
-    results: {method label: [(sigma, period), ...]}. Top: the periods, Lamb's mode-2 period
-    with both densities (solid) and the paper's eq. (21), its rho_outer -> 0 limit (dashed), on
-    log axes as in the paper. Bottom: (T - T_Lamb) / T_Lamb in per cent with the band
-    +-tolerance shaded: on the log panel a few per cent is hard to see. With nu_drop (the drop's
-    kinematic viscosity) the bottom panel also draws where a correct viscous drop lies,
-    viscous_lamb_period over Lamb's."""
-    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(5.5, 6.0), sharex=True, gridspec_kw={"height_ratios": (3, 2)})
-    sig_all = [s for pts in results.values() for s, _ in pts]
-    s_grid = np.geomspace(0.8 * min(sig_all), 1.25 * max(sig_all), 200)
+    results: {method label: [(sigma, period, period_theory), ...]} (period_theory: the run's
+    exact linear period, or None). Top: the periods on log axes as in the paper, Lamb's mode-2
+    period with the nominal radius and both reference densities (solid), the paper's eq. (21),
+    its rho_outer -> 0 limit (dashed), and theory(sigma), the exact linear period of the
+    scene's drop (dotted), when given. Bottom: (T - T_theory) / T_theory in per cent against
+    each run's exact period (filled markers) and against Lamb's (open), with the band
+    +-tolerance shaded. unstable: {method label: [sigma, ...]} of runs that blew up, drawn as
+    crosses on the zero line and left out of the curves."""
+    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(5.5, 6.4), sharex=True, gridspec_kw={"height_ratios": (3, 2)})
+    unstable = unstable or {}
+    sig_all = [p[0] for pts in results.values() for p in pts] + [s for v in unstable.values() for s in v]
+    s_grid = np.geomspace(0.8 * min(sig_all), 1.25 * max(sig_all), 60)
     ax.plot(s_grid, [lamb_period(s, radius, rho_drop, rho_outer, dims) for s in s_grid], "k-",
             label=r"Lamb, $\rho_d+\rho_o$")
     ax.plot(s_grid, [lamb_period(s, radius, rho_drop, 0.0, dims) for s in s_grid], "k--", lw=0.8,
             label=r"eq. (21), $\rho_o \to 0$")
     ax_err.axhspan(-100.0 * tolerance, 100.0 * tolerance, color="0.9", label=f"$\\pm${100 * tolerance:g} %")
     ax_err.axhline(0.0, color="k", lw=0.8)
-    if nu_drop is not None:
-        shift = [100.0 * (viscous_lamb_period(s, radius, rho_drop, rho_outer, nu_drop, dims) /
-                          lamb_period(s, radius, rho_drop, rho_outer, dims) - 1.0) for s in s_grid]
-        ax_err.plot(s_grid, shift, "k:", lw=1.0, label="a correct viscous drop")
+    if theory is not None:
+        exact = [theory(s) for s in s_grid]
+        ax.plot(s_grid, exact, "k:", lw=1.2, label="exact linear theory")
+        ax_err.plot(s_grid, [100.0 * (e / lamb_period(s, radius, rho_drop, rho_outer, dims) - 1.0)
+                             for s, e in zip(s_grid, exact)], "k:", lw=1.0, label="exact theory vs Lamb")
     markers = iter(("o", "s", "^", "D", "v"))
-    for label, pts in results.items():
-        pts = sorted(pts)
+    for label in sorted(set(results) | set(unstable)):
+        pts = sorted(results.get(label, []))
         marker = next(markers)
-        line = ax.plot([s for s, _ in pts], [p for _, p in pts], marker, mfc="none", label=label)[0]
-        errors = [100.0 * (p / lamb_period(s, radius, rho_drop, rho_outer, dims) - 1.0) for s, p in pts]
-        ax_err.plot([s for s, _ in pts], errors, marker + "-", mfc="none", lw=0.6, color=line.get_color(),
-                    label=label)
+        line = ax.plot([p[0] for p in pts], [p[1] for p in pts], marker, mfc="none", label=label)[0]
+        colour = line.get_color()
+        lamb_err = [100.0 * (p[1] / lamb_period(p[0], radius, rho_drop, rho_outer, dims) - 1.0) for p in pts]
+        ax_err.plot([p[0] for p in pts], lamb_err, marker, mfc="none", lw=0.6, color=colour,
+                    label=f"{label} vs Lamb")
+        exact_pts = [p for p in pts if len(p) > 2 and p[2]]
+        if exact_pts:
+            ax_err.plot([p[0] for p in exact_pts], [100.0 * (p[1] / p[2] - 1.0) for p in exact_pts],
+                        marker + "-", lw=0.8, color=colour, label=f"{label} vs exact")
+        if unstable.get(label):
+            ax_err.plot(unstable[label], [0.0] * len(unstable[label]), "x", ms=9, mew=2, color=colour,
+                        label=f"{label} unstable (no period)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_ylabel("oscillation period T")
-    ax.legend(fontsize=9)
+    ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     ax_err.set_xlabel(r"surface tension $\sigma$")
-    ax_err.set_ylabel(r"$T / T_{\rm Lamb} - 1$ (%)")
-    ax_err.legend(fontsize=7, ncol=2)
+    ax_err.set_ylabel(r"$T / T_{\rm ref} - 1$ (%)")
+    ax_err.legend(fontsize=6, ncol=2)
     ax_err.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=150)
     plt.close(fig)
     return path
+
+
+def sweep_fig2_inputs(runs):
+    """Return (results, unstable) for fig2_period_vs_sigma from a sweep's run entries: runs that
+    blew up (unstable true) go to `unstable`, failed or unrun ones (no period) nowhere."""
+    results, unstable = {}, {}
+    for run in runs:
+        label = run["method"].upper()
+        if run.get("unstable"):
+            unstable.setdefault(label, []).append(run["sigma"])
+        elif run.get("period") is not None:
+            results.setdefault(label, []).append((run["sigma"], run["period"], run.get("period_theory")))
+    return results, unstable
 
 
 def fig_oscillation(times, signal, path, fit=None, title=None):
@@ -146,16 +172,17 @@ def fig_oscillation_compare(runs, path):
     runs: list of (label, metrics) with the metrics of analysis.droplet.analyse_oscillating."""
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
     for label, m in runs:
-        t = np.asarray(m["times"]) / m["period_theory"]
-        line, = ax.plot(t, np.asarray(m["axes_signal"]) * 1e3, "o", ms=2.5, mfc="none",
-                        label=f"{label}: T/T_Lamb - 1 = {m['period_rel_error']:+.3f}")
+        unit = m.get("period_lamb", m["period_theory"])
+        t = np.asarray(m["times"]) / unit
+        text = "unstable" if m.get("unstable") else f"T/T_theory - 1 = {m['period_rel_error']:+.3f}"
+        line, = ax.plot(t, np.asarray(m["axes_signal"]) * 1e3, "o", ms=2.5, mfc="none", label=f"{label}: {text}")
         fit = m.get("fit")
         if fit:
-            tt = np.linspace(0.0, t.max(), 400) * m["period_theory"]
+            tt = np.linspace(0.0, t.max(), 400) * unit
             w = 2.0 * np.pi / fit["period"]
             model = fit["offset"] + fit.get("drift", 0.0) * tt + np.exp(-fit["damping"] * tt) * (
                 fit["cos"] * np.cos(w * tt) + fit["sin"] * np.sin(w * tt))
-            ax.plot(tt / m["period_theory"], 1e3 * model, "-", lw=0.8, color=line.get_color())
+            ax.plot(tt / unit, 1e3 * model, "-", lw=0.8, color=line.get_color())
     ax.set_xlabel(r"$t / T_{Lamb}$")
     ax.set_ylabel(r"$\sqrt{\langle x^2 \rangle} - \sqrt{\langle y^2 \rangle}$ [$10^{-3}$]")
     ax.legend(fontsize=7)
@@ -183,11 +210,8 @@ def main(argv=None):
     else:
         with open(args.sweep_json) as f:
             sweep = json.load(f)
-        results = {}
-        for run in sweep["runs"]:
-            if run.get("period") is not None:  # runs not run or failed have no period
-                results.setdefault(run["method"].upper(), []).append((run["sigma"], run["period"]))
-        fig2_period_vs_sigma(results, args.output, dims=sweep.get("dims", 2))
+        results, unstable = sweep_fig2_inputs(sweep["runs"])
+        fig2_period_vs_sigma(results, args.output, dims=sweep.get("dims", 2), unstable=unstable)
     print(args.output)
     return 0
 

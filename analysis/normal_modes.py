@@ -419,7 +419,7 @@ def _floats(params, key):
     if key not in params:
         raise KeyError(f"params has no {key}: not a two-phase run's params.txt")
     value = params[key]
-    values = [float(v) for v in (value if isinstance(value, (list, tuple)) else str(value).split())]
+    values = [float(v) for v in (value if isinstance(value, (list, tuple)) else str(value).replace(",", " ").split())]
     if len(values) < 2:
         raise ValueError(f"params {key} = {value!r}: two phases needed")
     return values

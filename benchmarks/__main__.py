@@ -1,5 +1,6 @@
 """Command line: python -m benchmarks run SCENE --method sph|mfm [--N n] [--dims 2|3]
-[--hdx x] [--np k] [--out DIR] [--tmax t] [--kernel k]
+[--hdx x] [--np k] [--out DIR] [--tmax t] [--kernel k] [--restart-every s]
+[--sigma S] [--density-ratio R] [--outer-sound-speed a] [--viscosity-ratio r]  (droplet scenes' options)
               python -m benchmarks compare SCENE --methods mfm,sph [...]   (benchmarks/compare.py)
               python -m benchmarks perf --out DIR [--quick]                (benchmarks/perf.py)
               python -m benchmarks sweep oscillating_droplet --method mfm,sph --sigma s1,s2 (benchmarks/sweep.py)
@@ -18,7 +19,7 @@ from ics.kernels import DEFAULT_KERNEL, SUPPORT_OVER_H
 from . import compare, perf, stability, sweep, tradeoff
 from .run_setup import METHOD_FLAGS
 from .runner import make_setup, run_scene
-from .scenes import SCENES
+from .scenes import SCENES, scene_module
 
 
 def add_run_parser(subparsers):
@@ -33,14 +34,35 @@ def add_run_parser(subparsers):
     run.add_argument("--np", type=int, default=1, dest="nranks", help="MPI ranks")
     run.add_argument("--out", default=None, help="run folder (default benchmarks/results/runs/...)")
     run.add_argument("--tmax", type=float, default=None, help="end time (scene default)")
+    run.add_argument("--restart-every", type=float, default=0.0,
+                     help="seconds between restart files (CpuTimeBetRestartFile; 0: none)")
+    run.add_argument("--reuse", action="store_true", help="resume a run cut short from its restart files")
+    for name, text in SCENE_OPTIONS.items():
+        run.add_argument("--" + name.replace("_", "-"), type=float, default=None, dest=name, help=text)
+
+
+SCENE_OPTIONS = {
+    "sigma": "surface tension coefficient (droplet scenes)",
+    "density_ratio": "oscillating_droplet: rho_d / rho_o (outer density rho_d / R; default the paper's 1000)",
+    "outer_sound_speed": "oscillating_droplet: outer sound speed (default: the drop's stiffness B)",
+    "viscosity_ratio": "oscillating_droplet: mu_d / mu_o (default 100)",
+}
+"""Scene options of the run command (passed to the scene as SceneSetup options when given)."""
 
 
 def command_run(args):
     """Run one scene and print its metrics."""
+    options = {k: getattr(args, k) for k in SCENE_OPTIONS if getattr(args, k) is not None}
+    tmax = args.tmax
+    module = scene_module(args.scene)
+    if tmax is None and options and hasattr(module, "default_tmax"):
+        tmax = module.default_tmax(options, args.dims)
     setup = make_setup(args.scene, args.method, N=args.N, dims=args.dims, hdx=args.hdx,
                        kernel=args.kernel, nranks=args.nranks, run_dir=args.out,
-                       tmax=args.tmax)
-    print(json.dumps(run_scene(setup), indent=2))
+                       tmax=tmax, restart_every=args.restart_every)
+    if options:
+        setup = compare.SceneSetup(**setup.as_dict(), options=options)
+    print(json.dumps(run_scene(setup, resume=args.reuse), indent=2))
     return 0
 
 

@@ -73,13 +73,13 @@ import math
 import os
 import shlex
 import sys
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
+from analysis.blowup import KE_GROWTH_FACTOR, kinetic_energy_growth, read_conservation_quietly
 from analysis.droplet import analyse_oscillating, lamb_period
-from analysis.snapshot import list_snapshots, read_conservation, read_snapshot
+from analysis.snapshot import list_snapshots, read_snapshot
 from ics import oscillating_droplet as drop_ic
 from ics import sound_wave as sound_ic
 
@@ -111,9 +111,6 @@ PAIR_DISTANCE = 0.3
 """Clumping: a neighbour closer than this times the particle's own spacing (m/rho)^(1/d)."""
 PAIRED_FRACTION = 0.01
 """Clumping: more than this fraction of the particles so close to a neighbour."""
-KE_GROWTH_FACTOR = 1.5
-"""Kinetic-energy growth: the peak above this times the reference (KE(0), or the drop's
-first-quarter peak); the quick runs not flagged otherwise stay below 1.35."""
 VOLUME_CHANGE = 0.03
 """Compressibility: |V(t) / V(0) - 1| of a phase's volume sum(m / rho) above this."""
 MAX_ANALYSED_SNAPSHOTS = 40
@@ -364,28 +361,6 @@ def density_noise(rho, rho0, phase):
     """Largest over the phases of mean |rho / rho0 - 1| per particle (rho0: its density at t = 0)."""
     rel = np.abs(rho / rho0 - 1.0)
     return float(max(rel[phase == p].mean() for p in np.unique(phase)))
-
-
-def kinetic_energy_growth(time, ekin, reference="initial"):
-    """Return the kinetic-energy growth factor of a run (None when too short or at rest):
-    reference "initial": max(KE) / KE(0); "first quarter": the largest KE over the second half
-    of the run over the largest over its first quarter."""
-    time, ekin = np.asarray(time), np.asarray(ekin)
-    if len(time) < 4 or time[-1] <= time[0]:
-        return None
-    if reference == "initial":
-        return float(ekin.max() / ekin[0]) if ekin[0] > 0.0 else None
-    span = time[-1] - time[0]
-    early = ekin[time <= time[0] + 0.25 * span]
-    late = ekin[time >= time[0] + 0.5 * span]
-    return float(late.max() / early.max()) if early.max() > 0.0 else None
-
-
-def read_conservation_quietly(outdir):
-    """read_conservation without numpy's warning for a table with no rows (a run that failed at step 0)."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        return read_conservation(outdir)
 
 
 def evenly_spaced(paths, most=MAX_ANALYSED_SNAPSHOTS):

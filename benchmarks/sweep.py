@@ -1,13 +1,16 @@
 """The `sweep` command: one droplet scene over methods (and surface tensions), with its figure.
 
     python -m benchmarks sweep oscillating_droplet --method mfm,sph --sigma 1,2,4,7,10
+        [--density-ratio 1,10,100,1000] [--outer-sound-speed a] [--viscosity-ratio r]
         [--N 120] [--dims 2] [--hdx 1.5] [--periods 3] [--np k] [--out DIR] [--reuse]
     python -m benchmarks sweep square_droplet --method mfm,sph [--N 60] [--dims 2] [--tmax t]
         [--no-surface-tension] [--np k] [--out DIR] [--reuse]
 
-oscillating_droplet: every (method, sigma) runs to --periods Lamb periods of its sigma, and
-the paper's Fig. 2 (period against sigma for each method, with Lamb's curve) is drawn to
-DIR/fig2_period_vs_sigma.png. square_droplet: every method runs once and the paper's Fig. 1
+oscillating_droplet: every (method, density ratio, sigma) runs to --periods Lamb periods of its
+sigma, and the paper's Fig. 2 (period against sigma for each method, with Lamb's and the exact
+linear theory's curves; one figure per density ratio) is drawn to DIR/fig2_period_vs_sigma.png
+(DIR/fig2_period_vs_sigma_ratio<R>.png with --density-ratio). Runs whose kinetic energy grew
+(analysis.blowup) are shown as unstable, without a period, in the table and the figure. square_droplet: every method runs once and the paper's Fig. 1
 (particles by phase at t = 0 and at the end, one row per method) is drawn to
 DIR/fig1_square_droplet.png. Both write DIR/sweep.json (each run's setup and metrics without
 the time series), DIR/sweep.md (a table) and DIR/command.txt (every command line that wrote
@@ -17,8 +20,10 @@ benchmarks/results/runs/sweep_<...>/ (git-ignored). Runs go one after another; -
 run whose metrics.json already exists and resumes a run cut short (session end, kill) from
 the restart files every run writes each --restart-every seconds; --collect-only runs nothing and tabulates what exists
 (so a sweep can be run in parts, e.g. one method at a time, and drawn at the end);
---reanalyse recomputes the kept runs' scene metrics from their snapshots. A failed run is
-recorded with its error and the others go on.
+--reanalyse recomputes the kept runs' scene metrics from their snapshots, or where those are
+gone from the series their metrics.json keeps (oscillating drop: the deformation signal), or
+where only DIR/sweep.json's entry is left, the theory and errors of its fitted period and
+damping (oscillating drop). A failed run is recorded with its error and the others go on.
 
 Register in benchmarks/__main__.py with `sweep.add_parser(subparsers)` and
 {"sweep": sweep.command}.
@@ -49,6 +54,11 @@ def add_parser(subparsers):
     p.add_argument("scene", choices=SWEEP_SCENES)
     p.add_argument("--method", default="mfm,sph", help="comma-separated methods (default mfm,sph)")
     p.add_argument("--sigma", default=None, help="comma-separated surface tensions (oscillating_droplet)")
+    p.add_argument("--density-ratio", default=None,
+                   help="comma-separated rho_d / rho_o (oscillating_droplet; default the paper's 1000 and constants)")
+    p.add_argument("--outer-sound-speed", type=float, default=None,
+                   help="outer sound speed with --density-ratio (default: equal stiffness B)")
+    p.add_argument("--viscosity-ratio", type=float, default=None, help="mu_d / mu_o with --density-ratio (default 100)")
     p.add_argument("--N", type=int, default=None, help="particles per side (scene default)")
     p.add_argument("--dims", type=int, choices=(2, 3), default=2)
     p.add_argument("--hdx", type=float, default=1.5, help="h/dx (Dehnen & Aly h; default 1.5, the paper's)")
@@ -94,21 +104,33 @@ def plan(args):
     st_tag = "_nost" if args.no_surface_tension else ""
     hdx_tag = "" if args.hdx == 1.5 else f"_hdx{args.hdx:g}"
     name = f"sweep_{args.scene}_{args.dims}d_N{N}{hdx_tag}{st_tag}"
+    if getattr(args, "density_ratio", None):
+        name = f"sweep_density_ratio_{args.dims}d_N{N}{hdx_tag}{st_tag}"
     out_dir = os.path.abspath(args.out or os.path.join(RESULTS_DIR, name))
     work = os.path.join(RESULTS_DIR, "runs", name) if args.out is None else os.path.join(out_dir, "runs")
     setups = []
     if args.scene == "oscillating_droplet":
         sigmas = _numbers(args.sigma) if args.sigma else [module.SIGMA]
+        ratios = _numbers(args.density_ratio) if args.density_ratio else [None]
         periods = args.periods or module.PERIODS
         for method in _methods(args.method):
-            for sigma in sigmas:
-                tmax = module.end_time(sigma, args.dims, periods)
-                base = make_setup(args.scene, method, N=N, dims=args.dims, hdx=args.hdx, nranks=args.nranks, tmax=tmax,
-                                  run_dir=os.path.join(work, f"{method}_sigma{sigma:g}"),
-                                  restart_every=args.restart_every)
-                setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
-                                         options={"sigma": sigma}, label=f"{method.upper()} sigma={sigma:g}",
-                                         slug=f"{method}_sigma{sigma:g}"))
+            for ratio in ratios:
+                options = {}
+                if ratio is not None:
+                    options["density_ratio"] = ratio
+                    for key in ("outer_sound_speed", "viscosity_ratio"):
+                        if getattr(args, key) is not None:
+                            options[key] = getattr(args, key)
+                tag = "" if ratio is None else f"_ratio{ratio:g}"
+                for sigma in sigmas:
+                    opts = dict(options, sigma=sigma)
+                    tmax = module.default_tmax(opts, args.dims) * periods / module.PERIODS
+                    slug = f"{method}_sigma{sigma:g}{tag}"
+                    base = make_setup(args.scene, method, N=N, dims=args.dims, hdx=args.hdx, nranks=args.nranks,
+                                      tmax=tmax, run_dir=os.path.join(work, slug), restart_every=args.restart_every)
+                    label = f"{method.upper()} sigma={sigma:g}" + ("" if ratio is None else f" ratio={ratio:g}")
+                    setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
+                                             options=opts, label=label, slug=slug))
     else:
         for method in _methods(args.method):
             base = make_setup(args.scene, method, N=N, dims=args.dims, hdx=args.hdx, nranks=args.nranks,
@@ -122,19 +144,48 @@ def plan(args):
 
 
 def reanalysed(setup, metrics):
-    """Return metrics with the scene's own figures recomputed from the run's snapshots; write
-    them back to the run's metrics.json."""
-    metrics = dict(metrics, **scene_module(setup.scene).analyse(setup.output_dir, setup))
+    """Return metrics with the scene's own figures recomputed: from the run's snapshots where
+    they exist, else from the series the metrics keep (scenes with analyse_series); write them
+    back to the run's metrics.json."""
+    module = scene_module(setup.scene)
+    has_snapshots = os.path.isdir(setup.output_dir) and any(
+        name.startswith("snapshot_") for name in os.listdir(setup.output_dir))
+    if has_snapshots or not hasattr(module, "analyse_series"):
+        fresh = module.analyse(setup.output_dir, setup)
+    else:
+        fresh = module.analyse_series(metrics, setup)
+    metrics = {k: v for k, v in dict(metrics, **fresh).items() if k not in getattr(module, "STALE_METRICS", ())}
     write_metrics(setup, metrics)
     return metrics
 
 
-def run_all(setups, reuse=False, collect_only=False, reanalyse=False):
+def rescored(setup, entry):
+    """Return a sweep.json entry whose run folder is gone with the scene's theory and errors
+    recomputed from its fitted figures (scenes with rescore), or None if the scene has none."""
+    module = scene_module(setup.scene)
+    if not hasattr(module, "rescore") or entry.get("period") is None:
+        return None
+    merged = dict(entry, **module.rescore(entry, setup))
+    return {k: v for k, v in merged.items() if k not in getattr(module, "STALE_METRICS", ())}
+
+
+def previous_entries(out_dir):
+    """Return {label: entry} of out_dir/sweep.json's runs ({} when there is none)."""
+    path = os.path.join(out_dir, "sweep.json")
+    if not os.path.exists(path):
+        return {}
+    with open(path) as f:
+        return {e["label"]: e for e in json.load(f).get("runs", [])}
+
+
+def run_all(setups, reuse=False, collect_only=False, reanalyse=False, previous=None):
     """Run every setup in turn; return [(setup, metrics or None, error or None), ...].
 
     reuse: keep a run whose metrics.json exists; collect_only: run nothing, and record a run
-    without metrics.json as "not run"; reanalyse: recompute a kept run's scene metrics."""
+    without metrics.json as "not run"; reanalyse: recompute a kept run's scene metrics, and
+    with `previous` ({label: sweep.json entry}) rescore the entries of runs whose folders are gone."""
     results = []
+    previous = previous or {}
     for k, setup in enumerate(setups, 1):
         path = os.path.join(setup.run_dir, "metrics.json")
         print(f"== [{k}/{len(setups)}] {setup.label}: {setup.run_dir}", flush=True)
@@ -145,6 +196,11 @@ def run_all(setups, reuse=False, collect_only=False, reanalyse=False):
             print("   reanalysed" if reanalyse else "   reused", flush=True)
             continue
         if collect_only:
+            entry = rescored(setup, previous[setup.label]) if reanalyse and setup.label in previous else None
+            if entry is not None:
+                results.append((setup, entry, None))
+                print("   rescored from sweep.json (run folder gone)", flush=True)
+                continue
             results.append((setup, None, "not run"))
             print("   not run", flush=True)
             continue
@@ -159,19 +215,20 @@ def run_all(setups, reuse=False, collect_only=False, reanalyse=False):
 
 def _summary(setup, metrics, error):
     """Return one run's sweep.json entry."""
-    entry = {"label": setup.label, "method": setup.method, "N": setup.N, "dims": setup.dims,
-             "tmax": setup.tmax, "run_dir": setup.run_dir, "output_dir": setup.output_dir,
-             "surface_tension": setup.surface_tension, "error": error}
-    entry.update(setup.options)
+    entry = {}
     if metrics:
         entry.update({k: v for k, v in metrics.items() if k not in SERIES_KEYS})
+    entry.update({"label": setup.label, "method": setup.method, "N": setup.N, "dims": setup.dims,
+                  "tmax": setup.tmax, "run_dir": setup.run_dir, "output_dir": setup.output_dir,
+                  "surface_tension": setup.surface_tension, "error": error})
+    entry.update(setup.options)
     return entry
 
 
 TABLE_COLUMNS = {
-    "oscillating_droplet": ("method", "sigma", "period", "period_theory", "period_rel_error",
-                            "period_viscous_rel_error", "period_undamped_rel_error", "damping",
-                            "damping_theory", "periods_fitted", "steps", "cpu_seconds"),
+    "oscillating_droplet": ("method", "density_ratio", "sigma", "period", "period_theory", "period_rel_error",
+                            "period_lamb_rel_error", "damping", "damping_theory", "damping_rel_error",
+                            "fit_residual", "periods_fitted", "steps", "cpu_seconds"),
     "square_droplet": ("method", "pressure_jump", "pressure_jump_laplace", "pressure_jump_rel_error",
                        "pressure_jump_block_std", "max_spurious_speed", "radius_spread", "steps",
                        "cpu_seconds"),
@@ -193,7 +250,14 @@ def _table(scene, entries):
         row = [cell(e.get(c)) for c in cols]
         if e.get("error"):
             text = e["error"] if e["error"] == "not run" else "failed: " + e["error"].splitlines()[0][:80]
-            row[min(2, len(row) - 1)] = text
+            row[cols.index("period") if "period" in cols else min(2, len(row) - 1)] = text
+        elif e.get("unstable"):  # a run that blew up has no period, damping or error
+            growth = e.get("ke_growth")
+            text = "**unstable**" + (f" (KE x{growth:.3g})" if growth else f" ({e.get('instability')})")
+            for c in cols:
+                if c.startswith(("period", "damping", "fit_")):
+                    row[cols.index(c)] = ""
+            row[cols.index("period")] = text
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
@@ -206,17 +270,36 @@ def figure(scene, entries, out_dir, dims):
     if not done:
         return None
     if scene == "oscillating_droplet":
-        from ics import oscillating_droplet as ic
-
-        results = {}
-        for e in done:
-            results.setdefault(e["method"].upper(), []).append((e["sigma"], e["period"]))
-        return droplet_figures.fig2_period_vs_sigma(results, os.path.join(out_dir, "fig2_period_vs_sigma.png"),
-                                                    radius=ic.RADIUS, rho_drop=ic.DENSITY[0],
-                                                    rho_outer=ic.DENSITY[1], dims=dims,
-                                                    nu_drop=ic.DROP_KINEMATIC_VISCOSITY)
+        return _drop_figures(done, out_dir, dims)
     panels = [(e["label"], e["output_dir"]) for e in done]
     return droplet_figures.fig1_square_droplet(panels, os.path.join(out_dir, "fig1_square_droplet.png"), dims=dims)
+
+
+def _drop_figures(done, out_dir, dims):
+    """Fig. 2 per density ratio of the oscillating-drop entries; return the (last) figure's path."""
+    from analysis import droplet_figures
+
+    module = scene_module("oscillating_droplet")
+    path = None
+    ratios = sorted({e.get("density_ratio") for e in done}, key=lambda r: (r is not None, r or 0))
+    for ratio in ratios:
+        group = [e for e in done if e.get("density_ratio") == ratio]
+        results, unstable = droplet_figures.sweep_fig2_inputs(group)
+        first = next(e for e in group)
+        setup = SceneSetup(**make_setup("oscillating_droplet", first["method"], N=first["N"], dims=dims,
+                                        hdx=first.get("hdx", 1.5), run_dir=first["run_dir"]).as_dict(),
+                           options={k: first[k] for k in ("density_ratio", "outer_sound_speed", "viscosity_ratio")
+                                    if first.get(k) is not None})
+        c = module.constants_of(setup)
+
+        def exact(sigma, setup=setup):
+            return module.theory(setup, sigma)["period_theory"]
+
+        name = "fig2_period_vs_sigma.png" if len(ratios) == 1 else f"fig2_period_vs_sigma_ratio{ratio:g}.png"
+        path = droplet_figures.fig2_period_vs_sigma(results, os.path.join(out_dir, name), radius=module.ic.RADIUS,
+                                                    rho_drop=c.density[0], rho_outer=c.density[1], dims=dims,
+                                                    theory=exact, unstable=unstable)
+    return path
 
 
 def command(args):
@@ -226,7 +309,9 @@ def command(args):
     cmdline = "python -m benchmarks " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     with open(os.path.join(out_dir, "command.txt"), "a") as f:
         f.write(cmdline + "\n")
-    results = run_all(setups, reuse=args.reuse, collect_only=args.collect_only, reanalyse=args.reanalyse)
+    previous = previous_entries(out_dir) if args.collect_only and args.reanalyse else {}
+    results = run_all(setups, reuse=args.reuse, collect_only=args.collect_only, reanalyse=args.reanalyse,
+                      previous=previous)
     entries = [_summary(s, m, e) for s, m, e in results]
     fig = figure(args.scene, entries, out_dir, args.dims)
     record = {"scene": args.scene, "dims": args.dims, "command": cmdline, "figure": fig, "runs": entries}

@@ -114,20 +114,23 @@ def oscillating_run(request, tmp_path_factory):
 
 
 def test_oscillation_period(oscillating_run):
-    """The fitted mode-2 period is Lamb's (both densities) within 5 %, over at least two periods."""
+    """The fitted mode-2 period is the exact linear theory's within 5 %, over at least two periods;
+    Lamb's nominal period (both densities, R = 0.2) is kept beside it, and the run is stable."""
     method, m, _ = oscillating_run
-    assert m["period_theory"] == pytest.approx(2 * np.pi * np.sqrt(1.001 * 0.2**3 / (6 * OSC_SIGMA)), rel=1e-12)
+    assert m["period_lamb"] == pytest.approx(2 * np.pi * np.sqrt(1.001 * 0.2**3 / (6 * OSC_SIGMA)), rel=1e-12)
+    assert m["period_theory"] > m["period_lamb"]  # the drop's Laplace density, compressibility, viscosity
+    assert m["unstable"] is False
     assert m["periods_fitted"] >= 2.0
     assert abs(m["period_rel_error"]) < 0.05, (method, m["period"], m["period_theory"])
 
 
 def test_sweep_reanalyse_recomputes_scene_metrics_only(oscillating_run):
     """`sweep --reanalyse` refits a kept run from its snapshots: a spoilt period comes back to the
-    run's own value, the cost figures stay, and the viscous reference is the damped Lamb period."""
+    run's own value, the cost figures stay, and the reference is the scene's exact theory."""
     import json
 
-    from analysis import droplet
     from benchmarks import sweep
+    from benchmarks.scenes import oscillating_droplet as scene
 
     method, m, setup = oscillating_run
     spoilt = dict(m, period=0.0, period_rel_error=1.0)
@@ -137,8 +140,8 @@ def test_sweep_reanalyse_recomputes_scene_metrics_only(oscillating_run):
     assert error is None
     assert again["period"] == m["period"] and again["period_rel_error"] == m["period_rel_error"]
     assert again["cpu_seconds"] == m["cpu_seconds"] and again["steps"] == m["steps"]
-    viscous = droplet.viscous_lamb_period(OSC_SIGMA, 0.2, 1.0, 0.001, 0.05, 2)
-    assert again["period_theory_viscous"] == pytest.approx(viscous, rel=1e-12) and viscous > m["period_theory"]
-    assert again["period_viscous_rel_error"] == pytest.approx((m["period"] - viscous) / viscous, rel=1e-12)
+    assert again["period_theory"] == pytest.approx(scene.theory(setup)["period_theory"], rel=1e-12)
+    assert again["damping_rel_error"] == pytest.approx(
+        (m["damping"] - again["damping_theory"]) / again["damping_theory"], rel=1e-12)
     with open(os.path.join(setup.run_dir, "metrics.json")) as f:
         assert json.load(f)["period"] == m["period"]  # written back

@@ -87,7 +87,9 @@ def test_lamb_periods():
 def test_viscous_damping_rate_is_the_dissipation_of_the_mode():
     """2D: the decay rate 2 n (n-1) nu / R^2 equals <dissipation> / (2 energy) of the mode's
     irrotational flow phi = r^n cos(n theta), both integrated by brute force over the disc;
-    3D n = 2 is Lamb's 5 nu / R^2. The viscous period is Lamb's frequency damped by it."""
+    3D n = 2 is Lamb's 5 nu / R^2."""
+    from analysis.normal_modes import free_drop_damping
+
     R, nu, n = 0.2, 0.05, 2
     r = np.linspace(0.0, R, 801)[1:]
     th = np.linspace(0.0, 2 * np.pi, 721)[:-1]
@@ -100,14 +102,9 @@ def test_viscous_damping_rate_is_the_dissipation_of_the_mode():
     dissipation = np.sum(2.0 * nu * (exx**2 + eyy**2 + 2 * exy**2) * dA)  # per unit density
     energy = np.sum(0.5 * u2 * dA)  # kinetic energy at maximum speed = the mode's energy
     lam_numeric = 0.5 * dissipation / (2.0 * energy)  # the cycle averages half the peak dissipation
-    assert droplet.viscous_damping_rate(nu, R, 2, n) == pytest.approx(lam_numeric, rel=5e-3)
-    assert droplet.viscous_damping_rate(nu, R, 2, n) == pytest.approx(4 * nu / R**2, rel=1e-12)
-    assert droplet.viscous_damping_rate(nu, R, 3, n) == pytest.approx(5 * nu / R**2, rel=1e-12)
-    lam = 4 * nu / R**2
-    omega = 2 * np.pi / droplet.lamb_period(0.5, R, 1.0, 0.001, 2)
-    assert droplet.viscous_lamb_period(0.5, R, 1.0, 0.001, nu, 2) == pytest.approx(
-        2 * np.pi / np.sqrt(omega**2 - lam**2), rel=1e-12)
-    assert np.isnan(droplet.viscous_lamb_period(0.5, R, 1.0, 0.001, 10.0, 2))  # overdamped
+    assert free_drop_damping(n, 2, R, nu) == pytest.approx(lam_numeric, rel=5e-3)
+    assert free_drop_damping(n, 2, R, nu) == pytest.approx(4 * nu / R**2, rel=1e-12)
+    assert free_drop_damping(n, 3, R, nu) == pytest.approx(5 * nu / R**2, rel=1e-12)
 
 
 def test_damped_fit_recovers_a_known_signal():
@@ -212,3 +209,91 @@ def test_sweep_plan():
     out, setups = sweep.plan(args)
     assert out.endswith("sweep_oscillating_droplet_2d_N120_hdx3") and setups[0].hdx == 3.0
     assert "SPH_TRANSPORT_VELOCITY" in osc_flags(setups[0])
+
+
+def test_density_ratio_constants_and_params():
+    """--density-ratio R: outer density rho_d / R, the drop's stiffness B for the outer fluid
+    unless a sound speed is given, the viscosity ratio 100 kept unless given; the params and the
+    IC carry them, and the drop's measured radius and density are the lattice's and its Laplace
+    pressure's."""
+    from benchmarks.scenes import oscillating_droplet as osc
+
+    c = oscillating_droplet.constants_for_ratio(10.0)
+    assert c.density == (1.0, 0.1)
+    assert c.stiffness(1) == pytest.approx(c.stiffness(0), rel=1e-12)
+    assert c.viscosity[0] / c.viscosity[1] == pytest.approx(100.0, rel=1e-12)
+    c2 = oscillating_droplet.constants_for_ratio(100.0, outer_sound_speed=50.0, viscosity_ratio=10.0)
+    assert c2.sound_speed[1] == 50.0 and c2.viscosity[1] == pytest.approx(0.005)
+    with pytest.raises(ValueError, match="density ratio"):
+        oscillating_droplet.constants_for_ratio(0.0)
+    base = make_setup("oscillating_droplet", "sph", N=40, run_dir="/tmp/unused")
+    s = SceneSetup(**base.as_dict(), options={"sigma": 10.0, "density_ratio": 10.0})
+    tags = osc.params(s)
+    assert tags["PhaseReferenceDensity"] == [1.0, 0.1]
+    assert tags["PhaseSoundSpeed"][1] == pytest.approx(np.sqrt(128.5714285714 / 0.1), rel=1e-9)
+    assert tags["PhaseDynamicViscosity"] == [0.05, 0.0005]
+    p = osc.make_ic(s)
+    rho = oscillating_droplet.initial_densities(10.0, 2, c)
+    omega = square_droplet.lattice_kernel_sum(2, 1.5, 7)
+    assert p.mass[p.phase == 1][0] * omega == pytest.approx(0.1 * (1.0 / 40) ** 2, rel=1e-12)
+    radius, rho_d = oscillating_droplet.drop_measures(p, rho)
+    assert radius == pytest.approx(oscillating_droplet.area_radius(40, 2), rel=1e-12)
+    assert c.stiffness(0) * (rho_d**7 - 1.0) == pytest.approx(10.0 / 0.2, rel=1e-9)
+    # the transport velocity only where it is stable; the paper's constants keep it
+    assert "SPH_TRANSPORT_VELOCITY" not in osc.flags(s)
+    assert "SPH_TRANSPORT_VELOCITY" in osc.flags(SceneSetup(**base.as_dict(), options={"sigma": 10.0}))
+    assert osc.default_tmax({"sigma": 10.0, "density_ratio": 10.0}, 2) == pytest.approx(
+        2.5 * droplet.lamb_period(10.0, 0.2, 1.0, 0.1, 2))
+
+
+def test_drop_theory_from_params(tmp_path):
+    """drop_theory reads params.txt's constants: at the paper's, with the drop at its Laplace
+    density, the exact period is longer than Lamb's nominal one (density 1.048 > 1: +2.4 %;
+    compressibility ~+1 %), and the damping is below the free drop's 4 nu / R^2."""
+    from benchmarks.params import write_params
+    from benchmarks.scenes import oscillating_droplet as osc
+
+    base = make_setup("oscillating_droplet", "mfm", N=40, run_dir=str(tmp_path))
+    s = SceneSetup(**base.as_dict(), options={"sigma": 10.0})
+    write_params(tmp_path / "params.txt", osc.params(s))
+    params = droplet.read_params(tmp_path / "params.txt")
+    th = droplet.drop_theory(params, 10.0, 2, 0.2, oscillating_droplet.tait_density(150.0, 0))
+    assert th["period_lamb"] == pytest.approx(droplet.lamb_period(10.0, 0.2, 1.0, 0.001, 2), rel=1e-12)
+    assert 1.03 < th["period_theory"] / th["period_lamb"] < 1.05
+    assert 0.8 * 5.0 < th["damping_theory"] < 5.0
+    assert osc.theory(s)["theory_radius"] == pytest.approx(oscillating_droplet.area_radius(40, 2), rel=1e-12)
+
+
+def test_blown_up_run_is_marked_unstable_everywhere(tmp_path):
+    """A synthetic drop run whose kinetic energy grows 50-fold after its first quarter: the
+    shared classifier (analysis.blowup, the stability benchmark's) calls it unstable, the sweep's
+    table shows it as unstable without a period, and the figure leaves it out of the curves."""
+    from analysis import blowup, droplet_figures
+    from benchmarks import stability, sweep
+
+    assert stability.kinetic_energy_growth is blowup.kinetic_energy_growth  # one classifier
+    t = np.linspace(0.0, 0.2, 200)
+    calm = 1e-3 * (1.0 + 0.5 * np.cos(80 * t)) * np.exp(-5 * t)
+    blown = calm + 7.2 * (t / 0.2) ** 6
+    assert blowup.energy_verdict(t, calm) == {"ke_growth": pytest.approx(blowup.kinetic_energy_growth(
+        t, calm, "first quarter")), "unstable": False, "instability": None}
+    verdict = blowup.energy_verdict(t, blown)
+    assert verdict["unstable"] and verdict["instability"] == "kinetic-energy growth" and verdict["ke_growth"] > 50
+    assert blowup.energy_verdict(t, np.where(t > 0.1, np.nan, calm))["unstable"]
+    out = tmp_path / "output"
+    out.mkdir()
+    header = "# time dt mass momentum_x momentum_y momentum_z sum_m_abs_u kinetic_energy"
+    rows = np.column_stack([t, np.full_like(t, 1e-3), np.ones_like(t), *[np.zeros_like(t)] * 4, blown])
+    np.savetxt(out / "conservation.txt", rows, header=header[2:])
+    assert blowup.run_verdict(str(out))["unstable"] is True
+    assert blowup.run_verdict(str(tmp_path))["unstable"] is None  # nothing to judge by
+    entries = [{"method": "sph", "sigma": 10.0, "density_ratio": 10.0, "period": 0.5, "period_theory": 0.08,
+                "period_rel_error": 5.2, "unstable": True, "ke_growth": verdict["ke_growth"], "error": None},
+               {"method": "mfm", "sigma": 10.0, "density_ratio": 10.0, "period": 0.081, "period_theory": 0.08,
+                "period_rel_error": 0.0125, "unstable": False, "error": None}]
+    table = sweep._table("oscillating_droplet", entries)
+    sph_row = table.splitlines()[2]
+    assert "**unstable** (KE x" in sph_row and "0.5" not in sph_row and "5.2" not in sph_row
+    assert "0.081" in table.splitlines()[3]
+    results, unstable = droplet_figures.sweep_fig2_inputs(entries)
+    assert results == {"MFM": [(10.0, 0.081, 0.08)]} and unstable == {"SPH": [10.0]}

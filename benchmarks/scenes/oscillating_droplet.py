@@ -1,28 +1,39 @@
-"""Oscillating drop (paper III-B): period of the n = 2 mode against Lamb's, density ratio 1000.
+"""Oscillating drop (paper III-B): period and damping of the n = 2 mode against the exact linear theory.
 
-Metrics (analysis.droplet.analyse_oscillating): period (damped-cosine fit of the semi-axis
-signal from FIT_START to PERIODS Lamb periods), period_theory (Lamb with both densities, R = 0.2),
-period_rel_error, period_undamped (the fit with its damping put back), damping,
-periods_fitted, period_quarter (the same fit on the quarter-drop signal), and the time
-series; the run's signal and fit are drawn into run_dir/oscillation.png. Beside Lamb's
-inviscid period: damping_theory (the drop viscosity's decay rate of the mode, 4 nu / R^2 in
-2D), period_theory_viscous (Lamb's frequency damped by it, the period a correct viscous drop
-has: +3.5 % over Lamb's at sigma = 0.5, +0.2 % at 10) and period_viscous_rel_error.
+Metrics (analysis.droplet.oscillation_metrics): period (damped-cosine fit of the semi-axis
+signal from FIT_START to PERIODS Lamb periods), period_theory (the exact linear normal mode of
+analysis.normal_modes: both fluids viscous and compressible at their Tait sound speeds, with the
+drop's mean density and area radius measured from the run's IC and the constants read from its
+params.txt), period_rel_error, damping (the fit's decay rate), damping_theory,
+damping_rel_error, period_lamb (Lamb's inviscid, incompressible period with R = 0.2 and the
+reference densities: the paper's comparison) and period_lamb_rel_error, periods_fitted,
+period_quarter, the time series; the run's signal and fit are drawn into
+run_dir/oscillation.png. A run whose kinetic energy grows (analysis.blowup, the stability
+benchmark's classifier) is marked unstable: true, and its period is not a measurement.
 
 SPH runs are built with SPH_TRANSPORT_VELOCITY (Adami et al. 2010's pressure force on p - p0,
-and Adami et al. 2013's transport velocity for the uniform p0; hydro/sph/hydro_sph.h). At
-density ratio 1000 the paper's (16) misses the period by +18 % at sigma = 10 with 14400
-particles; the 2010 force alone by -3.4 %, and by -16 % at sigma = 1 (3600 particles), where
-p0 makes the particle lattice an elastic solid. The square drop (density ratio 1) and the
-KH jet keep the paper's SPH.
+and Adami et al. 2013's transport velocity for the uniform p0; hydro/sph/hydro_sph.h) at
+density ratios of at least TV_MIN_DENSITY_RATIO. At density ratio 1000 the paper's (16) misses
+the period by +18 % at sigma = 10 with 14400 particles; the 2010 force alone by -3.4 %, and by
+-16 % at sigma = 1 (3600 particles), where p0 makes the particle lattice an elastic solid.
+Below TV_MIN_DENSITY_RATIO the transport velocity is not stable or not accurate (measured:
+kinetic energy x18 at ratio 1 and +23 % period error at ratio 100 on the stability benchmark's
+1024-particle drop, benchmarks/results/stability; a blow-up at ratio 10 with 6400 particles,
+issue #16), so the scene builds the paper's SPH there and says so. The square drop (density
+ratio 1) and the KH jet keep the paper's SPH.
 
 Options read from the setup when present (benchmarks.sweep.SceneSetup carries them):
-  sigma (default SIGMA) and surface_tension (default True). The end time the runner
+  sigma (default SIGMA), surface_tension (default True), density_ratio (rho_d / rho_o; default
+  the paper's 1000 with its constants), outer_sound_speed (default: equal B), viscosity_ratio
+  (default 100); see ics.oscillating_droplet.constants_for_ratio. The end time the runner
   fills in is PERIODS Lamb periods of sigma = 1; benchmarks.sweep sets it per sigma.
 """
 
 import os
+import sys
+from types import SimpleNamespace
 
+from analysis import blowup
 from analysis import droplet as analysis
 from analysis.droplet_figures import fig_oscillation
 from ics import oscillating_droplet as ic
@@ -44,9 +55,36 @@ their faster, more damped higher modes dominate the first quarter period (MFM N 
 from t = 0 gives +3.6 %, from T/4 or T/2 -0.5 %)."""
 
 
+TV_MIN_DENSITY_RATIO = 1000.0
+"""Lowest density ratio at which SPH runs use SPH_TRANSPORT_VELOCITY (see the module docstring)."""
+
+
+def constants_of(setup):
+    """Return the run's ics.oscillating_droplet.Constants (the paper's unless density_ratio,
+    outer_sound_speed or viscosity_ratio are set)."""
+    ratio = getattr(setup, "density_ratio", None)
+    a_o = getattr(setup, "outer_sound_speed", None)
+    vr = getattr(setup, "viscosity_ratio", None)
+    if ratio is None and a_o is None and vr is None:
+        return ic.DEFAULT_CONSTANTS
+    return ic.constants_for_ratio(ic.DEFAULT_CONSTANTS.density_ratio if ratio is None else float(ratio),
+                                  None if a_o is None else float(a_o), None if vr is None else float(vr))
+
+
+def transport_velocity(setup):
+    """True if the run's SPH takes SPH_TRANSPORT_VELOCITY (density ratio >= TV_MIN_DENSITY_RATIO)."""
+    return setup.method == "sph" and constants_of(setup).density_ratio >= TV_MIN_DENSITY_RATIO * (1 - 1e-12)
+
+
 def flags(setup):
-    """Config.sh flags: the capillary scenes' ones, and Adami's transport velocity for SPH."""
-    extra = ["SPH_TRANSPORT_VELOCITY"] if setup.method == "sph" else []
+    """Config.sh flags: the capillary scenes' ones, and Adami's transport velocity for SPH at
+    density ratios where it is stable (else the paper's SPH, with a note on stderr)."""
+    if setup.method == "sph" and not transport_velocity(setup):
+        print(f"oscillating_droplet: density ratio {constants_of(setup).density_ratio:g} < "
+              f"{TV_MIN_DENSITY_RATIO:g}: SPH without SPH_TRANSPORT_VELOCITY (the transport velocity "
+              "blows up or misses the period by 20 % there; see benchmarks/scenes/oscillating_droplet.py)",
+              file=sys.stderr)
+    extra = ["SPH_TRANSPORT_VELOCITY"] if transport_velocity(setup) else []
     return capillary.flags(setup) + extra
 
 
@@ -55,14 +93,20 @@ def sigma_of(setup):
     return float(getattr(setup, "sigma", None) or SIGMA)
 
 
-def theory_period(sigma, dims):
-    """Return Lamb's n = 2 period with both densities for the drop of ics.oscillating_droplet."""
-    return analysis.lamb_period(sigma, ic.RADIUS, ic.DENSITY[0], ic.DENSITY[1], dims)
+def theory_period(sigma, dims, constants=ic.DEFAULT_CONSTANTS):
+    """Return Lamb's n = 2 period with both reference densities and R = 0.2 (the nominal one:
+    snapshot cadence, run length, fit window)."""
+    return analysis.lamb_period(sigma, ic.RADIUS, constants.density[0], constants.density[1], dims)
 
 
-def end_time(sigma, dims, periods=PERIODS):
+def end_time(sigma, dims, periods=PERIODS, constants=ic.DEFAULT_CONSTANTS):
     """Return the end time that covers `periods` Lamb periods of sigma."""
-    return periods * theory_period(sigma, dims)
+    return periods * theory_period(sigma, dims, constants)
+
+
+def default_tmax(options, dims):
+    """End time of a run with scene options (sigma, density_ratio, ...): PERIODS Lamb periods."""
+    return end_time(float(options.get("sigma") or SIGMA), dims, constants=constants_of(SimpleNamespace(**options)))
 
 
 DEFAULT_TMAX = end_time(SIGMA, 2)
@@ -71,51 +115,108 @@ DEFAULT_TMAX = end_time(SIGMA, 2)
 
 def params(setup):
     """Parameter-file tags of the oscillating drop (the paper's III-B constants)."""
+    c = constants_of(setup)
     tags = {
         "TimeBegin": 0.0,
         "TimeMax": setup.tmax,
-        "TimeBetSnapshot": theory_period(sigma_of(setup), setup.dims) / SNAPSHOTS_PER_PERIOD,
+        "TimeBetSnapshot": theory_period(sigma_of(setup), setup.dims, c) / SNAPSHOTS_PER_PERIOD,
         "CourantFac": 0.25,
         "MaxSizeTimestep": 1e-3,
         "MinSizeTimestep": 0.0,
         "BoxSize": ic.BOX_SIZE,
         "DesNumNgb": 0,
         "BackgroundPressure": ic.BACKGROUND_PRESSURE,
-        "PhaseReferenceDensity": list(ic.DENSITY),
-        "PhaseSoundSpeed": list(ic.SOUND_SPEED),
-        "PhasePolytropicIndex": list(ic.POLYTROPIC_INDEX),
-        "PhaseDynamicViscosity": list(ic.VISCOSITY),
+        "PhaseReferenceDensity": list(c.density),
+        "PhaseSoundSpeed": list(c.sound_speed),
+        "PhasePolytropicIndex": list(c.gamma),
+        "PhaseDynamicViscosity": list(c.viscosity),
     }
     if surface_tension_on(setup):
         tags["SurfaceTensionCoeff"] = sigma_of(setup)
     return tags
 
 
+def ic_sigma(setup):
+    """The sigma the IC's Laplace pressure is built for (0 without surface tension)."""
+    return sigma_of(setup) if surface_tension_on(setup) else 0.0
+
+
 def make_ic(setup):
     """The lattice drop of ics.oscillating_droplet, pressurised to the run's Laplace jump."""
-    sigma = sigma_of(setup) if surface_tension_on(setup) else 0.0
-    return ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=sigma)
+    return ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=ic_sigma(setup), constants=constants_of(setup))
+
+
+def run_params(setup):
+    """The run's parameters: its params.txt when the run folder has one, else the scene's."""
+    path = os.path.join(setup.run_dir, "params.txt")
+    return analysis.read_params(path) if os.path.exists(path) else params(setup)
+
+
+def theory(setup, sigma=None):
+    """Return analysis.droplet.drop_theory for the run: the drop's area radius and mean density
+    measured from its IC (rebuilt: the IC builder is deterministic), the constants from its
+    params.txt. sigma: another surface tension for the same IC construction (the figure's curve)."""
+    sigma = sigma_of(setup) if sigma is None else sigma
+    c = constants_of(setup)
+    ic_sig = sigma if surface_tension_on(setup) else 0.0
+    particles = ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=ic_sig, constants=c)
+    radius, rho_drop = ic.drop_measures(particles, ic.initial_densities(ic_sig, setup.dims, c))
+    return analysis.drop_theory(run_params(setup), sigma, setup.dims, radius, rho_drop, nominal_radius=ic.RADIUS)
+
+
+def analyse_series(metrics, setup, verdict=None):
+    """Return the oscillating-drop metrics recomputed from a metrics dict's series (times,
+    axes_signal, quarter_signal) against the exact theory: what --reanalyse does where the
+    snapshots are gone. verdict: analysis.blowup's (the metrics' own unstable / ke_growth kept if None)."""
+    sigma = sigma_of(setup)
+    th = theory(setup)
+    result = analysis.oscillation_metrics(metrics["times"], metrics["axes_signal"], metrics["quarter_signal"], th,
+                                          t_fit_start=FIT_START * th["period_lamb"])
+    result["sigma"] = sigma
+    result["density_ratio"] = constants_of(setup).density_ratio
+    result["sph_transport_velocity"] = transport_velocity(setup)
+    if verdict is None:
+        verdict = {k: metrics.get(k) for k in ("ke_growth", "unstable", "instability")}
+        if verdict["unstable"] is None and verdict["instability"] is None:
+            verdict["instability"] = "not judged (no kinetic-energy series kept)"
+    result.update(verdict)
+    return result
+
+
+def rescore(entry, setup):
+    """Return the theory and errors of a sweep entry's fitted period and damping (its run folder,
+    and so its series, gone): what --reanalyse does for such a run."""
+    th = theory(setup)
+    period, damping = entry["period"], entry.get("damping")
+    out = dict(th)
+    out.update({"period_rel_error": (period - th["period_theory"]) / th["period_theory"],
+                "period_lamb_rel_error": (period - th["period_lamb"]) / th["period_lamb"],
+                "damping_rel_error": (damping - th["damping_theory"]) / th["damping_theory"]
+                if damping is not None else None,
+                "density_ratio": constants_of(setup).density_ratio,
+                "rescored_from": "sweep.json entry (fitted period and damping; run folder gone)"})
+    if "unstable" not in entry:
+        out.update({"unstable": None, "instability": "not judged (no kinetic-energy series kept)"})
+    return out
+
+
+STALE_METRICS = ("period_theory_viscous", "period_viscous_rel_error", "period_undamped", "period_undamped_rel_error",
+                 "period_theory_lattice_radius", "radius_lattice")
+"""Metrics of the earlier analysis (Lamb's period, the damped-oscillator viscous one) that a
+reanalysis drops: period_lamb and period_theory replace them."""
 
 
 def analyse(outdir, setup):
-    """The oscillating-drop metrics of analysis.droplet.analyse_oscillating and the signal's figure."""
-    sigma = sigma_of(setup)
-    result = analysis.analyse_oscillating(outdir, sigma, setup.dims, ic.RADIUS, ic.DENSITY[0],
-                                          ic.DENSITY[1], t_fit_start=FIT_START * theory_period(sigma, setup.dims))
-    r_area = ic.area_radius(setup.N, setup.dims)
-    result["sigma"] = sigma
-    result["radius_lattice"] = r_area
-    result["period_theory_lattice_radius"] = analysis.lamb_period(sigma, r_area, ic.DENSITY[0],
-                                                                  ic.DENSITY[1], setup.dims)
-    # the drop is viscous: its physical period is longer than Lamb's inviscid one
-    nu = ic.DROP_KINEMATIC_VISCOSITY
-    viscous = analysis.viscous_lamb_period(sigma, ic.RADIUS, ic.DENSITY[0], ic.DENSITY[1], nu, setup.dims)
-    result["damping_theory"] = analysis.viscous_damping_rate(nu, ic.RADIUS, setup.dims)
-    result["period_theory_viscous"] = viscous
-    result["period_viscous_rel_error"] = (result["period"] - viscous) / viscous
+    """The oscillating-drop metrics against the exact theory (analyse_series of the run's
+    deformation series), the blow-up verdict from its conservation.txt, and the signal's figure."""
+    times, axes, quarter = analysis.deformation_series(outdir, setup.dims)
+    series = {"times": times.tolist(), "axes_signal": axes.tolist(), "quarter_signal": quarter.tolist()}
+    result = analyse_series(series, setup, verdict=blowup.run_verdict(outdir))
     figure = os.path.join(setup.run_dir, "oscillation.png")
+    state = "UNSTABLE, " if result["unstable"] else ""
     fig_oscillation(result["times"], result["axes_signal"], figure, fit=result.get("fit"),
-                    title=f"{setup.method.upper()}, sigma = {sigma:g}, N = {setup.N}")
+                    title=f"{state}{setup.method.upper()}, sigma = {sigma_of(setup):g}, N = {setup.N}, "
+                          f"ratio {result['density_ratio']:g}")
     result["figure"] = figure
     return result
 
