@@ -46,6 +46,7 @@ SCENE_OPTIONS = {
     "density_ratio": "oscillating_droplet: rho_d / rho_o (outer density rho_d / R; default the paper's 1000)",
     "outer_sound_speed": "oscillating_droplet: outer sound speed (default: the drop's stiffness B)",
     "viscosity_ratio": "oscillating_droplet: mu_d / mu_o (default 100)",
+    "shape_amplitude": "oscillating_droplet: start at rest deformed by this eps cos 2 phi (default 0: the paper's start)",
 }
 """Scene options of the run command (passed to the scene as SceneSetup options when given)."""
 

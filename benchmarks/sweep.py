@@ -59,6 +59,8 @@ def add_parser(subparsers):
     p.add_argument("--outer-sound-speed", type=float, default=None,
                    help="outer sound speed with --density-ratio (default: equal stiffness B)")
     p.add_argument("--viscosity-ratio", type=float, default=None, help="mu_d / mu_o with --density-ratio (default 100)")
+    p.add_argument("--shape-amplitude", type=float, default=None,
+                   help="oscillating_droplet: start at rest, deformed by eps cos 2 phi (default: the paper's velocity start)")
     p.add_argument("--N", type=int, default=None, help="particles per side (scene default)")
     p.add_argument("--dims", type=int, choices=(2, 3), default=2)
     p.add_argument("--hdx", type=float, default=1.5, help="h/dx (Dehnen & Aly h; default 1.5, the paper's)")
@@ -122,13 +124,17 @@ def plan(args):
                         if getattr(args, key) is not None:
                             options[key] = getattr(args, key)
                 tag = "" if ratio is None else f"_ratio{ratio:g}"
+                if args.shape_amplitude:
+                    options["shape_amplitude"] = args.shape_amplitude
+                    tag += f"_shape{args.shape_amplitude:g}"
                 for sigma in sigmas:
                     opts = dict(options, sigma=sigma)
                     tmax = module.default_tmax(opts, args.dims) * periods / module.PERIODS
                     slug = f"{method}_sigma{sigma:g}{tag}"
                     base = make_setup(args.scene, method, N=N, dims=args.dims, hdx=args.hdx, nranks=args.nranks,
                                       tmax=tmax, run_dir=os.path.join(work, slug), restart_every=args.restart_every)
-                    label = f"{method.upper()} sigma={sigma:g}" + ("" if ratio is None else f" ratio={ratio:g}")
+                    label = (f"{method.upper()} sigma={sigma:g}" + ("" if ratio is None else f" ratio={ratio:g}")
+                             + (f" shape={args.shape_amplitude:g}" if args.shape_amplitude else ""))
                     setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
                                              options=opts, label=label, slug=slug))
     else:

@@ -119,23 +119,34 @@ def initial_densities(sigma, dims, constants=DEFAULT_CONSTANTS, laplace_start=Tr
     return [tait_density(p_drop, DROP_PHASE, constants), constants.density[OUTER_PHASE]]
 
 
-def make(N, dims, hdx, kernel, sigma=1.0, calibrate=True, laplace_start=True, constants=DEFAULT_CONSTANTS):
+def make(N, dims, hdx, kernel, sigma=1.0, calibrate=True, laplace_start=True, constants=DEFAULT_CONSTANTS,
+         shape_amplitude=0.0):
     """Return the oscillating-drop `Particles`.
 
     sigma sets the drop's initial Laplace pressure (when laplace_start); calibrate divides
     the masses by the lattice kernel sum (see the module docstring); constants: the phases'
-    (density ratio, sound speeds, viscosities; DEFAULT_CONSTANTS the paper's)."""
+    (density ratio, sound speeds, viscosities; DEFAULT_CONSTANTS the paper's).
+    shape_amplitude eps > 0 starts the drop at rest and deformed instead, r < R (1 + eps cos 2 phi)
+    (phi the angle in the x-y plane): the n = 2 mode's shape with no flow in either fluid, where
+    eqs. (19)-(20) set the drop moving inside a fluid at rest (a velocity jump at the interface
+    that, at density ratios near 1, excites far more than the n = 2 mode)."""
+    if not 0.0 <= shape_amplitude < 0.5:
+        raise ValueError(f"shape_amplitude {shape_amplitude}: 0 (the paper's velocity start) up to 0.5")
     dx = BOX_SIZE / N
     pos = lattice_positions(N, dims, BOX_SIZE)
     rel = pos[:, :dims] - 0.5 * BOX_SIZE
     r = np.sqrt(np.sum(rel**2, axis=1))
-    drop = r < RADIUS
+    vel = np.zeros((len(pos), 3))
+    if shape_amplitude > 0.0:
+        cos2 = (rel[:, 0] ** 2 - rel[:, 1] ** 2) / np.maximum(np.sum(rel[:, :2] ** 2, axis=1), 1e-300)
+        drop = r < RADIUS * (1.0 + shape_amplitude * cos2)
+    else:
+        drop = r < RADIUS
+        ux, uy = initial_velocity(rel[:, 0], rel[:, 1], r)
+        vel[drop, 0] = ux[drop]
+        vel[drop, 1] = uy[drop]
     phase = np.where(drop, DROP_PHASE, OUTER_PHASE).astype(np.int32)
     rho = initial_densities(sigma, dims, constants, laplace_start)
-    vel = np.zeros((len(pos), 3))
-    ux, uy = initial_velocity(rel[:, 0], rel[:, 1], r)
-    vel[drop, 0] = ux[drop]
-    vel[drop, 1] = uy[drop]
     return Particles(
         pos=pos,
         vel=vel,

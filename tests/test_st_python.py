@@ -297,3 +297,33 @@ def test_blown_up_run_is_marked_unstable_everywhere(tmp_path):
     assert "0.081" in table.splitlines()[3]
     results, unstable = droplet_figures.sweep_fig2_inputs(entries)
     assert results == {"MFM": [(10.0, 0.081, 0.08)]} and unstable == {"SPH": [10.0]}
+
+
+def test_shape_start_and_density_ratio_sweep_plan():
+    """shape_amplitude eps: the drop at rest with r < R (1 + eps cos 2 phi): its area is
+    pi R^2 (1 + eps^2 / 2) to the lattice's resolution and its semi-axis signal eps R to first
+    order (to the staircase); the density-ratio sweep names its runs and folder by ratio and shape."""
+    from benchmarks import sweep
+
+    eps = 0.05
+    p = oscillating_droplet.make(120, 2, 1.5, 7, sigma=10.0, shape_amplitude=eps)
+    assert not p.vel.any()
+    radius, _ = oscillating_droplet.drop_measures(p, oscillating_droplet.initial_densities(10.0, 2))
+    assert radius == pytest.approx(0.2 * np.sqrt(1 + eps**2 / 2), rel=3e-3)
+    d = p.phase == 0
+    x, y = p.pos[d, 0] - 0.5, p.pos[d, 1] - 0.5
+    # (a - b) / 2 of an ellipse a, b = R (1 +- eps): eps R; the staircase at 1.2 spacings of amplitude: -8 %
+    assert np.sqrt(np.mean(x**2)) - np.sqrt(np.mean(y**2)) == pytest.approx(eps * 0.2, rel=0.15)
+    with pytest.raises(ValueError, match="shape_amplitude"):
+        oscillating_droplet.make(40, 2, 1.5, 7, shape_amplitude=0.7)
+    parser = argparse.ArgumentParser()
+    sub = parser.add_subparsers(dest="command")
+    sweep.add_parser(sub)
+    args = parser.parse_args(["sweep", "oscillating_droplet", "--method", "mfm,sph", "--sigma", "10", "--N", "80",
+                              "--density-ratio", "1,1000", "--shape-amplitude", "0.05"])
+    out, setups = sweep.plan(args)
+    assert out.endswith("sweep_density_ratio_2d_N80")
+    assert [s.slug for s in setups] == ["mfm_sigma10_ratio1_shape0.05", "mfm_sigma10_ratio1000_shape0.05",
+                                        "sph_sigma10_ratio1_shape0.05", "sph_sigma10_ratio1000_shape0.05"]
+    assert setups[0].tmax == pytest.approx(2.5 * droplet.lamb_period(10.0, 0.2, 1.0, 1.0, 2))
+    assert "SPH_TRANSPORT_VELOCITY" not in osc_flags(setups[2]) and "SPH_TRANSPORT_VELOCITY" in osc_flags(setups[3])

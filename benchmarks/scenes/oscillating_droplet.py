@@ -25,7 +25,8 @@ ratio 1) and the KH jet keep the paper's SPH.
 Options read from the setup when present (benchmarks.sweep.SceneSetup carries them):
   sigma (default SIGMA), surface_tension (default True), density_ratio (rho_d / rho_o; default
   the paper's 1000 with its constants), outer_sound_speed (default: equal B), viscosity_ratio
-  (default 100); see ics.oscillating_droplet.constants_for_ratio. The end time the runner
+  (default 100); see ics.oscillating_droplet.constants_for_ratio; shape_amplitude (default 0:
+  the paper's velocity start; eps > 0: at rest, deformed by eps cos 2 phi). The end time the runner
   fills in is PERIODS Lamb periods of sigma = 1; benchmarks.sweep sets it per sigma.
 """
 
@@ -143,7 +144,13 @@ def ic_sigma(setup):
 
 def make_ic(setup):
     """The lattice drop of ics.oscillating_droplet, pressurised to the run's Laplace jump."""
-    return ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=ic_sigma(setup), constants=constants_of(setup))
+    return ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=ic_sigma(setup), constants=constants_of(setup),
+                   shape_amplitude=shape_amplitude_of(setup))
+
+
+def shape_amplitude_of(setup):
+    """The run's shape_amplitude option (0: the paper's velocity start; see ics.oscillating_droplet.make)."""
+    return float(getattr(setup, "shape_amplitude", None) or 0.0)
 
 
 def run_params(setup):
@@ -159,7 +166,8 @@ def theory(setup, sigma=None):
     sigma = sigma_of(setup) if sigma is None else sigma
     c = constants_of(setup)
     ic_sig = sigma if surface_tension_on(setup) else 0.0
-    particles = ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=ic_sig, constants=c)
+    particles = ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=ic_sig, constants=c,
+                        shape_amplitude=shape_amplitude_of(setup))
     radius, rho_drop = ic.drop_measures(particles, ic.initial_densities(ic_sig, setup.dims, c))
     return analysis.drop_theory(run_params(setup), sigma, setup.dims, radius, rho_drop, nominal_radius=ic.RADIUS)
 
