@@ -132,6 +132,49 @@ def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.00
     return path
 
 
+def fig_density_ratio(runs, path, period_tolerance=0.02, damping_tolerance=0.15):
+    """Draw the period and damping errors against the exact theory over the density ratio.
+
+    runs: sweep entries (method, density_ratio, sigma, period_rel_error, damping_rel_error,
+    unstable, shape_amplitude); one line per (method, sigma, start). The bands are the issue's
+    targets (+-2 % period, +-15 % damping); runs that blew up are crosses on the zero lines."""
+    fig, (ax_p, ax_d) = plt.subplots(2, 1, figsize=(5.5, 6.0), sharex=True)
+    ax_p.axhspan(-100 * period_tolerance, 100 * period_tolerance, color="0.9")
+    ax_d.axhspan(-100 * damping_tolerance, 100 * damping_tolerance, color="0.9")
+    groups = {}
+    for run in runs:
+        if run.get("density_ratio") is None or run.get("error"):
+            continue
+        start = f", shape {run['shape_amplitude']:g}" if run.get("shape_amplitude") else ""
+        groups.setdefault(f"{run['method'].upper()} σ={run['sigma']:g}{start}", []).append(run)
+    markers = iter(("o", "s", "^", "D", "v", "<", ">", "p"))
+    for label, group in sorted(groups.items()):
+        group = sorted(group, key=lambda r: r["density_ratio"])
+        ok = [r for r in group if not r.get("unstable")]
+        bad = [r["density_ratio"] for r in group if r.get("unstable")]
+        marker = next(markers)
+        line = ax_p.plot([r["density_ratio"] for r in ok], [100 * r["period_rel_error"] for r in ok], marker + "-",
+                         mfc="none", label=label)[0]
+        ax_d.plot([r["density_ratio"] for r in ok], [100 * r["damping_rel_error"] for r in ok], marker + "-",
+                  mfc="none", color=line.get_color())
+        if bad:
+            for ax in (ax_p, ax_d):
+                ax.plot(bad, [0.0] * len(bad), "x", ms=9, mew=2, color=line.get_color())
+    for ax in (ax_p, ax_d):
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_xscale("log")
+        ax.grid(True, which="both", alpha=0.3)
+    ax_p.set_ylabel("period vs exact theory (%)")
+    ax_d.set_ylabel("damping vs exact theory (%)")
+    ax_d.set_xlabel(r"density ratio $\rho_d / \rho_o$")
+    ax_p.legend(fontsize=7)
+    ax_p.set_title("crosses: unstable (no period); bands: the targets", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
+
 def sweep_fig2_inputs(runs):
     """Return (results, unstable) for fig2_period_vs_sigma from a sweep's run entries: runs that
     blew up (unstable true) go to `unstable`, failed or unrun ones (no period) nowhere."""

@@ -108,6 +108,8 @@ def plan(args):
     name = f"sweep_{args.scene}_{args.dims}d_N{N}{hdx_tag}{st_tag}"
     if getattr(args, "density_ratio", None):
         name = f"sweep_density_ratio_{args.dims}d_N{N}{hdx_tag}{st_tag}"
+    if getattr(args, "shape_amplitude", None):
+        name += f"_shape{args.shape_amplitude:g}"
     out_dir = os.path.abspath(args.out or os.path.join(RESULTS_DIR, name))
     work = os.path.join(RESULTS_DIR, "runs", name) if args.out is None else os.path.join(out_dir, "runs")
     setups = []
@@ -228,6 +230,7 @@ def _summary(setup, metrics, error):
                   "tmax": setup.tmax, "run_dir": setup.run_dir, "output_dir": setup.output_dir,
                   "surface_tension": setup.surface_tension, "error": error})
     entry.update(setup.options)
+    entry["options"] = dict(setup.options)
     return entry
 
 
@@ -286,6 +289,9 @@ def _drop_figures(done, out_dir, dims):
     from analysis import droplet_figures
 
     module = scene_module("oscillating_droplet")
+    if any("density_ratio" in e.get("options", {}) for e in done) or len({e.get("sigma") for e in done}) == 1:
+        # a density-ratio sweep (or one sigma): the errors over the ratio, not a period-sigma curve
+        return droplet_figures.fig_density_ratio(done, os.path.join(out_dir, "fig_density_ratio.png"))
     path = None
     ratios = sorted({e.get("density_ratio") for e in done}, key=lambda r: (r is not None, r or 0))
     for ratio in ratios:

@@ -322,7 +322,7 @@ def test_shape_start_and_density_ratio_sweep_plan():
     args = parser.parse_args(["sweep", "oscillating_droplet", "--method", "mfm,sph", "--sigma", "10", "--N", "80",
                               "--density-ratio", "1,1000", "--shape-amplitude", "0.05"])
     out, setups = sweep.plan(args)
-    assert out.endswith("sweep_density_ratio_2d_N80")
+    assert out.endswith("sweep_density_ratio_2d_N80_shape0.05")
     assert [s.slug for s in setups] == ["mfm_sigma10_ratio1_shape0.05", "mfm_sigma10_ratio1000_shape0.05",
                                         "sph_sigma10_ratio1_shape0.05", "sph_sigma10_ratio1000_shape0.05"]
     assert setups[0].tmax == pytest.approx(2.5 * droplet.lamb_period(10.0, 0.2, 1.0, 1.0, 2))
