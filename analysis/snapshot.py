@@ -93,3 +93,65 @@ def read_summary(outdir):
     """Read OutputDir/run_summary.json (status, steps, particle_updates, timings...)."""
     with open(os.path.join(outdir, "run_summary.json")) as f:
         return json.load(f)
+
+
+YT_KERNELS = {3: "cubic", 6: "wendland2", 7: "wendland4", 9: "wendland6"}
+"""yt's kernel_name for each KERNEL_FUNCTION of Config.sh (yt's smoothing length is the
+support radius, as the code's SmoothingLength)."""
+
+
+def header_units(header):
+    """Return yt's unit_base {"length": (L, "cm"), "mass": (M, "g"), "velocity": (V, "cm/s")}
+    from a snapshot header's UnitLength/Mass/Velocity_In_CGS (1 where absent: older files)."""
+    length = float(header.get("UnitLength_In_CGS", 1.0))
+    mass = float(header.get("UnitMass_In_CGS", 1.0))
+    velocity = float(header.get("UnitVelocity_In_CGS", 1.0))
+    return {"length": (length, "cm"), "mass": (mass, "g"), "velocity": (velocity, "cm/s")}
+
+
+def compile_flag_value(flags, name, default=None):
+    """Return the value of `NAME=value` among Config.sh lines (`default` if absent)."""
+    for line in flags or ():
+        key, _, value = line.partition("=")
+        if key.strip() == name:
+            return value.strip()
+    return default
+
+
+def load_yt(path):
+    """Open an mfmsph snapshot with yt, in the snapshot's own units and kernel.
+
+    Returns a yt GIZMO dataset with unit_base from the header (SI scenes: m, kg, m/s, so
+    ds.length_unit is 1 m; code-unit scenes: the placeholders of 1, read as cm, g, cm/s), the
+    code's kernel (KERNEL_FUNCTION of Header/Compile_Flags: 7 -> 'wendland4', ...), and a
+    periodic bounding box of the code's box. In 2D (Header/Spatial_Dimension 2) every
+    particle lies at z = 0: the box is [0, L]^2 in x, y and one largest SmoothingLength
+    either side of 0 in z, and ds.slice_z0 is a ready slice at z = 0 (yt's SPH slices
+    normalise by the kernel sum, so the 3D kernel gives 2D values there); use it, e.g.
+    yt.SlicePlot(ds, "z", ("gas", "density"), center=[L/2, L/2, 0]) or
+    ds.slice_z0.to_frb(...), not the default slice at z = BoxSize/2 or a projection (a
+    projection through the slab is not a 2D quantity). In 2D the masses are per unit depth
+    (kg/m in SI) while yt labels them kg; densities (mass/length^3) are right as labelled.
+    """
+    import yt  # imported here: yt is slow to import and only this reader needs it
+
+    with h5py.File(path, "r") as f:
+        header = {k: _attr_value(v) for k, v in f["Header"].attrs.items()}
+        h_max = float(np.max(f["PartType0/SmoothingLength"][()]))
+    flags = _compile_flags(header.get("Compile_Flags"))
+    kernel = int(compile_flag_value(flags, "KERNEL_FUNCTION", 7))
+    if kernel not in YT_KERNELS:
+        raise ValueError(f"{path}: KERNEL_FUNCTION={kernel} has no yt kernel; known: {sorted(YT_KERNELS)}")
+    dims = int(header.get("Spatial_Dimension", 3))
+    box = float(header["BoxSize"])
+    z_range = [-h_max, h_max] if dims == 2 else [0.0, box]
+    bbox = [[0.0, box], [0.0, box], z_range]
+    ds = yt.load(path, unit_base=header_units(header), kernel_name=YT_KERNELS[kernel], bounding_box=bbox)
+    ds.force_periodicity()  # the code's box is periodic (a bounding box makes yt assume it is not)
+    if header_units(header)["length"][0] == 100.0:  # show SI quantities in SI, not yt's kpc and Msun
+        ds.length_unit.convert_to_units("m")
+        ds.mass_unit.convert_to_units("kg")
+    ds.mfmsph_dims = dims
+    if dims == 2:
+        ds.slice_z0 = ds.slice("z", 0.0)
+    return ds

@@ -1,7 +1,11 @@
 """Write initial conditions in the GIZMO HDF5 layout that mfmsph reads (README.md).
 
-All quantities are in code units; the header declares unit length, mass and
-velocity of 1 cm, 1 g and 1 cm/s so that readers such as yt treat them as CGS.
+The header declares the scene's units as GIZMO does (UnitLength_In_CGS,
+UnitMass_In_CGS, UnitVelocity_In_CGS, and UnitTime_In_CGS = length/velocity) plus
+Unit_System in words: SI scenes (the KH jet) 100, 1000, 100; dimensionless scenes
+write 1 as a placeholder and say "code units". The engine writes the same block into
+its snapshots from the parameter file's UnitLength_in_cm, UnitMass_in_g and
+UnitVelocity_in_cm_per_s (all 0 for code units; `unit_tags` gives them).
 """
 
 import h5py
@@ -9,6 +13,39 @@ import numpy as np
 
 GIZMO_VERSION = 2022
 """Value of the Header attribute GIZMO_version (an int, as GIZMO writes it)."""
+SI_UNITS = (100.0, 1000.0, 100.0)
+"""(length in cm, mass in g, velocity in cm/s) of metres, kilograms and m/s."""
+CODE_UNITS = None
+"""Dimensionless code units: no physical scale (the header carries placeholders of 1)."""
+UNIT_TAGS = ("UnitLength_in_cm", "UnitMass_in_g", "UnitVelocity_in_cm_per_s")
+"""The engine's parameter tags of the unit system (GIZMO's names)."""
+
+
+def unit_tags(units):
+    """Return the parameter-file tags of `units` ((cm, g, cm/s) or CODE_UNITS: all 0)."""
+    values = (0.0, 0.0, 0.0) if units is None else tuple(float(u) for u in _checked_units(units))
+    return dict(zip(UNIT_TAGS, values))
+
+
+def _checked_units(units):
+    """Return units as three positive finite numbers, or raise ValueError."""
+    values = np.asarray(units, dtype=float)
+    if values.shape != (3,) or not np.all(np.isfinite(values)) or np.any(values <= 0):
+        raise ValueError(f"units: expected (length in cm, mass in g, velocity in cm/s), three positive "
+                         f"numbers, or None for code units; got {units!r}")
+    return values
+
+
+def unit_system_text(units):
+    """Return Header/Unit_System in words, as the engine writes it (src/io.c units_text)."""
+    if units is None:
+        return "code units (dimensionless); the UnitX_In_CGS values of 1 are placeholders"
+    length, mass, velocity = (float(u) for u in units)
+    if (length, mass, velocity) == SI_UNITS:
+        return "SI: length m, mass kg, velocity m/s, time s"
+    if (length, mass, velocity) == (1.0, 1.0, 1.0):
+        return "CGS: length cm, mass g, velocity cm/s, time s"
+    return "length, mass and velocity units as in UnitLength/Mass/Velocity_In_CGS (cm, g, cm/s)"
 
 
 def _as_array(name, value, shape, dtype):
@@ -64,8 +101,8 @@ def _validated(pos, vel, mass, phase, H, box_size, time, ids):
     return data
 
 
-def _write_header(group, n, box_size, time):
-    """Write the README's Header attributes for `n` type-0 particles."""
+def _write_header(group, n, box_size, time, units=CODE_UNITS):
+    """Write the README's Header attributes for `n` type-0 particles in `units`."""
     counts = np.array([n, 0, 0, 0, 0, 0])
     group.attrs["NumPart_ThisFile"] = counts.astype(np.int32)
     group.attrs["NumPart_Total"] = (counts & 0xFFFFFFFF).astype(np.uint32)
@@ -82,22 +119,30 @@ def _write_header(group, n, box_size, time):
     group.attrs["HubbleParam"] = np.float64(1.0)
     for flag in ("Flag_Sfr", "Flag_Cooling", "Flag_StellarAge", "Flag_Metals", "Flag_Feedback"):
         group.attrs[flag] = np.int32(0)
-    for unit in ("UnitLength_In_CGS", "UnitMass_In_CGS", "UnitVelocity_In_CGS"):
-        group.attrs[unit] = np.float64(1.0)
+    length, mass, velocity = (1.0, 1.0, 1.0) if units is None else _checked_units(units)
+    group.attrs["UnitLength_In_CGS"] = np.float64(length)
+    group.attrs["UnitMass_In_CGS"] = np.float64(mass)
+    group.attrs["UnitVelocity_In_CGS"] = np.float64(velocity)
+    group.attrs["UnitTime_In_CGS"] = np.float64(length / velocity)
+    group.attrs["Unit_System"] = unit_system_text(units)
 
 
-def write_ic(path, pos, vel, mass, phase, H, box_size, time=0.0, ids=None):
+def write_ic(path, pos, vel, mass, phase, H, box_size, time=0.0, ids=None, units=CODE_UNITS):
     """Write a GIZMO-format HDF5 IC file with one particle type (PartType0).
 
     pos, vel: (N, 3) positions (length, inside [0, box_size), z = 0 in 2D) and
     velocities (length/time); mass: (N,) masses; phase: (N,) phase index >= 0;
     H: (N,) kernel support radius (length), stored as SmoothingLength;
     box_size: periodic box side (length); time: Header Time; ids: (N,) unique
-    IDs >= 1 (default 1..N). Raises ValueError naming the offending array.
+    IDs >= 1 (default 1..N); units: (cm, g, cm/s) of the code's length, mass and
+    velocity (SI_UNITS for metres and kilograms) or CODE_UNITS. Raises ValueError naming
+    the offending array.
     """
     data = _validated(pos, vel, mass, phase, H, box_size, time, ids)
+    if units is not None:
+        _checked_units(units)
     with h5py.File(path, "w") as f:
-        _write_header(f.create_group("Header"), len(data["Masses"]), box_size, time)
+        _write_header(f.create_group("Header"), len(data["Masses"]), box_size, time, units)
         part = f.create_group("PartType0")
         for name, arr in data.items():
             part.create_dataset(name, data=arr)
@@ -106,4 +151,4 @@ def write_ic(path, pos, vel, mass, phase, H, box_size, time=0.0, ids=None):
 def write_particles(path, particles, time=0.0):
     """Write an `ics.particles.Particles` set with `write_ic`."""
     p = particles
-    write_ic(path, p.pos, p.vel, p.mass, p.phase, p.H, p.box_size, time=time)
+    write_ic(path, p.pos, p.vel, p.mass, p.phase, p.H, p.box_size, time=time, units=p.units)

@@ -29,11 +29,14 @@ p0 + sigma / (d_l/2) (inverse Tait EOS); the flat 2D sheet has no Laplace jump.
 
 import numpy as np
 
+from .gizmo_hdf5 import SI_UNITS
 from .kernels import support_radius
 from .lattice import lattice_positions
 from .particles import Particles
 from .square_droplet import lattice_kernel_sum
 
+UNITS = SI_UNITS
+"""The scene's unit system: metres, kilograms, seconds."""
 BOX_SIZE = 4e-3
 """Box side L (m)."""
 JET_DIAMETER = 2e-3
@@ -174,6 +177,7 @@ def make(N, dims, hdx, kernel, sigma=SIGMA, perturbation_3d_reading="printed"):
         H=np.full(len(pos), support_radius(kernel, dims, hdx, dx)),
         box_size=BOX_SIZE,
         dims=dims,
+        units=UNITS,
     )
 
 

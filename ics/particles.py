@@ -11,7 +11,9 @@ class Particles:
 
     pos: (N, 3) positions, length (z = 0 in 2D); vel: (N, 3) velocities, length/time;
     mass: (N,) masses; phase: (N,) integer phase index (CompositionType);
-    H: (N,) kernel support radius, length; box_size: box side, length; dims: 2 or 3.
+    H: (N,) kernel support radius, length; box_size: box side, length; dims: 2 or 3;
+    units: (cm, g, cm/s) of the code's length, mass and velocity, None for dimensionless
+    code units (ics.gizmo_hdf5.SI_UNITS for a scene in metres and kilograms).
     """
 
     pos: np.ndarray
@@ -21,6 +23,7 @@ class Particles:
     H: np.ndarray
     box_size: float
     dims: int
+    units: tuple = None
 
     @property
     def n(self):

@@ -380,7 +380,7 @@ static int fail_run(struct sim *S, int mine, const char *msg)
     if (S->rank == 0) fprintf(stderr, "error: %s\n", buf);
     char path[PARAM_STRLEN + 64], err[ERRLEN];
     snprintf(path, sizeof path, "%s/snapshot_failed_step%ld.hdf5", S->rp.OutputDir, S->step);
-    if (io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, err, sizeof err) == 0) {
+    if (io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, &S->rp.units, err, sizeof err) == 0) {
         if (S->rank == 0) fprintf(stderr, "the state at failure is in %s\n", path);
     } else if (S->rank == 0) {
         fprintf(stderr, "error: %s\n", err);
@@ -566,7 +566,7 @@ static int write_snapshot(struct sim *S, int num)
     const double t0 = MPI_Wtime();
     char path[PARAM_STRLEN + 32], err[ERRLEN];
     snprintf(path, sizeof path, "%s/snapshot_%03d.hdf5", S->rp.OutputDir, num);
-    const int e = io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, err, sizeof err);
+    const int e = io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, &S->rp.units, err, sizeof err);
     if (e && S->rank == 0) fprintf(stderr, "error: %s\n", err);
     timer_add(S, T_IO, t0);
     return e;

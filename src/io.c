@@ -278,8 +278,36 @@ static int write_rows(hid_t grp, const char *name, hid_t mem_type, hid_t file_ty
     return e < 0 ? -1 : 0;
 }
 
+/* Header/Unit_System: the units in words, so that a reader need not guess from the numbers. */
+static const char *units_text(const struct io_units *u)
+{
+    if (u->length_cm == 0.0) return "code units (dimensionless); the UnitX_In_CGS values of 1 are placeholders";
+    if (u->length_cm == 100.0 && u->mass_g == 1000.0 && u->velocity_cm_s == 100.0)
+        return "SI: length m, mass kg, velocity m/s, time s";
+    if (u->length_cm == 1.0 && u->mass_g == 1.0 && u->velocity_cm_s == 1.0)
+        return "CGS: length cm, mass g, velocity cm/s, time s";
+    return "length, mass and velocity units as in UnitLength/Mass/Velocity_In_CGS (cm, g, cm/s)";
+}
+
+/* Write the unit attributes: GIZMO's three numbers, the time unit they imply, Unit_System,
+ * and in 2D what the masses and densities of a z-invariant slab mean. */
+static void write_units(hid_t hdr, const struct io_units *u)
+{
+    const int code = u->length_cm == 0.0;
+    const double L = code ? 1.0 : u->length_cm, M = code ? 1.0 : u->mass_g, V = code ? 1.0 : u->velocity_cm_s;
+    const double T = L / V;
+    write_attr(hdr, "UnitLength_In_CGS", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &L);
+    write_attr(hdr, "UnitMass_In_CGS", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &M);
+    write_attr(hdr, "UnitVelocity_In_CGS", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &V);
+    write_attr(hdr, "UnitTime_In_CGS", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &T);
+    write_string_attr(hdr, "Unit_System", units_text(u));
+    if (DIM == 2)
+        write_string_attr(hdr, "Units_2D", "2D slab, invariant in z: Masses are per unit depth (mass/length), "
+                                           "Density is mass/length^3, Coordinates z = 0");
+}
+
 int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P, double time, double box,
-                      char *err, size_t errlen)
+                      const struct io_units *units, char *err, size_t errlen)
 {
     int rank;
     MPI_Comm_rank(comm, &rank);
@@ -323,9 +351,8 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     write_attr(hdr, "Flag_Feedback", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &izero);
     write_attr(hdr, "Flag_DoublePrecision", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &ione);
     write_attr(hdr, "GIZMO_version", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &version);
-    write_attr(hdr, "UnitLength_In_CGS", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &one);
-    write_attr(hdr, "UnitMass_In_CGS", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &one);
-    write_attr(hdr, "UnitVelocity_In_CGS", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, 1, &one);
+    static const struct io_units code_units = {0.0, 0.0, 0.0};
+    write_units(hdr, units ? units : &code_units);
     write_attr(hdr, "Spatial_Dimension", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &dim);
     write_string_attr(hdr, "Compile_Flags", MFMSPH_CONFIG_LINES);
     write_string_attr(hdr, "Code", "mfmsph " MFMSPH_VERSION);

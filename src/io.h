@@ -22,9 +22,18 @@ struct ic_spec {
 int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, struct particles *P, double *time,
                char *err, size_t errlen);
 
-/* Write P's local particles to `file` (written under file.tmp, renamed when complete).
- * Returns 0 or -1 with err set. */
+/* The unit system a snapshot header declares (the parameter file's Unit* tags).
+ * All three 0: dimensionless code units (the header then carries 1 as a placeholder and
+ * says so in Header/Unit_System). */
+struct io_units {
+    double length_cm;     /* code length in cm (100: metres) */
+    double mass_g;        /* code mass in g (1000: kilograms) */
+    double velocity_cm_s; /* code velocity in cm/s (100: m/s) */
+};
+
+/* Write P's local particles to `file` (written under file.tmp, renamed when complete),
+ * the header declaring `units`. Returns 0 or -1 with err set. */
 int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P, double time, double box,
-                      char *err, size_t errlen);
+                      const struct io_units *units, char *err, size_t errlen);
 
 #endif

@@ -33,7 +33,7 @@ int main(int argc, char **argv)
     }
     char err[1024];
     const char *file = "/tmp/mfmsph_unit_io.hdf5";
-    check_true("snapshot written", io_write_snapshot(file, MPI_COMM_WORLD, &P, 0.25, 2.0, err, sizeof err) == 0);
+    check_true("snapshot written", io_write_snapshot(file, MPI_COMM_WORLD, &P, 0.25, 2.0, NULL, err, sizeof err) == 0);
     const struct ic_spec spec = {2, 1, 1, 2.0};
     double t = 0;
     const int rd = io_read_ic(file, MPI_COMM_WORLD, &spec, &Q, &t, err, sizeof err);
