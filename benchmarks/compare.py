@@ -33,7 +33,7 @@ from analysis.snapshot import read_snapshot, read_summary
 from ics.gizmo_hdf5 import write_particles
 from ics.kernels import DEFAULT_KERNEL, SUPPORT_OVER_H
 
-from . import report
+from . import cli, report
 from .build import build, build_dir, config_text
 from .launch import log_tail, mpirun_command, run_logged
 from .params import params_text
@@ -512,13 +512,13 @@ def add_parser(subparsers):
     """Add the `compare` command's arguments."""
     p = subparsers.add_parser("compare", help="run a scene with several methods on one IC and write a report")
     p.add_argument("scene", nargs="?", help=f"scene or comma-separated scenes ({', '.join(SCENES)})")
-    p.add_argument("--methods", default="mfm,sph", help="comma-separated methods (default mfm,sph)")
+    cli.add_methods(p)
     p.add_argument("--N", default=None, help="particles per side, comma-separated (scene default)")
     p.add_argument("--hdx", action="append", default=None,
                    help="h/dx list for all methods ('1.5,2'), or for one ('sph:1.5,2,3'); repeatable")
     p.add_argument("--dims", type=int, choices=(2, 3), default=2)
     p.add_argument("--kernel", type=int, choices=sorted(SUPPORT_OVER_H), default=DEFAULT_KERNEL)
-    p.add_argument("--np", type=int, default=None, dest="nranks", help="MPI ranks per run (default 1)")
+    cli.add_nranks(p, default=None)
     p.add_argument("--tmax", type=float, default=None, help="end time (scene default)")
     p.add_argument("--out", default=None, help="report folder (default benchmarks/results/compare_<scene>)")
     p.add_argument("--work", default=None, help="folder of the runs and snapshots (see module doc)")
@@ -531,6 +531,7 @@ def add_parser(subparsers):
                    help="keep runs that already finished with the same parameters (re-analyse only)")
     p.add_argument("--timeout", type=float, default=None, help="seconds per run before it is stopped")
     p.add_argument("--no-estimate", action="store_true", help="do not print the cost estimate first")
+    cli.add_verbose(p)
     return p
 
 
@@ -564,6 +565,9 @@ def command(args):
     record = run_comparison(blocks, out, work=args.work, timeout=args.timeout, reuse=args.reuse,
                             command=canonical_command(args), estimate=not args.no_estimate)
     failed = [r["label"] for b in record["blocks"] for r in b.get("runs", []) if r["status"] != "ok"]
+    if args.verbose:  # the metrics are in each run's metrics.json and in comparison.json
+        for run in (r for b in record["blocks"] for r in b.get("runs", [])):
+            print(f"{run['label']}:\n{json.dumps(run['metrics'], indent=2, default=_json_default)}")
     print(f"report: {os.path.join(os.path.abspath(out), 'report.html')}")
     print(f"        {os.path.join(os.path.abspath(out), 'report.md')}")
     if failed:

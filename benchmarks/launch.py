@@ -2,6 +2,10 @@
 
 import os
 import subprocess
+import sys
+import time
+
+from .progress import ProgressDisplay, ProgressTracker
 
 MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
 """Environment that lets Open MPI run as root (CI and containers run as root)."""
@@ -27,19 +31,42 @@ def mpirun_command(executable, params_file, nranks, threads=1, resume=False):
             *(["1"] if resume else [])]
 
 
-def run_logged(cmd, log_path, cwd=None, timeout=None, env=None):
+def run_logged(cmd, log_path, cwd=None, timeout=None, env=None, progress=True, stream=None, poll=0.5):
     """Run `cmd` with stdout and stderr to `log_path`; raise RuntimeError on failure.
 
     The error message names the command, its exit status and the log's tail.
-    `timeout` is in seconds (None: no limit); `env` adds variables.
+    `timeout` is in seconds (None: no limit); `env` adds variables. With `progress`, the
+    log's path is printed first and the engine's progress lines in the log are shown live
+    on `stream` (default stdout) as one line: fraction done, simulated time, steps per
+    second, ETA (benchmarks.progress); `poll`: seconds between looks at the log.
     """
     env = dict(os.environ, **MPI_ENV, **(env or {}))
+    stream = stream or sys.stdout
+    tracker, display = ProgressTracker(), None
+    if progress:
+        stream.write(f"      log: {log_path}\n")
+        stream.flush()
+        display = ProgressDisplay(stream)
+    started = time.monotonic()
     with open(log_path, "w") as log:
-        try:
-            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=cwd,
-                                 env=env, timeout=timeout)
-        except subprocess.TimeoutExpired:
-            rc = f"timeout after {timeout} s"
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=cwd, env=env)
+        with open(log_path, errors="replace") as reader:
+            while True:
+                try:
+                    rc = proc.wait(timeout=poll)
+                    break
+                except subprocess.TimeoutExpired:
+                    pass
+                if timeout is not None and time.monotonic() - started > timeout:
+                    proc.kill()
+                    proc.wait()
+                    rc = f"timeout after {timeout} s"
+                    break
+                if display and tracker.feed(reader.read()):
+                    display.show(tracker)
+            tracker.feed(reader.read() + "\n")
+    if display:
+        display.finish(tracker, time.monotonic() - started)
     if rc != 0:
         raise RuntimeError(f"command failed (exit {rc}): {' '.join(cmd)}\n"
                            f"--- tail of {log_path} ---\n{log_tail(log_path)}")

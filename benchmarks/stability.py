@@ -83,6 +83,7 @@ from analysis.snapshot import list_snapshots, read_conservation, read_snapshot
 from ics import oscillating_droplet as drop_ic
 from ics import sound_wave as sound_ic
 
+from . import cli
 from .perf import git_revision, machine
 from .run_setup import METHOD_FLAGS, PACKAGE_DIR
 from .runner import make_setup
@@ -650,10 +651,10 @@ def add_parser(subparsers):
     p = subparsers.add_parser("stability", help="stability maps at the extremes, failure reasons")
     p.add_argument("--out", default=None, help="folder for stability.json, stability.md and the maps")
     p.add_argument("--quick", action="store_true", help="N = 16, short runs, a few values (CI)")
-    p.add_argument("--methods", default="mfm,sph", help="comma-separated methods")
+    cli.add_methods(p)
     p.add_argument("--axes", default=",".join(AXES), help=f"comma-separated axes ({', '.join(AXES)})")
     p.add_argument("--N", type=int, default=None, help="particles per side of every case (base case's)")
-    p.add_argument("--np", type=int, default=1, dest="nranks", help="MPI ranks per run")
+    cli.add_nranks(p)
     p.add_argument("--reuse", action="store_true", help="keep runs whose outcome.json exists")
     p.add_argument("--dry-run", action="store_true", help="list the runs and their estimated CPU seconds only")
 

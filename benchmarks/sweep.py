@@ -29,6 +29,7 @@ import os
 import shlex
 import sys
 
+from . import cli
 from .compare import SceneSetup
 from .run_setup import METHOD_FLAGS, PACKAGE_DIR
 from .runner import make_setup, run_scene, write_metrics
@@ -47,17 +48,17 @@ def add_parser(subparsers):
     """Add the `sweep` command's arguments."""
     p = subparsers.add_parser("sweep", help="a droplet scene over methods and sigma, with its figure")
     p.add_argument("scene", choices=SWEEP_SCENES)
-    p.add_argument("--method", default="mfm,sph", help="comma-separated methods (default mfm,sph)")
+    cli.add_methods(p, dest="method")
     p.add_argument("--sigma", default=None, help="comma-separated surface tensions (oscillating_droplet)")
     p.add_argument("--N", type=int, default=None, help="particles per side (scene default)")
     p.add_argument("--dims", type=int, choices=(2, 3), default=2)
-    p.add_argument("--hdx", type=float, default=1.5, help="h/dx (Dehnen & Aly h; default 1.5, the paper's)")
+    p.add_argument("--hdx", type=cli.positive_float, default=1.5, help="h/dx (Dehnen & Aly h; default 1.5, the paper's)")
     p.add_argument("--periods", type=float, default=None,
                    help="run length in Lamb periods (oscillating_droplet; scene default)")
     p.add_argument("--tmax", type=float, default=None, help="end time (square_droplet)")
     p.add_argument("--no-surface-tension", action="store_true",
                    help="build without SURFACE_TENSION (square_droplet: the square should stay)")
-    p.add_argument("--np", type=int, default=1, dest="nranks", help="MPI ranks per run")
+    cli.add_nranks(p)
     p.add_argument("--out", default=None, help="folder for figure and tables")
     p.add_argument("--reuse", action="store_true",
                    help="keep runs whose metrics.json exists, and resume unfinished ones from their restart files")

@@ -42,6 +42,7 @@ from dataclasses import dataclass, field
 
 from ics.kernels import DEFAULT_KERNEL, KERNEL_NAMES
 
+from . import cli
 from .perf import git_revision, machine
 from .run_setup import PACKAGE_DIR
 from .runner import make_setup
@@ -154,13 +155,13 @@ def config_label(method, hdx):
     return "MFM" if method == "mfm" and hdx == 1.5 else f"{method.upper()} h/dx={hdx:g}"
 
 
-def accuracy_setups(scene, quick, work, nranks=1):
-    """Return the VariantSetups of one scene: every config at every resolution."""
+def accuracy_setups(scene, quick, work, nranks=1, methods=("mfm", "sph")):
+    """Return the VariantSetups of one scene: every config of `methods` at every resolution."""
     spec = SCENES[scene]
     resolutions = spec.quick_resolutions if quick else spec.resolutions
     tmax = spec.quick_tmax if quick and spec.quick_tmax else spec.tmax
     setups = []
-    for method, hdx in CONFIGS:
+    for method, hdx in (c for c in CONFIGS if c[0] in methods):
         for N in resolutions:
             base = make_setup(scene, method, N=N, dims=2, hdx=hdx, nranks=nranks, tmax=tmax,
                               run_dir=os.path.join(work, scene, f"{method}_hdx{hdx:g}_N{N}"))
@@ -481,7 +482,8 @@ def add_parser(subparsers):
                    help=f"comma-separated scenes ({', '.join(SCENES)}; default all, --quick: {', '.join(QUICK_SCENES)})")
     p.add_argument("--out", default=None, help="folder for tradeoff.json, tradeoff.md and the figures")
     p.add_argument("--quick", action="store_true", help="small resolutions and short runs (CI)")
-    p.add_argument("--np", type=int, default=1, dest="nranks", help="MPI ranks per run")
+    cli.add_nranks(p)
+    cli.add_methods(p)
     p.add_argument("--repeat", type=int, default=None, help="runs per module case (default 3, --quick 1)")
     p.add_argument("--no-modules", action="store_true", help="skip the module costs")
     p.add_argument("--reuse", action="store_true", help="keep runs whose entry.json exists")
@@ -503,7 +505,7 @@ def command(args):
     record = {"quick": args.quick, "command": cmdline, "git": git_revision(), "machine": machine(),
               "repeat": repeat, "configs": [config_label(m, h) for m, h in CONFIGS], "scenes": {}}
     for scene in scenes:
-        setups = accuracy_setups(scene, args.quick, work, args.nranks)
+        setups = accuracy_setups(scene, args.quick, work, args.nranks, methods=args.methods.split(","))
         entries = []
         for k, setup in enumerate(setups, 1):
             print(f"== {scene} [{k}/{len(setups)}] {setup.label} N={setup.N}", flush=True)
@@ -517,7 +519,7 @@ def command(args):
     if not args.no_modules:
         modules = []
         for case in MODULE_CASES:
-            for method in ("mfm", "sph"):
+            for method in args.methods.split(","):
                 print(f"== module {case.module}: {case.variant} ({method})", flush=True)
                 modules.append(module_run(case, method, args.quick, work, repeat, reuse=args.reuse,
                                           nranks=args.nranks))
