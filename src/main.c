@@ -6,18 +6,32 @@
 
 #include "driver.h"
 
+/* Print the command line's usage and the parameter file's outline to `out`. */
+static void print_usage(FILE *out, const char *prog)
+{
+    fprintf(out, "usage: mpirun -np N %s params.txt [RestartFlag]\n"
+                 "  params.txt   GIZMO-style 'Tag value' lines, %% starts a comment; every tag is required\n"
+                 "               (README.md, 'Parameter file'); the values in force are printed at start-up\n"
+                 "  RestartFlag  0: start from InitCondFile (default); 1: resume from OutputDir/restartfiles\n"
+                 "               (same rank count)\n"
+                 "  -h, --help   print this and exit\n"
+                 "exit status: 0 done (or stopped with a restart written), 1 bad input or I/O failure,\n"
+                 "             3 the run failed (non-finite value or time-step collapse)\n", prog);
+}
+
 int main(int argc, char **argv)
 {
     MPI_Init(&argc, &argv);
     int rank;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     int status;
-    if (argc == 2 || (argc == 3 && (strcmp(argv[2], "0") == 0 || strcmp(argv[2], "1") == 0))) {
+    if (argc >= 2 && (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0)) {
+        if (rank == 0) print_usage(stdout, argv[0]);
+        status = 0;
+    } else if (argc == 2 || (argc == 3 && (strcmp(argv[2], "0") == 0 || strcmp(argv[2], "1") == 0))) {
         status = driver_run(argv[1], argc == 3 && argv[2][0] == '1', MPI_COMM_WORLD);
     } else {
-        if (rank == 0)
-            fprintf(stderr, "usage: mpirun -np N %s params.txt [RestartFlag]\n"
-                            "  RestartFlag 1 resumes from OutputDir/restartfiles (same rank count)\n", argv[0]);
+        if (rank == 0) print_usage(stderr, argv[0]);
         status = 1;
     }
     MPI_Finalize();
