@@ -146,9 +146,16 @@ def load_yt(path):
     box = float(header["BoxSize"])
     z_range = [-h_max, h_max] if dims == 2 else [0.0, box]
     bbox = [[0.0, box], [0.0, box], z_range]
-    ds = yt.load(path, unit_base=header_units(header), kernel_name=YT_KERNELS[kernel], bounding_box=bbox)
-    ds.force_periodicity()  # the code's box is periodic (a bounding box makes yt assume it is not)
-    if header_units(header)["length"][0] == 100.0:  # show SI quantities in SI, not yt's kpc and Msun
+    si = header_units(header)["length"][0] == 100.0
+    quiet = yt.funcs.mylog.level
+    yt.funcs.mylog.setLevel(40)  # yt warns that a bounding box turns periodicity off: turned on below
+    try:
+        ds = yt.load(path, unit_base=header_units(header), kernel_name=YT_KERNELS[kernel], bounding_box=bbox,
+                     unit_system="mks" if si else "cgs")
+    finally:
+        yt.funcs.mylog.setLevel(quiet)
+    ds.force_periodicity()  # the code's box is periodic
+    if si:  # show SI quantities in SI, not yt's kpc and Msun
         ds.length_unit.convert_to_units("m")
         ds.mass_unit.convert_to_units("kg")
     ds.mfmsph_dims = dims
