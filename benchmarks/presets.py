@@ -61,13 +61,14 @@ def _runs(N, runs=PAPER_2D_RUNS):
 
 PRESETS = {
     "small": {
-        "doc": "make compare: small 2D kh_jet (N = 64 to 0.1 ms) and oscillating droplet (N = 48, "
-               "sigma = 1, 2.5 Lamb periods), MFM and SPH at h/dx 1.5, 2 ranks; about 10 minutes on 2 cores",
+        "doc": "make compare: small 2D kh_jet (N = 64 to 0.1 ms) and oscillating droplet (N = 60: the 3600 "
+               "particles below which the drop is no period measurement; sigma = 1, 2.5 Lamb periods), MFM "
+               "and SPH at h/dx 1.5, 2 ranks",
         "blocks": [
             dict(scene="kh_jet", dims=2, tmax=0.1e-3, nranks=2,
                  runs=[("mfm", 64, 1.5), ("sph", 64, 1.5)]),
             dict(scene="oscillating_droplet", dims=2, tmax=0.574, nranks=2,
-                 runs=[("mfm", 48, 1.5), ("sph", 48, 1.5)]),
+                 runs=[("mfm", 60, 1.5), ("sph", 60, 1.5)]),
         ],
     },
     "kh2d_N100": {
