@@ -1,10 +1,14 @@
 """The comparison report: DIR/report.md and a self-contained DIR/report.html (figures embedded).
 
-Sections per scene: setup (IC files and their checksums, the h/dx note), cost (steps,
-particle updates, CPU-seconds, updates per core-second, peak memory, from each run's
-output/run_summary.json), the scene's own tables, every run's scalar metrics side by side,
-the figures, and what reproduces it: the exact commands (compare, make, mpirun), each
-method's Config.sh, each run's parameter file, the git revision and the machine.
+Read in this order: the verdict (one row per run: the scene's key error against its
+reference, the cost, a sentence comparing it with the block's other runs, and flags for runs
+below a scene's validity limit or timed on a loaded machine), then per scene the figures,
+the cost (steps, particle updates, CPU-seconds, updates per core-second, peak memory, from
+each run's output/run_summary.json: whole runs, parts before a restart included), the
+scene's own tables, every run's scalar metrics side by side, the IC files, and what
+reproduces it (the commands, each method's Config.sh, each run's parameter file); the git
+revision and the machine last. Paths under the repository are written relative to it, so a
+committed report carries no machine's folders.
 
 Command line: python -m benchmarks.report DIR   (re-renders DIR/comparison.json)
 """
@@ -14,10 +18,32 @@ import html
 import json
 import os
 import platform
+import re
 import subprocess
 import sys
 
 from .run_setup import REPO_ROOT
+
+VERDICT_METRICS = {
+    "shear_wave": ("decay_rate_rel_error", "decay-rate error against nu k^2", True),
+    "sound_wave": ("l1_error", "L1 velocity error against the linear wave", True),
+    "square_droplet": ("pressure_jump_rel_error", "pressure-jump error against Laplace's sigma/R", True),
+    "oscillating_droplet": ("period_rel_error", "period error against Lamb's", True),
+    "kh_jet": ("uy_noise_gas_final", "gas u_y noise about its smoothed field at the end, m/s (no analytic "
+               "reference: lower is cleaner)", False),
+}
+"""Scene -> (metrics.json key, what it measures against what, whether it is a relative error)."""
+VALIDITY = {
+    "oscillating_droplet": (3600, "below 3600 particles the lattice drop's staircase interface releases more "
+                                  "energy than the n = 2 mode holds: no period measurement"),
+}
+"""Scene -> (least particles for a valid measurement, why)."""
+CORE_SHARE_MIN = 0.8
+"""A run whose CPU seconds are below this share of wall seconds x ranks did not get its cores."""
+LOAD_PER_CORE_MAX = 1.0
+"""Load average per core above which the report warns that timings were taken on a loaded machine."""
+TIME_UNITS = {"kh_jet": ("ms", 1e3)}
+"""Scene -> (time unit, factor from code time) of its figures; other scenes use code time."""
 
 COST_KEYS = ("n_particles", "nranks", "steps", "particle_updates", "wall_seconds", "cpu_seconds",
              "max_rss_bytes", "updates_per_cpu_second")
@@ -93,6 +119,8 @@ def fig_kinetic_energy(runs, path):
 
     from analysis.snapshot import read_conservation
 
+    scenes = {(m or {}).get("scene") for _, _, m in runs}
+    unit, factor = next((TIME_UNITS[s] for s in scenes if s in TIME_UNITS), ("code units", 1.0))
     fig, ax = plt.subplots(figsize=(6.0, 3.6))
     for label, outdir, _ in runs:
         try:
@@ -101,8 +129,8 @@ def fig_kinetic_energy(runs, path):
             continue
         e = table["kinetic_energy"]
         if len(e) and e[0] > 0:
-            ax.plot(table["time"], e / e[0], label=label, lw=1.2)
-    ax.set_xlabel("t")
+            ax.plot(table["time"] * factor, e / e[0], label=label, lw=1.2)
+    ax.set_xlabel(f"t ({unit})")
     ax.set_ylabel(r"$E_{kin}(t) / E_{kin}(0)$")
     ax.grid(alpha=0.3)
     if ax.lines:
@@ -176,6 +204,120 @@ def html_table(header, rows):
     return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
 
+# ---------------------------------------------------------------- the verdict and its flags
+
+def core_share(metrics):
+    """CPU seconds / (wall seconds x ranks) of a run: about 1 when it had its cores to itself."""
+    cpu, wall, ranks = (metrics or {}).get("cpu_seconds"), (metrics or {}).get("wall_seconds"), \
+        (metrics or {}).get("nranks")
+    if not cpu or not wall or not ranks:
+        return None
+    return cpu / (wall * ranks)
+
+
+def run_flags(scene, metrics):
+    """Return the warnings on one run: below the scene's validity limit, or timed without its cores."""
+    flags = []
+    limit = VALIDITY.get(scene)
+    n = (metrics or {}).get("n_particles")
+    if limit and n and n < limit[0]:
+        flags.append(f"{n} particles: {limit[1]}")
+    share = core_share(metrics)
+    if share is not None and share < CORE_SHARE_MIN:
+        flags.append(f"timed on a loaded machine: the run got {100 * share:.0f} % of its cores "
+                     "(CPU s / (wall s x ranks)), so its wall time and rate are not its own")
+    return flags
+
+
+def load_warning(record):
+    """Return a sentence when the load average per core exceeded LOAD_PER_CORE_MAX as the runs started, else ""."""
+    machine = record.get("machine") or {}
+    load, cores = machine.get("load_average"), machine.get("cores")
+    if not load or not cores or max(load) / cores <= LOAD_PER_CORE_MAX:
+        return ""
+    return (f"The machine was loaded when the runs started: load average {', '.join(f'{v:.2f}' for v in load)} "
+            f"(1, 5, 15 min) on {cores} cores, above {LOAD_PER_CORE_MAX:g} per core; wall times and rates "
+            "are slower than the code's, and the runs flagged in the verdict did not get their cores.")
+
+
+def _value_text(value, relative):
+    """A verdict cell: a relative error in percent, or the number."""
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        return "–"
+    return f"{100 * value:+.2f} %" if relative else f"{value:.3g}"
+
+
+def verdict_rows(record):
+    """Return (header, rows) of the verdict: per run, the scene's key error, the cost, a sentence, flags."""
+    header = ["scene: key metric", "run", "value", "CPU s", "updates per core-second", "verdict", "flags"]
+    rows = []
+    for block in record["blocks"]:
+        if block.get("skipped"):
+            continue
+        scene = block["scene"]
+        key, what, relative = VERDICT_METRICS.get(scene, (None, "no key metric defined for this scene", False))
+        runs = block["runs"]
+        scored = [(abs(r["metrics"][key]), r) for r in runs
+                  if key and r["status"] == "ok" and isinstance((r["metrics"] or {}).get(key), (int, float))]
+        best = min(scored, key=lambda x: x[0]) if scored else None
+        for run in runs:
+            m = run["metrics"] or {}
+            value = m.get(key) if key else None
+            cpu = m.get("cpu_seconds")
+            if run["status"] != "ok":
+                sentence = "failed: " + (run["error"].strip().splitlines() or ["(no message)"])[0][:160]
+            elif not isinstance(value, (int, float)):
+                sentence = f"no {key} (see the analysis error below)" if key else "no key metric"
+            elif len(scored) == 1:
+                sentence = "the only run with this metric"
+            elif run is best[1]:
+                sentence = f"smallest {'|error|' if relative else 'value'} of the {scene} runs"
+            else:
+                ratio = abs(value) / best[0] if best[0] > 0 else float("inf")
+                best_cpu = (best[1]["metrics"] or {}).get("cpu_seconds")
+                cost = f", at {cpu / best_cpu:.2g}x its CPU seconds" if cpu and best_cpu else ""
+                sentence = f"{ratio:.2g}x the {'|error|' if relative else 'value'} of {best[1]['label']}{cost}"
+            first = run is runs[0]
+            rows.append([(f"{scene}: {what}" if key else scene) if first else "", run["label"], _value_text(value, relative), cpu,
+                         m.get("updates_per_cpu_second"), sentence, "; ".join(run_flags(scene, m)) or None])
+    return header, rows
+
+
+def _whole_run_command(run):
+    """Return (command, note): a resumed run's command is shown as the fresh one, with a note."""
+    command = run["command"]
+    if command.endswith(" 1"):
+        return command[:-2], " (run in parts: cut short and resumed from its restart files, `... 1`)"
+    return command, ""
+
+
+def _took(record):
+    """The sentence on the comparison's time, separating this invocation from the runs' whole cost."""
+    runs = [r for b in record["blocks"] if not b.get("skipped") for r in b["runs"]]
+    wall = sum(((r["metrics"] or {}).get("wall_seconds") or 0.0) for r in runs)
+    parts = any(r.get("reused") or r["command"].endswith(" 1") for r in runs)
+    text = f"Started {record['started']}; this invocation took {record.get('seconds', 0):.0f} s"
+    if parts:
+        text += (f"; some runs were reused or resumed from an earlier invocation, and the runs' whole wall "
+                 f"time (every part) is {wall:.0f} s")
+    return text + "."
+
+
+def relative_paths(text, record):
+    """Return text with the repository's absolute folder (here and where the runs ran) removed:
+    paths read relative to the repository root."""
+    roots = {REPO_ROOT}
+    work = record.get("work_dir") or ""
+    if "/benchmarks/results" in work:
+        roots.add(work.split("/benchmarks/results")[0])
+    for root in sorted(roots, key=len, reverse=True):
+        if root and root != "/":
+            root = root.rstrip("/")
+            text = text.replace(root + "/", "")
+            text = re.sub(re.escape(root) + r"(?![\w.-])", ".", text)  # the root itself: make -C .
+    return text
+
+
 # ---------------------------------------------------------------- the document
 
 def _physics(block):
@@ -219,8 +361,11 @@ def render_markdown(record, out_dir):
     """Return report.md's text."""
     md = ["# mfmsph comparison report", ""]
     md += [f"Command: `{record['command']}`" if record.get("command") else "", "",
-           f"Started {record['started']}, took {record.get('seconds', 0):.0f} s. "
-           f"Snapshots and full logs: `{record['work_dir']}` (not part of the report).", ""]
+           _took(record) + f" Snapshots and full logs: `{record['work_dir']}` (not part of the report).", ""]
+    md += ["## Verdict", "", markdown_table(*verdict_rows(record)), ""]
+    warning = load_warning(record)
+    if warning:
+        md += [f"**Warning:** {warning}", ""]
     for block in record["blocks"]:
         md += [f"## {block['name']}", ""]
         if block.get("skipped"):
@@ -229,18 +374,18 @@ def render_markdown(record, out_dir):
         md += [f"Scene `{block['scene']}`, {block['dims']}D, t_max = {block['tmax']:g}, kernel "
                f"{block['kernel']}, {block['nranks']} MPI rank(s) per run, {_physics(block)}"
                + (f", options {block['options']}" if block["options"] else "") + ".", ""]
-        md += ["### Initial conditions", ""] + _ic_lines(block) + [""]
-        md += ["### Cost", "", markdown_table(*cost_table(block["runs"])), ""]
         md += _run_failures(block)
-        for title, header, rows in block["tables"]:
-            md += [f"### {title}", "", markdown_table(header, rows), ""]
-        md += ["### Metrics (metrics.json of each run)", "", markdown_table(*metrics_table(block["runs"])), ""]
         md += ["### Figures", ""]
         for caption, path in block["figures"]:
             md += [f"![{caption}]({path})" if path else "", "", f"*{caption}*", ""]
         if block.get("run_figures"):
             md += ["Each run's own figure:", "", " ".join(f"![{c}]({p})" for c, p in block["run_figures"]), "",
                    "*" + "; ".join(c for c, _ in block["run_figures"]) + "*", ""]
+        md += ["### Cost (whole runs)", "", markdown_table(*cost_table(block["runs"])), ""]
+        for title, header, rows in block["tables"]:
+            md += [f"### {title}", "", markdown_table(header, rows), ""]
+        md += ["### Metrics (metrics.json of each run)", "", markdown_table(*metrics_table(block["runs"])), ""]
+        md += ["### Initial conditions", ""] + _ic_lines(block) + [""]
         md += ["### Reproduce", "", "Builds:", ""]
         for method, b in block["builds"].items():
             md += [f"- {method}: `{b['command']}` (binary sha256 `{b['sha256'][:16]}…`"
@@ -248,10 +393,11 @@ def render_markdown(record, out_dir):
                    b["config_text"].rstrip(), "```", ""]
         md += ["Runs:", ""]
         for run in block["runs"]:
-            md += [f"- {run['label']}: `{run['command']}`; files kept in "
+            command, note = _whole_run_command(run)
+            md += [f"- {run['label']}: `{command}`{note}; files kept in "
                    f"`{block['name']}/runs/{run['slug']}/`", "", "```", run["params_text"].rstrip(), "```", ""]
     md += _provenance_md(record)
-    return "\n".join(md) + "\n"
+    return relative_paths("\n".join(md) + "\n", record)
 
 
 def _provenance_md(record):
@@ -282,12 +428,23 @@ figure{margin:1em 0 2em}table.figs td{border:none;vertical-align:top}figcaption{
 def render_html(record, out_dir):
     """Return report.html's text (self-contained: CSS inline, figures as data URIs)."""
     e = html.escape
+    images = []
+
+    def embed(path):
+        """A placeholder for the figure at path (filled in after the paths are made relative)."""
+        images.append(_embed(path))
+        return f"@@figure{len(images) - 1}@@"
+
     h = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>mfmsph comparison</title>"
          f"<style>{CSS}</style></head><body><h1>mfmsph comparison report</h1>"]
     if record.get("command"):
         h.append(f"<p>Command: <code>{e(record['command'])}</code></p>")
-    h.append(f"<p>Started {e(record['started'])}, took {record.get('seconds', 0):.0f} s. Snapshots and full "
-             f"logs: <code>{e(record['work_dir'])}</code> (not part of the report).</p>")
+    h.append(f"<p>{e(_took(record))} Snapshots and full logs: <code>{e(record['work_dir'])}</code> (not part of "
+             "the report).</p>")
+    h.append("<h2>Verdict</h2>" + html_table(*verdict_rows(record)))
+    warning = load_warning(record)
+    if warning:
+        h.append(f"<p class='fail'><b>Warning:</b> {e(warning)}</p>")
     for block in record["blocks"]:
         h.append(f"<h2>{e(block['name'])}</h2>")
         if block.get("skipped"):
@@ -298,33 +455,34 @@ def render_html(record, out_dir):
                  + (f", options {e(str(block['options']))}" if block["options"] else "") + ".</p>")
         if block.get("scene_doc"):
             h.append(f"<details><summary>About the scene</summary><pre>{e(block['scene_doc'])}</pre></details>")
-        ic_md = _ic_lines(block)
-        h.append(f"<h3>Initial conditions</h3><p>{e(ic_md[0])}</p><ul>"
-                 + "".join(f"<li>{e(line[2:])}</li>" for line in ic_md[2:]) + "</ul>")
-        h.append("<h3>Cost</h3>" + html_table(*cost_table(block["runs"])))
         for run in block["runs"]:
             if run["status"] != "ok":
                 h.append(f"<p class='fail'>{e(run['label'])} failed:</p><pre>{e(run['error'].strip()[-3000:])}</pre>")
             if run.get("analysis_error"):
                 h.append(f"<p class='fail'>{e(run['label'])}: analysis failed: {e(run['analysis_error'])}</p>")
-        for title, header, rows in block["tables"]:
-            h.append(f"<h3>{e(title)}</h3>" + html_table(header, rows))
-        h.append("<h3>Metrics (metrics.json of each run)</h3>" + html_table(*metrics_table(block["runs"])))
         h.append("<h3>Figures</h3>")
         for caption, path in block["figures"]:
             full = os.path.join(out_dir, path) if path else None
-            img = _embed(full) if full and os.path.exists(full) else ""
+            img = embed(full) if full and os.path.exists(full) else ""
             h.append(f"<figure>{img}<figcaption>{e(caption)}</figcaption></figure>")
         if block.get("run_figures"):
-            cells = "".join(f"<td><figure>{_embed(os.path.join(out_dir, p))}<figcaption>{e(c)}</figcaption></figure></td>"
+            cells = "".join(f"<td><figure>{embed(os.path.join(out_dir, p))}<figcaption>{e(c)}</figcaption></figure></td>"
                             for c, p in block["run_figures"] if os.path.exists(os.path.join(out_dir, p)))
             h.append(f"<p>Each run's own figure, side by side:</p><table class='figs'><tr>{cells}</tr></table>")
+        h.append("<h3>Cost (whole runs)</h3>" + html_table(*cost_table(block["runs"])))
+        for title, header, rows in block["tables"]:
+            h.append(f"<h3>{e(title)}</h3>" + html_table(header, rows))
+        h.append("<h3>Metrics (metrics.json of each run)</h3>" + html_table(*metrics_table(block["runs"])))
+        ic_md = _ic_lines(block)
+        h.append(f"<h3>Initial conditions</h3><p>{e(ic_md[0])}</p><ul>"
+                 + "".join(f"<li>{e(line[2:])}</li>" for line in ic_md[2:]) + "</ul>")
         h.append("<h3>Reproduce</h3>")
         for method, b in block["builds"].items():
             h.append(f"<p>{e(method)}: <code>{e(b['command'])}</code> (binary sha256 <code>{e(b['sha256'][:16])}…</code>)"
                      f"</p><pre>{e(b['config_text'])}</pre>")
         for run in block["runs"]:
-            h.append(f"<details><summary>{e(run['label'])}: <code>{e(run['command'])}</code></summary>"
+            command, note = _whole_run_command(run)
+            h.append(f"<details><summary>{e(run['label'])}: <code>{e(command)}</code>{e(note)}</summary>"
                      f"<pre>{e(run['params_text'])}</pre></details>")
     git = record["git"]
     h.append("<h2>Revision and machine</h2><ul>")
@@ -333,7 +491,10 @@ def render_html(record, out_dir):
                 + e(", ".join(git["changed"][:40])) if git["dirty"] else ", clean") + "</li>")
     h += [f"<li>{e(k)}: {e(fmt(v))}</li>" for k, v in record["machine"].items()]
     h.append("</ul></body></html>")
-    return "\n".join(h) + "\n"
+    text = relative_paths("\n".join(h) + "\n", record)
+    for k, img in enumerate(images):
+        text = text.replace(f"@@figure{k}@@", img)
+    return text
 
 
 def write_report(out_dir, record):
