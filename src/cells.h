@@ -24,8 +24,13 @@ struct cell_grid {
     size_t cap;          /* slots of cell_of */
 };
 
-/* Lay out a grid over [lo, hi] with cells no narrower than min_size. */
-void cells_setup(struct cell_grid *G, const double lo[3], const double hi[3], double min_size);
+/* Most cells per local particle: a grid of tiny supports over a wide region is coarsened to
+ * this (its cells only get wider, which keeps the search correct). */
+#define CELLS_PER_PARTICLE 4.0
+
+/* Lay out a grid over [lo, hi] with cells no narrower than min_size, and at most
+ * CELLS_PER_PARTICLE cells per particle of the nparts local ones. */
+void cells_setup(struct cell_grid *G, const double lo[3], const double hi[3], double min_size, size_t nparts);
 
 /* Sort the local particles by cell (all fields move). */
 void cells_sort_local(struct cell_grid *G, struct particles *P);

@@ -25,6 +25,7 @@
 #include "kernel.h"
 #include "log.h"
 #include "mpiutil.h"
+#include "outdir.h"
 #include "pair.h"
 #include "params.h"
 #include "particles.h"
@@ -63,6 +64,9 @@ struct sim {
     double ghost_sum;           /* ghosts summed over the force computations (this rank) */
     long nforce;                /* force computations done */
     double last_restart;        /* MPI_Wtime of the last restart file */
+    struct restart_identity ident; /* the run's identity, carried by its restart files */
+    int set_aside;              /* a fresh run may move an earlier run's output aside */
+    int locked;                 /* OutputDir's lock is held */
 };
 
 /* Set by SIGTERM and SIGINT: the run writes a restart and stops after this step. */
@@ -224,7 +228,7 @@ static void prepare_neighbours(struct sim *S)
         lo[k] -= S->width;
         hi[k] += S->width;
     }
-    cells_setup(&S->G, lo, hi, S->width);
+    cells_setup(&S->G, lo, hi, S->width, P->n_local);
     cells_sort_local(&S->G, P);
     timer_add(S, T_CELLS, t0);
     t0 = MPI_Wtime();
@@ -531,6 +535,7 @@ static int read_parameters(struct sim *S, const char *paramfile, char *err)
     free(text);
     if (status == 0) status = runparams_finish(&S->rp, paramfile, err, ERRLEN);
     if (status == 0) status = surften_finish(&S->st, &S->rp, paramfile, err, ERRLEN);
+    if (status == 0) restart_identity_params(&S->ident, defs, n, &S->rp);
     if (status == 0 && S->rank == 0) {
         printf("mfmsph %s: %s, %dD, kernel %d, %d rank(s)\ncompiled with Config.sh flags:\n", MFMSPH_VERSION,
                HYDRO_NAME, DIM, KERNEL_FUNCTION, S->nranks);
@@ -644,7 +649,7 @@ static int resume_setup(struct sim *S, int periodic)
     char err[ERRLEN];
     domain_init(&S->D, S->comm, periodic, S->rp.BoxSize, &S->P);
     struct restart_state rs;
-    if (restart_read(S->rp.OutputDir, S->comm, &rs, &S->D, &S->P, err, sizeof err)) {
+    if (restart_read(S->rp.OutputDir, S->comm, &S->ident, &S->rp, &rs, &S->D, &S->P, err, sizeof err)) {
         if (S->rank == 0) fprintf(stderr, "error: %s\n", err);
         return 1;
     }
@@ -655,6 +660,7 @@ static int resume_setup(struct sim *S, int periodic)
     S->width = rs.width;
     long long n = (long long)S->P.n_local;
     MPI_Allreduce(&n, &S->ntot, 1, MPI_LONG_LONG, MPI_SUM, S->comm);
+    S->ident.ntot = S->ntot;
     if (log_open(&S->L, S->rp.OutputDir, S->rank, S->step)) {
         fprintf(stderr, "error: cannot reopen the logs in OutputDir '%s'\n", S->rp.OutputDir);
         return 1;
@@ -684,6 +690,11 @@ static int setup(struct sim *S, const char *paramfile)
         if (S->rank == 0) fprintf(stderr, "error: cannot create OutputDir '%s': %s\n", S->rp.OutputDir, strerror(errno));
         return 1;
     }
+    if (outdir_open(S->rp.OutputDir, S->comm, S->resumed, &S->ident.run_id, err, sizeof err)) {
+        if (S->rank == 0) fprintf(stderr, "error: %s\n", err);
+        return 1;
+    }
+    S->locked = 1;
     particles_init(&S->P, sizeof(struct hydro_part), SURFTEN_PART_SIZE);
 #ifdef BOX_PERIODIC
     const int periodic = 1;
@@ -711,6 +722,11 @@ static int setup(struct sim *S, const char *paramfile)
     domain_decompose(&S->D, &S->P);
     domain_migrate(&S->D, &S->P);
     if (check_ic_geometry(S)) return 1;
+    S->ident.ntot = S->ntot;
+    if (outdir_start_fresh(S->rp.OutputDir, S->comm, S->set_aside, S->ident.run_id, err, sizeof err)) {
+        if (S->rank == 0) fprintf(stderr, "error: %s\n", err);
+        return 1;
+    }
     if (log_open(&S->L, S->rp.OutputDir, S->rank, -1)) {
         fprintf(stderr, "error: cannot write the logs in OutputDir '%s'\n", S->rp.OutputDir);
         return 1;
@@ -745,7 +761,7 @@ static int write_restart(struct sim *S)
     struct restart_state rs;
     char err[ERRLEN];
     restart_state_of(S, &rs);
-    const int e = restart_write(S->rp.OutputDir, S->comm, &rs, &S->D, &S->P, err, sizeof err);
+    const int e = restart_write(S->rp.OutputDir, S->comm, &S->ident, &rs, &S->D, &S->P, err, sizeof err);
     if (e && S->rank == 0) fprintf(stderr, "error: %s\n", err);
     S->last_restart = MPI_Wtime();
     timer_add(S, T_IO, t0);
@@ -793,7 +809,7 @@ static int step(struct sim *S, double dt, double t_stop)
 static int run(struct sim *S, int *interrupted)
 {
     struct conserved c;
-    const double t_end = S->rp.TimeMax, eps = 1e-12 * fmax(fabs(t_end), S->rp.TimeBetSnapshot);
+    const double t_end = S->rp.TimeMax, eps = S->rp.timeline.eps;
     int status;
     *interrupted = 0;
     if (!S->resumed) {
@@ -801,26 +817,23 @@ static int run(struct sim *S, int *interrupted)
         conserved_sums(S, &c);
         log_step(&S->L, 0, S->t, 0.0, &c);
         if (write_snapshot(S, S->snap++)) return 1;
-        S->next_out = S->rp.TimeBegin + S->rp.TimeBetSnapshot;
     }
+    S->next_out = timeline_snapshot_time(&S->rp.timeline, S->snap);
     double dt = 0.0;
     while (S->t < t_end - eps) {
         const double wall0 = MPI_Wtime();
         const double dt_phys = global_timestep(S);
-        if (dt_phys < S->rp.MinSizeTimestep) {
-            char msg[ERRLEN];
-            snprintf(msg, sizeof msg, "step %ld, t = %.9g: the time step %.4g fell below MinSizeTimestep %.4g",
-                     S->step, S->t, dt_phys, S->rp.MinSizeTimestep);
-            return fail_run(S, S->rank == 0, msg);
-        }
         const double t_stop = fmin(S->next_out, t_end);
         dt = fmin(dt_phys, t_stop - S->t);
+        char msg[ERRLEN]; /* a step that cannot advance the run stops it, whatever MinSizeTimestep is */
+        if (timeline_check_step(&S->rp.timeline, S->step, S->t, dt_phys, dt, S->rp.MinSizeTimestep, msg, sizeof msg))
+            return fail_run(S, S->rank == 0, msg);
         if ((status = step(S, dt, t_stop))) return status;
         conserved_sums(S, &c);
-        /* a snapshot at every output time, and one at TimeMax */
+        /* a snapshot at every output time TimeBegin + k TimeBetSnapshot, and one at TimeMax */
         if (S->t >= S->next_out - eps || S->t >= t_end - eps) {
             if (write_snapshot(S, S->snap++)) return 1;
-            while (S->next_out <= S->t + eps) S->next_out += S->rp.TimeBetSnapshot;
+            S->next_out = timeline_snapshot_time(&S->rp.timeline, S->snap);
         }
         log_step(&S->L, S->step, S->t, dt, &c);
         log_progress(&S->L, S->step, S->t, dt, S->rp.TimeBegin, t_end, 0);
@@ -838,20 +851,23 @@ static int run(struct sim *S, int *interrupted)
     return 0;
 }
 
-int driver_run(const char *paramfile, int resume, MPI_Comm comm)
+int driver_run(const char *paramfile, int flags, MPI_Comm comm)
 {
     struct sim *S = calloc(1, sizeof *S);
     S->comm = comm;
     MPI_Comm_rank(comm, &S->rank);
     MPI_Comm_size(comm, &S->nranks);
-    S->resumed = resume;
+    S->resumed = (flags & DRIVER_RESUME) != 0;
+    S->set_aside = (flags & DRIVER_SET_ASIDE) != 0;
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_stop_signal;
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGINT, &sa, NULL);
+    signal(SIGXFSZ, SIG_IGN); /* a file-size limit is a failed write (reported), not a kill */
     int status = setup(S, paramfile);
     if (status) {
+        if (S->locked) outdir_close(S->rp.OutputDir, S->comm);
         free(S);
         return status;
     }
@@ -869,6 +885,7 @@ int driver_run(const char *paramfile, int resume, MPI_Comm comm)
     const char *word = status ? "failed (see the run's stderr)" : interrupted ? "interrupted (restart written)" : "ok";
     log_summary(&S->L, S->rp.OutputDir, word, S->step, S->ntot, S->nranks, S->ntot * (long long)S->step, cpu, rss);
     log_close(&S->L);
+    outdir_close(S->rp.OutputDir, S->comm);
     if (S->rank == 0 && status == 0 && !interrupted) {
         const double whole = S->L.cpu_before + cpu; /* over the resumed parts too */
         printf("done: %ld steps, %lld particle updates, %.2f CPU s, %.3g updates per CPU second\n", S->step,

@@ -5,11 +5,15 @@
 
 #include <mpi.h>
 
+/* Flags of driver_run. */
+#define DRIVER_RESUME 1    /* resume from the restart files in OutputDir */
+#define DRIVER_SET_ASIDE 2 /* a fresh run moves an earlier run's output in OutputDir aside */
+
 /* Run the simulation described by parameter file `paramfile`, from its IC or, with
- * resume = 1, from the restart files in its OutputDir. Returns the process exit
+ * DRIVER_RESUME in flags, from the restart files in its OutputDir. Returns the process exit
  * status: 0 success (also after a stop by signal or TimeLimitCPU, with a restart
  * written), 1 bad input or I/O failure, 3 the run failed (non-finite values, step
  * below the floor). */
-int driver_run(const char *paramfile, int resume, MPI_Comm comm);
+int driver_run(const char *paramfile, int flags, MPI_Comm comm);
 
 #endif

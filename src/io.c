@@ -6,6 +6,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <sys/statvfs.h>
 #include "common.h"
 #include "mpiutil.h"
 
@@ -76,14 +78,40 @@ static int read_rows(hid_t grp, const char *name, hid_t mem_type, long long star
     return e < 0 ? -1 : 0;
 }
 
-/* Read one header attribute as doubles (count values); 0 or -1. */
-static int read_attr(hid_t hdr, const char *name, hid_t mem_type, void *buf)
+/* Read header attribute `name` (numbers, between 1 and `room` of them) into buf as mem_type,
+ * after checking its extent and type so that it cannot overrun buf. 0, or -1 with err naming
+ * the attribute and what is wrong (missing, not numbers, too many values). */
+static int read_attr(hid_t hdr, const char *file, const char *name, hid_t mem_type, void *buf, int room, char *err,
+                     size_t errlen)
 {
-    if (H5Aexists(hdr, name) <= 0) return -1;
+    if (hdr < 0 || H5Aexists(hdr, name) <= 0) {
+        snprintf(err, errlen, "IC file '%s': attribute Header/%s is missing", file, name);
+        return -1;
+    }
     hid_t a = H5Aopen(hdr, name, H5P_DEFAULT);
-    const herr_t e = H5Aread(a, mem_type, buf);
-    H5Aclose(a);
-    return e < 0 ? -1 : 0;
+    hid_t sp = a >= 0 ? H5Aget_space(a) : -1, ty = a >= 0 ? H5Aget_type(a) : -1;
+    const hssize_t npoints = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+    const H5T_class_t cls = ty >= 0 ? H5Tget_class(ty) : H5T_NO_CLASS;
+    int status = 0;
+    if (a < 0 || sp < 0 || ty < 0) {
+        snprintf(err, errlen, "IC file '%s': attribute Header/%s cannot be opened", file, name);
+        status = -1;
+    } else if (cls != H5T_INTEGER && cls != H5T_FLOAT) {
+        snprintf(err, errlen, "IC file '%s': attribute Header/%s must hold numbers, it holds another type", file, name);
+        status = -1;
+    } else if (npoints < 1 || npoints > room) {
+        snprintf(err, errlen, "IC file '%s': attribute Header/%s has %lld values, it must have %s%d", file, name,
+                 (long long)npoints, room > 1 ? "1 to " : "", room);
+        status = -1;
+    } else if (H5Aread(a, mem_type, buf) < 0) {
+        snprintf(err, errlen, "IC file '%s': attribute Header/%s cannot be read as %s", file, name,
+                 mem_type == H5T_NATIVE_DOUBLE ? "a number" : "whole numbers");
+        status = -1;
+    }
+    if (ty >= 0) H5Tclose(ty);
+    if (sp >= 0) H5Sclose(sp);
+    if (a >= 0) H5Aclose(a);
+    return status;
 }
 
 /* Validate this rank's part of the IC; 0 or -1 with err naming dataset and particle. */
@@ -135,6 +163,68 @@ static int validate_ic(const char *file, const struct ic_spec *spec, const struc
     return 0;
 }
 
+/* An ID and the file row that holds it. */
+struct id_row {
+    unsigned long long id, row;
+};
+
+static int cmp_id_row(const void *a, const void *b)
+{
+    const struct id_row *x = a, *y = b;
+    if (x->id != y->id) return x->id < y->id ? -1 : 1;
+    return x->row < y->row ? -1 : x->row > y->row;
+}
+
+/* Collective: no ParticleID occurs twice in the file. Each rank sends its (ID, row) pairs to
+ * rank ID mod nranks, which sorts them. 0, or -1 with err naming the ID and both rows. */
+static int check_unique_ids(MPI_Comm comm, const char *file, const struct particles *P, long long start, char *err,
+                            size_t errlen)
+{
+    int nranks;
+    MPI_Comm_size(comm, &nranks);
+    int *scount = calloc((size_t)nranks, sizeof(int)), *rcount = calloc((size_t)nranks, sizeof(int));
+    int *sdispl = calloc((size_t)nranks, sizeof(int)), *rdispl = calloc((size_t)nranks, sizeof(int));
+    for (size_t i = 0; i < P->n_local; i++) scount[P->id[i] % (unsigned long long)nranks] += 2;
+    MPI_Alltoall(scount, 1, MPI_INT, rcount, 1, MPI_INT, comm);
+    long long nsend = 0, nrecv = 0;
+    for (int r = 0; r < nranks; r++) {
+        sdispl[r] = (int)nsend;
+        rdispl[r] = (int)nrecv;
+        nsend += scount[r];
+        nrecv += rcount[r];
+    }
+    unsigned long long *sbuf = malloc(sizeof *sbuf * (size_t)(nsend + 2));
+    struct id_row *rbuf = malloc(sizeof *rbuf * (size_t)(nrecv / 2 + 1));
+    int *fill = calloc((size_t)nranks, sizeof(int));
+    if (!sbuf || !rbuf || !fill) {
+        fprintf(stderr, "error: out of memory checking the ParticleIDs of '%s'\n", file);
+        MPI_Abort(comm, 1);
+    }
+    for (size_t i = 0; i < P->n_local; i++) {
+        const int r = (int)(P->id[i] % (unsigned long long)nranks);
+        sbuf[sdispl[r] + fill[r]++] = P->id[i];
+        sbuf[sdispl[r] + fill[r]++] = (unsigned long long)(start + (long long)i);
+    }
+    MPI_Alltoallv(sbuf, scount, sdispl, MPI_UNSIGNED_LONG_LONG, rbuf, rcount, rdispl, MPI_UNSIGNED_LONG_LONG, comm);
+    const size_t m = (size_t)(nrecv / 2);
+    qsort(rbuf, m, sizeof *rbuf, cmp_id_row);
+    int dup = 0;
+    for (size_t k = 1; k < m && !dup; k++)
+        if (rbuf[k].id == rbuf[k - 1].id) {
+            snprintf(err, errlen, "IC file '%s': dataset PartType0/ParticleIDs holds ID %llu twice (rows %llu and %llu); "
+                     "IDs must be unique", file, rbuf[k].id, rbuf[k - 1].row, rbuf[k].row);
+            dup = 1;
+        }
+    free(sbuf);
+    free(rbuf);
+    free(fill);
+    free(scount);
+    free(rcount);
+    free(sdispl);
+    free(rdispl);
+    return mpi_agree_on_error(comm, dup, err, errlen);
+}
+
 int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, struct particles *P, double *time,
                char *err, size_t errlen)
 {
@@ -168,24 +258,27 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
     if (H5Lexists(f, "Header", H5P_DEFAULT) <= 0 || (hdr = H5Gopen2(f, "Header", H5P_DEFAULT)) < 0) {
         snprintf(err, errlen, "IC file '%s': group Header is missing", file);
         failed = 1;
-    } else if (read_attr(hdr, "NumPart_Total", H5T_NATIVE_ULLONG, ntot)) {
-        snprintf(err, errlen, "IC file '%s': attribute Header/NumPart_Total is missing or unreadable", file);
+    } else if (read_attr(hdr, file, "NumPart_Total", H5T_NATIVE_ULLONG, ntot, 6, err, errlen)) {
         failed = 1;
-    } else if (read_attr(hdr, "BoxSize", H5T_NATIVE_DOUBLE, &box)) {
-        snprintf(err, errlen, "IC file '%s': attribute Header/BoxSize is missing or unreadable", file);
+    } else if (read_attr(hdr, file, "BoxSize", H5T_NATIVE_DOUBLE, &box, 1, err, errlen)) {
         failed = 1;
-    } else if (spec->periodic && fabs(box - spec->box) > 1e-12 * spec->box) {
+    } else if (spec->periodic && !(fabs(box - spec->box) <= 1e-12 * spec->box)) {
         snprintf(err, errlen, "IC file '%s': Header/BoxSize is %.15g but the parameter file's BoxSize is %.15g", file,
                  box, spec->box);
         failed = 1;
-    } else if (read_attr(hdr, "Time", H5T_NATIVE_DOUBLE, time)) {
-        snprintf(err, errlen, "IC file '%s': attribute Header/Time is missing or unreadable", file);
+    } else if (read_attr(hdr, file, "Time", H5T_NATIVE_DOUBLE, time, 1, err, errlen)) {
+        failed = 1;
+    } else if (hdr >= 0 && H5Aexists(hdr, "NumPart_Total_HighWord") > 0 &&
+               read_attr(hdr, file, "NumPart_Total_HighWord", H5T_NATIVE_ULLONG, nhigh, 6, err, errlen)) {
+        failed = 1;
+    } else if (nhigh[0] >= (1ull << 30)) {
+        snprintf(err, errlen, "IC file '%s': Header/NumPart_Total_HighWord[0] is %llu: more particles than any file "
+                 "holds", file, nhigh[0]);
         failed = 1;
     } else if (H5Lexists(f, "PartType0", H5P_DEFAULT) <= 0 || (grp = H5Gopen2(f, "PartType0", H5P_DEFAULT)) < 0) {
         snprintf(err, errlen, "IC file '%s': group PartType0 is missing", file);
         failed = 1;
     }
-    read_attr(hdr, "NumPart_Total_HighWord", H5T_NATIVE_ULLONG, nhigh);
     const long long n = (long long)(ntot[0] + (nhigh[0] << 32));
     if (!failed && n <= 0) {
         snprintf(err, errlen, "IC file '%s': Header/NumPart_Total[0] is 0: no gas particles", file);
@@ -225,7 +318,8 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
     if (grp >= 0) H5Gclose(grp);
     if (hdr >= 0) H5Gclose(hdr);
     H5Fclose(f);
-    return mpi_agree_on_error(comm, failed, err, errlen);
+    if (mpi_agree_on_error(comm, failed, err, errlen)) return -1;
+    return check_unique_ids(comm, file, P, (long long)(n * rank / nranks), err, errlen);
 }
 
 /* ---------------------------------------------------------------- writing */
@@ -278,6 +372,37 @@ static int write_rows(hid_t grp, const char *name, hid_t mem_type, hid_t file_ty
     return e < 0 ? -1 : 0;
 }
 
+/* Bytes a snapshot of n particles takes at most: its datasets and a generous allowance for the header. */
+static double snapshot_bytes(long long n)
+{
+    return (double)n * (3 * 3 * 8 + 5 * 8 + 8 + 4) + 256.0 * 1024.0;
+}
+
+/* Rank 0: whether a snapshot of n particles fits the free space of its folder and the
+ * process's file-size limit; 0, or 1 with err saying which does not. */
+static int io_check_room(const char *tmp, long long n, char *err, size_t errlen)
+{
+    char dir[4200];
+    snprintf(dir, sizeof dir, "%s", tmp);
+    char *slash = strrchr(dir, '/');
+    if (slash) *slash = '\0';
+    else snprintf(dir, sizeof dir, ".");
+    const double need = snapshot_bytes(n);
+    struct statvfs vfs;
+    if (statvfs(dir, &vfs) == 0 && (double)vfs.f_bavail * (double)vfs.f_frsize < need) {
+        snprintf(err, errlen, "the disk of '%s' has %.3g bytes free, the snapshot '%s' needs about %.3g: disk full; "
+                 "nothing was written", dir, (double)vfs.f_bavail * (double)vfs.f_frsize, tmp, need);
+        return 1;
+    }
+    struct rlimit rl;
+    if (getrlimit(RLIMIT_FSIZE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY && (double)rl.rlim_cur < need) {
+        snprintf(err, errlen, "the file-size limit of this process (ulimit -f: %.3g bytes) is below the %.3g bytes "
+                 "the snapshot '%s' needs; nothing was written", (double)rl.rlim_cur, need, tmp);
+        return 1;
+    }
+    return 0;
+}
+
 int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P, double time, double box,
                       char *err, size_t errlen)
 {
@@ -291,12 +416,17 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.tmp", file);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    /* a write that fails inside parallel HDF5 can leave the ranks in different collective calls
+     * (a hang or a crash at exit): refuse beforehand when the file cannot fit */
+    int room = rank == 0 ? io_check_room(tmp, ntot, err, errlen) : 0;
+    if (mpi_agree_on_error(comm, room, err, errlen)) return -1;
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
     hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
     H5Pclose(fapl);
     if (f < 0) {
         snprintf(err, errlen, "cannot create snapshot file '%s'", tmp);
+        if (rank == 0) remove(tmp);
         return mpi_agree_on_error(comm, 1, err, errlen);
     }
     hid_t hdr = H5Gcreate2(f, "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -348,7 +478,9 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     int any = 0;
     MPI_Allreduce(&e, &any, 1, MPI_INT, MPI_MAX, comm);
     if (any) {
-        snprintf(err, errlen, "writing snapshot '%s' failed (disk full?); '%s' is left as it was", tmp, file);
+        snprintf(err, errlen, "writing snapshot '%s' failed (disk full?); it was removed, '%s' is left as it was", tmp,
+                 file);
+        if (rank == 0) remove(tmp);
         return -1;
     }
     int status = 0;

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* Strip leading and trailing white space in place; returns the new start. */
 static char *trim(char *s)
@@ -17,16 +18,30 @@ static char *trim(char *s)
     return s;
 }
 
-/* Parse a whole string as one finite number; 0 on success. */
+/* Parse a whole string as one finite number: 0 on success, -1 when it is not a number,
+ * -2 when it is one but beyond the range of doubles (too large, or nonzero and below the
+ * smallest normal double: strtod's ERANGE). */
 static int parse_number(const char *s, double *out)
 {
     char *end;
     errno = 0;
     const double v = strtod(s, &end);
+    const int range = errno == ERANGE;
     while (isspace((unsigned char)*end)) end++;
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v)) return -1;
+    if (end == s || *end != '\0') return -1;
+    if (range || !isfinite(v)) return isnan(v) ? -1 : -2;
     *out = v;
     return 0;
+}
+
+/* The message for a value parse_number refused with code `code`. */
+static void number_error(char *err, size_t errlen, const char *tag, const char *entry, const char *val, int code)
+{
+    if (code == -2)
+        snprintf(err, errlen, "tag '%s': %s'%s' is out of the range of double-precision numbers (magnitudes from "
+                 "%.3g to %.3g, or 0)", tag, entry, val, DBL_MIN, DBL_MAX);
+    else
+        snprintf(err, errlen, "tag '%s': %scannot read '%s' as a number", tag, entry, val);
 }
 
 /* The allowed range of a definition in words, e.g. "(0, 1]" or ">= 0". */
@@ -64,8 +79,9 @@ static int parse_value(const struct param_def *d, char *val, char *err, size_t e
         return 0;
     case PARAM_DOUBLE:
     case PARAM_INT:
-        if (parse_number(val, &v)) {
-            snprintf(err, errlen, "tag '%s': cannot read '%s' as a number", d->tag, val);
+        const int code = parse_number(val, &v);
+        if (code) {
+            number_error(err, errlen, d->tag, "", val, code);
             return -1;
         }
         if (d->type == PARAM_INT && v != floor(v)) {
@@ -84,14 +100,26 @@ static int parse_value(const struct param_def *d, char *val, char *err, size_t e
     case PARAM_LIST: {
         struct param_list *l = d->dest;
         l->n = 0;
-        for (char *tok = strtok(val, ","); tok; tok = strtok(NULL, ",")) {
+        /* split at every comma by hand: strtok would skip empty entries ("10,", ",10", "1,,1") */
+        for (char *tok = val, *next; tok; tok = next) {
+            char *comma = strchr(tok, ',');
+            next = comma ? comma + 1 : NULL;
+            if (comma) *comma = '\0';
             tok = trim(tok);
+            if (*tok == '\0') {
+                snprintf(err, errlen, "tag '%s': entry %d is empty (a stray comma?); write the numbers as 1,2,3",
+                         d->tag, l->n + 1);
+                return -1;
+            }
             if (l->n == MAX_PHASES) {
                 snprintf(err, errlen, "tag '%s': more than %d entries", d->tag, MAX_PHASES);
                 return -1;
             }
-            if (parse_number(tok, &v)) {
-                snprintf(err, errlen, "tag '%s': entry %d, cannot read '%s' as a number", d->tag, l->n + 1, tok);
+            const int code = parse_number(tok, &v);
+            if (code) {
+                char entry[32];
+                snprintf(entry, sizeof entry, "entry %d, ", l->n + 1);
+                number_error(err, errlen, d->tag, entry, tok, code);
                 return -1;
             }
             if (!in_range(d, v)) {
@@ -114,6 +142,19 @@ static int parse_value(const struct param_def *d, char *val, char *err, size_t e
 int params_parse(const char *text, const char *filename, const struct param_def *defs, int ndefs,
                  const struct param_foreign *foreign, int nforeign, char *err, size_t errlen)
 {
+    if ((unsigned char)text[0] == 0xEF && (unsigned char)text[1] == 0xBB && (unsigned char)text[2] == 0xBF) {
+        snprintf(err, errlen, "%s:1: the file starts with a UTF-8 byte-order mark (bytes EF BB BF), which is not part "
+                 "of any tag; save it as plain UTF-8 without BOM", filename);
+        return -1;
+    }
+    for (const char *c = text; *c; c++)
+        if (*c == '\r' && c[1] != '\n') {
+            int line = 1;
+            for (const char *d = text; d < c; d++) line += *d == '\n';
+            snprintf(err, errlen, "%s:%d: a carriage return (CR) that does not end a CRLF line: the file has CR-only "
+                     "(old Mac) line ends; convert them to LF", filename, line);
+            return -1;
+        }
     int *seen_line = calloc((size_t)ndefs + 1, sizeof(int));
     char *copy = strdup(text);
     int status = 0, lineno = 0;
@@ -171,6 +212,11 @@ int params_parse(const char *text, const char *filename, const struct param_def 
 
 char *params_read_file(const char *filename, char *err, size_t errlen)
 {
+    struct stat st;
+    if (stat(filename, &st) == 0 && S_ISDIR(st.st_mode)) {
+        snprintf(err, errlen, "parameter file '%s' is a folder, not a file", filename);
+        return NULL;
+    }
     FILE *f = fopen(filename, "rb");
     if (!f) {
         snprintf(err, errlen, "cannot open parameter file '%s': %s", filename, strerror(errno));
@@ -183,7 +229,13 @@ char *params_read_file(const char *filename, char *err, size_t errlen)
         if (cap - len < 2) buf = realloc(buf, cap *= 2);
     }
     buf[len] = '\0';
+    const int bad = ferror(f);
     fclose(f);
+    if (bad) {
+        snprintf(err, errlen, "cannot read parameter file '%s': %s", filename, strerror(errno));
+        free(buf);
+        return NULL;
+    }
     if (strlen(buf) != len) {
         snprintf(err, errlen, "parameter file '%s' contains a NUL byte: not a text file", filename);
         free(buf);

@@ -1,15 +1,26 @@
 /* Restart files: the complete state of a run, one binary file per rank in
  * OutputDir/restartfiles/restart.<rank>, so that a run resumed with
  * `mfmsph params.txt 1` continues bit for bit as if never stopped (same rank count).
- * Each file is written under a temporary name and renamed when complete. */
+ * Each file is written under a temporary name and renamed when complete.
+ *
+ * Nothing in a restart file is taken on trust: every file carries a checksum of all its
+ * bytes, the run's identity (run id, particle total, BoxSize, phase count and the values of
+ * the parameters that must not change), and every field is range-checked; the ranks agree
+ * that their files belong to one run and one step before any of it is used. */
 #ifndef MFMSPH_RESTART_H
 #define MFMSPH_RESTART_H
 
 #include <mpi.h>
 #include <stddef.h>
+#include <stdint.h>
 #include "domain.h"
 #include "log.h"
+#include "params.h"
 #include "particles.h"
+#include "runparams.h"
+
+/* Parameters whose values the identity can hold. */
+#define RESTART_MAX_FIXED 32
 
 /* The driver's scalar state that a restart carries. */
 struct restart_state {
@@ -24,13 +35,42 @@ struct restart_state {
     double phase_seconds[T_NPHASES];       /* rank 0's wall seconds per loop */
 };
 
-/* Write the restart files of all ranks; 0 or -1 with err set (same on all ranks). */
-int restart_write(const char *outdir, MPI_Comm comm, const struct restart_state *rs, const struct domain *D,
-                  const struct particles *P, char *err, size_t errlen);
+/* One parameter that a resumed run must keep: its tag and its value as text. */
+struct restart_fixed {
+    char tag[40];     /* tag name */
+    char value[216];  /* value, as params_print would write it (%.17g) */
+};
 
-/* Read this rank's restart file into rs, D's ORB tree and P's local particles.
- * Refuses files of another rank count or another build; 0 or -1 with err set. */
-int restart_read(const char *outdir, MPI_Comm comm, struct restart_state *rs, struct domain *D, struct particles *P,
-                 char *err, size_t errlen);
+/* What makes a restart file belong to a run. */
+struct restart_identity {
+    uint64_t run_id;        /* drawn at the run's fresh start (OutputDir/run_id) */
+    long long ntot;         /* particles of all ranks */
+    double box;             /* BoxSize [length] */
+    int nphases;            /* phases of the phase table */
+    int nfixed;             /* entries of fixed */
+    struct restart_fixed fixed[RESTART_MAX_FIXED]; /* every parameter but those a resume may change */
+};
+
+/* Fill id's parameters from the parameter table (all tags but InitCondFile, OutputDir,
+ * TimeMax, TimeLimitCPU, CpuTimeBetRestartFile and MinSizeTimestep, which a resumed run may
+ * change) and its BoxSize and phase count from rp; run_id and ntot are the caller's. */
+void restart_identity_params(struct restart_identity *id, const struct param_def *defs, int ndefs,
+                             const struct run_params *rp);
+
+/* Write the restart files of all ranks; 0 or -1 with err set (same on all ranks). A
+ * failed write removes its temporary files. */
+int restart_write(const char *outdir, MPI_Comm comm, const struct restart_identity *id,
+                  const struct restart_state *rs, const struct domain *D, const struct particles *P, char *err,
+                  size_t errlen);
+
+/* Read this rank's restart file into rs, D's ORB tree and P's local particles. id is the
+ * identity the resumed run expects (its run_id from OutputDir/run_id; ntot is not checked
+ * when 0), rp its parameters (for the range checks: phases, box, time line). Refuses, naming
+ * the file and the field or parameter: files of another format, build, rank count or run,
+ * damaged files (checksum, sizes, any field out of range), files of different steps, and a
+ * run whose parameters changed or whose TimeMax is not beyond the restart time.
+ * 0 or -1 with err set (the same on all ranks). */
+int restart_read(const char *outdir, MPI_Comm comm, const struct restart_identity *id, const struct run_params *rp,
+                 struct restart_state *rs, struct domain *D, struct particles *P, char *err, size_t errlen);
 
 #endif

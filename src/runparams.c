@@ -66,6 +66,11 @@ int runparams_finish(struct run_params *rp, const char *filename, char *err, siz
                  rp->MinSizeTimestep, rp->MaxSizeTimestep);
         return -1;
     }
+    char msg[1024];
+    if (timeline_init(&rp->timeline, rp->TimeBegin, rp->TimeMax, rp->TimeBetSnapshot, msg, sizeof msg)) {
+        snprintf(err, errlen, "%s: %s", filename, msg);
+        return -1;
+    }
     rp->nphases = rp->PhaseReferenceDensity.n;
     if (check_list(&rp->PhaseSoundSpeed, "PhaseSoundSpeed", rp->nphases, filename, err, errlen) ||
         check_list(&rp->PhasePolytropicIndex, "PhasePolytropicIndex", rp->nphases, filename, err, errlen))

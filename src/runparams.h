@@ -6,6 +6,7 @@
 #include "common.h"
 #include "eos.h"
 #include "params.h"
+#include "timeline.h"
 
 struct run_params {
     char InitCondFile[PARAM_STRLEN]; /* IC file, GIZMO HDF5 */
@@ -32,6 +33,7 @@ struct run_params {
     int nphases;                       /* number of phases */
     struct eos_phase eos[MAX_PHASES];  /* EOS constants per phase */
     double nu[MAX_PHASES];             /* kinematic viscosity mu/rho0 per phase (0 without VISCOSITY) */
+    struct timeline timeline;          /* snapshot times and end tolerance from TimeBegin, TimeMax, TimeBetSnapshot */
 };
 
 /* Fill defs (room for at least 32) with the engine's tags pointing into rp; returns their number. */

@@ -1,14 +1,16 @@
 """Run the binary of a test configuration on arrays written as an IC (for engine tests)."""
 
+import hashlib
 import pathlib
 
 import h5py
 import numpy as np
 
 from ics.gizmo_hdf5 import write_ic
-from tests.cbuild import CONFIG_DIR, build_exec, mpirun
+from tests.cbuild import CONFIG_DIR, REPO, build_exec, mpirun
 
-BUILD_ROOT = pathlib.Path("/tmp/mfmsph-tests")
+# One folder per checkout: two checkouts testing at once must not link over each other's binaries.
+BUILD_ROOT = pathlib.Path("/tmp/mfmsph-tests") / hashlib.md5(str(REPO).encode()).hexdigest()[:8]
 
 
 def binary(config_name):

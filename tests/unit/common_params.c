@@ -81,6 +81,39 @@ int main(void)
     expect("TimeMax before TimeBegin", with_line("TimeMax", "TimeMax -1"), "TimeMax", "TimeBegin");
     expect("a tag of another build names the flag", with_line("BoxSize", "BoxSize 2\nSurfaceTensionCoeff 1"),
            "SurfaceTensionCoeff", "SURFACE_TENSION");
+    /* messages that name the real cause */
+    expect("1e-310 is a number out of range", with_line("BoxSize", "BoxSize 1e-310"), "'1e-310' is out of the range",
+           "BoxSize");
+    expect("1e400 is a number out of range", with_line("TimeMax", "TimeMax 1e400"), "out of the range", "TimeMax");
+    expect("list with a trailing comma", with_line("PhaseSoundSpeed", "PhaseSoundSpeed 30,359,"), "'PhaseSoundSpeed'",
+           "entry 3 is empty");
+    expect("list with a leading comma", with_line("PhaseSoundSpeed", "PhaseSoundSpeed ,30"), "'PhaseSoundSpeed'",
+           "entry 1 is empty");
+    expect("list with two commas", with_line("PhaseSoundSpeed", "PhaseSoundSpeed 30,,359"), "'PhaseSoundSpeed'",
+           "entry 2 is empty");
+    expect("list entry out of double range", with_line("PhaseSoundSpeed", "PhaseSoundSpeed 30,1e-320"), "entry 2",
+           "out of the range");
+    char bom[4096];
+    snprintf(bom, sizeof bom, "\xEF\xBB\xBF%s", good);
+    expect("a UTF-8 byte-order mark is named", bom, "test.param:1:", "byte-order mark");
+    char cr[4096];
+    snprintf(cr, sizeof cr, "%s", good);
+    for (char *c = cr; *c; c++)
+        if (*c == '\n') *c = '\r';
+    expect("CR-only line ends are named", cr, "test.param:1:", "CR-only");
+    char crlf[8192];
+    size_t m = 0;
+    for (const char *c = good; *c; c++) {
+        if (*c == '\n') crlf[m++] = '\r';
+        crlf[m++] = *c;
+    }
+    crlf[m] = '\0';
+    check_true("CRLF line ends still parse", parse(crlf, &rp)[0] == '\0');
+    char folder_err[512];
+    check_true("a folder as the parameter file is named", params_read_file("/tmp", folder_err, sizeof folder_err) == NULL &&
+                                                             strstr(folder_err, "is a folder"));
+    expect("an absurd snapshot count names the number", with_line("TimeBetSnapshot", "TimeBetSnapshot 1e-9"),
+           "would write 1.5e+09 snapshots", "at most 10000");
 #ifndef VISCOSITY
     expect("viscosity without VISCOSITY", with_line("BoxSize", "BoxSize 2\nPhaseDynamicViscosity 1"), "needs a build",
            "VISCOSITY");
