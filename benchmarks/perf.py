@@ -200,14 +200,25 @@ def breakdown_figure(result, path):
 def add_parser(subparsers):
     """Add the `perf` command's arguments."""
     p = subparsers.add_parser("perf", help="speed, memory and parallel figures")
-    p.add_argument("--out", required=True, help="folder for perf.json, perf.md and the figure")
+    p.add_argument("--out", default=None, help="folder for perf.json, perf.md and the figure (required "
+                   "without --baseline; with it, default benchmarks/results/perf_vs_<REV>)")
     p.add_argument("--quick", action="store_true", help="small sizes, for CI")
     p.add_argument("--repeat", type=int, default=3, help="runs per case (median)")
-    p.add_argument("--cases", default=",".join(CASES), help="comma-separated cases")
+    p.add_argument("--cases", default=None, help="comma-separated cases (default: all of the mode's)")
+    p.add_argument("--baseline", default=None, metavar="REV",
+                   help="compare CPU seconds to the same simulated time with git revision REV "
+                   "(benchmarks/perf_baseline.py)")
+    p.add_argument("--pairs", type=int, default=3, help="with --baseline: alternating REV/new pairs per case")
 
 
 def command(args):
-    """Measure everything and write the results."""
+    """Measure everything and write the results (with --baseline: the comparison with REV)."""
+    if args.baseline:
+        from . import perf_baseline
+
+        return perf_baseline.command(args)
+    if not args.out:
+        raise ValueError("perf needs --out DIR (or --baseline REV)")
     os.makedirs(args.out, exist_ok=True)
     repeat = 1 if args.quick and args.repeat == 3 else args.repeat
     result = {"quick": args.quick, "repeat": repeat, "machine": machine(), "git": git_revision(),
@@ -215,7 +226,7 @@ def command(args):
               "cases": {}}
     # the parallel speed-ups first: they need both cores, before anything else starts beside
     result["parallel"] = measure_parallel(args.out, args.quick)
-    for name in args.cases.split(","):
+    for name in (args.cases or ",".join(CASES)).split(","):
         try:
             result["cases"][name] = measure_case(args.out, name, CASES[name], repeat, args.quick)
         except (RuntimeError, ValueError, KeyError) as err:
