@@ -11,7 +11,8 @@ def fake_runs(base, new, loads=(0.5, 0.7)):
     for k, (b, n) in enumerate(zip(base, new)):
         for side, cpu in (("baseline", b), ("new", n)):
             runs.append({"side": side, "pair": k, "cpu_seconds": cpu, "wall_seconds": cpu, "steps": 74,
-                         "n_particles": 100, "load_before": loads[0], "load_after": loads[1] + k})
+                         "n_particles": 100, "load_before": loads[0],
+                         "load_after": None if loads[1] is None else loads[1] + k})
     return runs
 
 
