@@ -28,7 +28,8 @@ VERDICT_METRICS = {
     "shear_wave": ("decay_rate_rel_error", "decay-rate error against nu k^2", True),
     "sound_wave": ("l1_error", "L1 velocity error against the linear wave", True),
     "square_droplet": ("pressure_jump_rel_error", "pressure-jump error against Laplace's sigma/R", True),
-    "oscillating_droplet": ("period_rel_error", "period error against Lamb's", True),
+    "oscillating_droplet": ("period_rel_error", "period error against the exact linear normal mode "
+                            "(analysis.normal_modes)", True),
     "kh_jet": ("uy_noise_gas_final", "gas u_y noise about its smoothed field at the end, m/s (no analytic "
                "reference: lower is cleaner)", False),
 }
@@ -283,6 +284,13 @@ def verdict_rows(record):
     return header, rows
 
 
+def scene_verdicts(record):
+    """Return [(block name, (title, header, rows))]: the scene tables titled 'Verdict ...' (for example
+    the KH jet's judgement of the paper's claims), shown with the verdict at the top of the report."""
+    return [(block["name"], table) for block in record["blocks"] if not block.get("skipped")
+            for table in block.get("tables", []) if table[0].startswith("Verdict")]
+
+
 def _whole_run_command(run):
     """Return (command, note): a resumed run's command is shown as the fresh one, with a note."""
     command = run["command"]
@@ -363,6 +371,8 @@ def render_markdown(record, out_dir):
     md += [f"Command: `{record['command']}`" if record.get("command") else "", "",
            _took(record) + f" Snapshots and full logs: `{record['work_dir']}` (not part of the report).", ""]
     md += ["## Verdict", "", markdown_table(*verdict_rows(record)), ""]
+    for name, (title, header, rows) in scene_verdicts(record):
+        md += [f"### {name}: {title}", "", markdown_table(header, rows), ""]
     warning = load_warning(record)
     if warning:
         md += [f"**Warning:** {warning}", ""]
@@ -382,7 +392,7 @@ def render_markdown(record, out_dir):
             md += ["Each run's own figure:", "", " ".join(f"![{c}]({p})" for c, p in block["run_figures"]), "",
                    "*" + "; ".join(c for c, _ in block["run_figures"]) + "*", ""]
         md += ["### Cost (whole runs)", "", markdown_table(*cost_table(block["runs"])), ""]
-        for title, header, rows in block["tables"]:
+        for title, header, rows in (t for t in block["tables"] if not t[0].startswith("Verdict")):
             md += [f"### {title}", "", markdown_table(header, rows), ""]
         md += ["### Metrics (metrics.json of each run)", "", markdown_table(*metrics_table(block["runs"])), ""]
         md += ["### Initial conditions", ""] + _ic_lines(block) + [""]
@@ -442,6 +452,8 @@ def render_html(record, out_dir):
     h.append(f"<p>{e(_took(record))} Snapshots and full logs: <code>{e(record['work_dir'])}</code> (not part of "
              "the report).</p>")
     h.append("<h2>Verdict</h2>" + html_table(*verdict_rows(record)))
+    for name, (title, header, rows) in scene_verdicts(record):
+        h.append(f"<h3>{e(name)}: {e(title)}</h3>" + html_table(header, rows))
     warning = load_warning(record)
     if warning:
         h.append(f"<p class='fail'><b>Warning:</b> {e(warning)}</p>")
@@ -470,7 +482,7 @@ def render_html(record, out_dir):
                             for c, p in block["run_figures"] if os.path.exists(os.path.join(out_dir, p)))
             h.append(f"<p>Each run's own figure, side by side:</p><table class='figs'><tr>{cells}</tr></table>")
         h.append("<h3>Cost (whole runs)</h3>" + html_table(*cost_table(block["runs"])))
-        for title, header, rows in block["tables"]:
+        for title, header, rows in (t for t in block["tables"] if not t[0].startswith("Verdict")):
             h.append(f"<h3>{e(title)}</h3>" + html_table(header, rows))
         h.append("<h3>Metrics (metrics.json of each run)</h3>" + html_table(*metrics_table(block["runs"])))
         ic_md = _ic_lines(block)
