@@ -108,22 +108,23 @@ test: venv
 # Small MFM-vs-SPH comparison (2D kh_jet and the oscillating droplet; benchmarks/presets.py
 # 'small'), about 10 minutes on 2 cores; prints where report.html and report.md are.
 compare: venv
-	$(PY) -m benchmarks compare --preset small --out benchmarks/results/compare_small
+	$(PY) -m benchmarks compare --preset small --force --out benchmarks/results/compare_small
 
-# Fuzzing (libFuzzer, clang): the parameter parser and the IC reader, FUZZ_SECONDS each,
+# Fuzzing (libFuzzer, clang): the parameter parser, the IC reader and the restart reader, FUZZ_SECONDS each,
 # corpora in tests/fuzz/corpus_*; findings would be written to build/fuzz/. fuzz-build only
 # builds the two harnesses (the test suite builds them and replays the corpora).
 FUZZ_SECONDS ?= 600
 FUZZ_BUILD := build/fuzz
-FUZZ_SRC := src/params.c src/runparams.c src/io.c src/particles.c src/mpiutil.c
+FUZZ_SRC := src/params.c src/runparams.c src/io.c src/particles.c src/mpiutil.c src/timeline.c src/restart.c src/domain.c
 FUZZ_COMMON = -g -O1 -D_DEFAULT_SOURCE -Isrc -I. $(shell pkg-config --cflags $(PKGS))
 FUZZ_CC = OMPI_CC=clang mpicc -fsanitize=fuzzer,address,undefined -I$(FUZZ_BUILD) $(FUZZ_COMMON)
 fuzz-build: deps
 	@command -v clang >/dev/null || { echo "make fuzz needs clang (apt-get install clang libclang-rt-14-dev)"; exit 1; }
-	@mkdir -p $(FUZZ_BUILD) tests/fuzz/corpus_params tests/fuzz/corpus_ic
+	@mkdir -p $(FUZZ_BUILD) tests/fuzz/corpus_params tests/fuzz/corpus_ic tests/fuzz/corpus_restart
 	sh src/make_config.sh tests/configs/sph2d.sh > $(FUZZ_BUILD)/config.h
 	$(FUZZ_CC) tests/fuzz/fuzz_params.c $(FUZZ_SRC) -o $(FUZZ_BUILD)/fuzz_params $(LDLIBS)
 	$(FUZZ_CC) tests/fuzz/fuzz_ic.c $(FUZZ_SRC) -o $(FUZZ_BUILD)/fuzz_ic $(LDLIBS)
+	$(FUZZ_CC) tests/fuzz/fuzz_restart.c $(FUZZ_SRC) -o $(FUZZ_BUILD)/fuzz_restart $(LDLIBS)
 
 # The same harnesses with gcc and a replay main() instead of libFuzzer: tests/test_fuzz_corpora.py
 # runs the committed corpora through them under AddressSanitizer and UBSan (no clang needed).
@@ -134,11 +135,14 @@ fuzz-replay: deps
 	sh src/make_config.sh tests/configs/sph2d.sh > $(FUZZ_REPLAY_BUILD)/config.h
 	$(FUZZ_REPLAY_CC) tests/fuzz/fuzz_params.c tests/fuzz/replay_main.c $(FUZZ_SRC) -o $(FUZZ_REPLAY_BUILD)/replay_params $(LDLIBS)
 	$(FUZZ_REPLAY_CC) tests/fuzz/fuzz_ic.c tests/fuzz/replay_main.c $(FUZZ_SRC) -o $(FUZZ_REPLAY_BUILD)/replay_ic $(LDLIBS)
+	$(FUZZ_REPLAY_CC) tests/fuzz/fuzz_restart.c tests/fuzz/replay_main.c $(FUZZ_SRC) -o $(FUZZ_REPLAY_BUILD)/replay_restart $(LDLIBS)
 
 fuzz: fuzz-build
 	cd $(FUZZ_BUILD) && ./fuzz_params -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=./ $(CURDIR)/tests/fuzz/corpus_params
 	cd $(FUZZ_BUILD) && ASAN_OPTIONS=detect_leaks=0 ./fuzz_ic -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=./ \
 	  $(CURDIR)/tests/fuzz/corpus_ic
+	cd $(FUZZ_BUILD) && ASAN_OPTIONS=detect_leaks=0 ./fuzz_restart -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=./ \
+	  $(CURDIR)/tests/fuzz/corpus_restart
 
 clean:
 	rm -rf build

@@ -1,5 +1,5 @@
 """Command line: python -m benchmarks run SCENE --method sph|mfm [--N n] [--dims 2|3]
-[--hdx x] [--np k] [--out DIR] [--tmax t] [--kernel k]
+[--hdx x] [--np k] [--out DIR] [--tmax t] [--kernel k] [--reuse | --force]
               python -m benchmarks compare SCENE --methods mfm,sph [...]   (benchmarks/compare.py)
               python -m benchmarks perf --out DIR [--quick]                (benchmarks/perf.py)
               python -m benchmarks sweep oscillating_droplet --method mfm,sph --sigma s1,s2 (benchmarks/sweep.py)
@@ -33,6 +33,9 @@ def add_run_parser(subparsers):
     run.add_argument("--np", type=int, default=1, dest="nranks", help="MPI ranks")
     run.add_argument("--out", default=None, help="run folder (default benchmarks/results/runs/...)")
     run.add_argument("--tmax", type=float, default=None, help="end time (scene default)")
+    run.add_argument("--reuse", action="store_true",
+                     help="keep a finished run in --out (analyse it again) or resume a cut-short one")
+    run.add_argument("--force", action="store_true", help="replace an earlier run in --out")
 
 
 def command_run(args):
@@ -40,7 +43,7 @@ def command_run(args):
     setup = make_setup(args.scene, args.method, N=args.N, dims=args.dims, hdx=args.hdx,
                        kernel=args.kernel, nranks=args.nranks, run_dir=args.out,
                        tmax=args.tmax)
-    print(json.dumps(run_scene(setup), indent=2))
+    print(json.dumps(run_scene(setup, resume=args.reuse, force=args.force), indent=2))
     return 0
 
 

@@ -18,6 +18,7 @@ log's tail, and the others go on.
 """
 
 import dataclasses
+import glob
 import hashlib
 import json
 import os
@@ -529,6 +530,7 @@ def add_parser(subparsers):
     p.add_argument("--preset", default=None, help="a named configuration of benchmarks.presets")
     p.add_argument("--reuse", action="store_true",
                    help="keep runs that already finished with the same parameters (re-analyse only)")
+    p.add_argument("--force", action="store_true", help="replace earlier runs in the work folder")
     p.add_argument("--timeout", type=float, default=None, help="seconds per run before it is stopped")
     p.add_argument("--no-estimate", action="store_true", help="do not print the cost estimate first")
     return p
@@ -551,6 +553,7 @@ def canonical_command(args):
     for value in args.set or []:
         words += ["--set", value]
     for flag, on in (("--no-surface-tension", args.no_surface_tension), ("--reuse", args.reuse),
+                     ("--force", args.force),
                      ("--no-estimate", args.no_estimate)):
         if on:
             words.append(flag)
@@ -561,6 +564,11 @@ def command(args):
     """Run the comparison and print where the report is."""
     blocks = blocks_from_args(args)
     out = args.out or os.path.join(RESULTS_DIR, "compare_" + (args.preset or blocks[0].scene))
+    if not (args.reuse or args.force):  # runs of an earlier comparison are kept or replaced only when asked
+        held = sorted(glob.glob(os.path.join(work_dir_for(os.path.abspath(out), args.work), "*", "*", "output", "*")))
+        if held:
+            raise RuntimeError(f"the work folder holds earlier runs ({os.path.dirname(os.path.dirname(held[0]))}, "
+                               f"...); pass --reuse to keep or resume them, or --force to replace them")
     record = run_comparison(blocks, out, work=args.work, timeout=args.timeout, reuse=args.reuse,
                             command=canonical_command(args), estimate=not args.no_estimate)
     failed = [r["label"] for b in record["blocks"] for r in b.get("runs", []) if r["status"] != "ok"]

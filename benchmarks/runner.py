@@ -132,12 +132,31 @@ def finished(setup):
     return done and same
 
 
-def run_scene(setup, timeout=None, resume=False):
+def earlier_run(run_dir):
+    """What of an earlier run the run folder holds: a non-empty output/, params.txt, metrics.json, run.log."""
+    held = []
+    output = os.path.join(run_dir, "output")
+    if os.path.isdir(output) and os.listdir(output):
+        held.append("output/")
+    return held + [name for name in ("params.txt", "metrics.json", "run.log")
+                   if os.path.exists(os.path.join(run_dir, name))]
+
+
+def refuse_earlier_run(run_dir):
+    """Raise RuntimeError when run_dir holds an earlier run (the tools' --reuse or --force decide)."""
+    held = earlier_run(run_dir)
+    if held:
+        raise RuntimeError(f"run folder {run_dir} holds an earlier run ({', '.join(held)}); pass --reuse to keep "
+                           "or resume it, or --force to replace it")
+
+
+def run_scene(setup, timeout=None, resume=False, force=True):
     """Prepare, run and analyse `setup`; write run_dir/metrics.json and return the metrics.
 
     resume: a finished run of the same params.txt is only analysed; where the OutputDir
     holds the restart files of an unfinished one, it is continued (`mfmsph params.txt 1`)
-    instead of started over."""
+    instead of started over. force=False (the command lines without --force): a fresh run
+    refuses a run folder that holds an earlier run instead of replacing it."""
     if resume and finished(setup):
         executable = build(config_text(run_flags(setup)))
         print(f"   finished earlier, analysing {setup.output_dir}", flush=True)
@@ -147,6 +166,8 @@ def run_scene(setup, timeout=None, resume=False):
         print(f"   resuming from {os.path.join(setup.output_dir, 'restartfiles')}", flush=True)
         execute(setup, executable, params_file, timeout=timeout, resume=True)
     else:
+        if not (force or resume):
+            refuse_earlier_run(setup.run_dir)
         executable, params_file = prepare(setup)
         execute(setup, executable, params_file, timeout=timeout)
     metrics = collect_metrics(setup, executable)

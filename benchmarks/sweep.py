@@ -61,6 +61,7 @@ def add_parser(subparsers):
     p.add_argument("--out", default=None, help="folder for figure and tables")
     p.add_argument("--reuse", action="store_true",
                    help="keep runs whose metrics.json exists, and resume unfinished ones from their restart files")
+    p.add_argument("--force", action="store_true", help="replace earlier runs in the run folders")
     p.add_argument("--restart-every", type=float, default=300.0,
                    help="seconds between each run's restart files (CpuTimeBetRestartFile; 0: none)")
     p.add_argument("--collect-only", action="store_true",
@@ -129,7 +130,7 @@ def reanalysed(setup, metrics):
     return metrics
 
 
-def run_all(setups, reuse=False, collect_only=False, reanalyse=False):
+def run_all(setups, reuse=False, collect_only=False, reanalyse=False, force=True):
     """Run every setup in turn; return [(setup, metrics or None, error or None), ...].
 
     reuse: keep a run whose metrics.json exists; collect_only: run nothing, and record a run
@@ -149,7 +150,7 @@ def run_all(setups, reuse=False, collect_only=False, reanalyse=False):
             print("   not run", flush=True)
             continue
         try:
-            metrics = run_scene(setup, resume=reuse)
+            metrics = run_scene(setup, resume=reuse, force=force)
             results.append((setup, metrics, None))
         except (RuntimeError, ValueError) as err:
             print(f"   failed: {err}", flush=True)
@@ -226,7 +227,8 @@ def command(args):
     cmdline = "python -m benchmarks " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     with open(os.path.join(out_dir, "command.txt"), "a") as f:
         f.write(cmdline + "\n")
-    results = run_all(setups, reuse=args.reuse, collect_only=args.collect_only, reanalyse=args.reanalyse)
+    results = run_all(setups, reuse=args.reuse, collect_only=args.collect_only, reanalyse=args.reanalyse,
+                      force=args.force)
     entries = [_summary(s, m, e) for s, m, e in results]
     fig = figure(args.scene, entries, out_dir, args.dims)
     record = {"scene": args.scene, "dims": args.dims, "command": cmdline, "figure": fig, "runs": entries}

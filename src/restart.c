@@ -174,7 +174,7 @@ static const char *check_tree(const struct orb_node *node, int nnodes, int nrank
 }
 
 /* Range checks of the scalar state against the run's parameters; NULL or what is wrong. */
-static const char *check_state(const struct restart_state *s, const struct run_params *rp, char *buf, size_t len)
+static const char *check_state(const struct restart_state *s, const struct run_params *rp)
 {
     const struct timeline *T = &rp->timeline;
     if (s->step < 0) return "the step number is negative";
@@ -188,8 +188,6 @@ static const char *check_state(const struct restart_state *s, const struct run_p
         return "the run's cost so far is negative or not finite";
     for (int p = 0; p < T_NPHASES; p++)
         if (!(s->phase_seconds[p] >= 0.0) || !isfinite(s->phase_seconds[p])) return "a phase time is bad";
-    (void)buf;
-    (void)len;
     return NULL;
 }
 
@@ -325,7 +323,11 @@ static int read_local(const char *path, const struct domain *D, const struct res
         failed = 1;
     } else if (check_identity(&h->id, id, path, err, errlen)) {
         failed = 1;
-    } else if ((what = check_state(&h->state, rp, NULL, 0))) {
+    } else if (isfinite(h->state.t) && !(h->state.t < rp->TimeMax - rp->timeline.eps)) {
+        snprintf(err, errlen, "TimeMax %.9g in the parameter file is not beyond the restart time t = %.9g: nothing is "
+                 "left to run; raise TimeMax to continue the run", rp->TimeMax, h->state.t);
+        failed = 1;
+    } else if ((what = check_state(&h->state, rp))) {
         snprintf(err, errlen, "restart file '%s' is damaged: %s (step %ld, t = %g, snapshot %d)", path, what,
                  h->state.step, h->state.t, h->state.snap);
         failed = 1;
@@ -396,11 +398,6 @@ int restart_read(const char *outdir, MPI_Comm comm, const struct restart_identit
     int failed = read_local(path, D, id, rp, h, nodes, P, err, errlen) != 0;
     int status = mpi_agree_on_error(comm, failed, err, errlen);
     if (status == 0) status = check_across_ranks(comm, outdir, h, nodes, err, errlen);
-    if (status == 0 && !(h->state.t < rp->TimeMax - rp->timeline.eps)) {
-        snprintf(err, errlen, "TimeMax %.9g in the parameter file is not beyond the restart time t = %.9g: nothing is "
-                 "left to run; raise TimeMax to continue the run", rp->TimeMax, h->state.t);
-        status = -1;
-    }
     if (status == 0) {
         memcpy(D->node, nodes, sizeof *nodes * (size_t)h->nnodes);
         D->nnodes = h->nnodes;

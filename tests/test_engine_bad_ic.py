@@ -60,6 +60,17 @@ CASES = {
     "negative smoothing length": (set_value("SmoothingLength", 1, -0.1), ["PartType0/SmoothingLength", "ParticleID 2"]),
     "no header": (lambda f: f.__delitem__("Header"), ["group Header is missing"]),
     "box size mismatch": (lambda f: f["Header"].attrs.__setitem__("BoxSize", 2.0), ["Header/BoxSize"]),
+    # attributes with more values than the reader's buffers hold (a stack overflow before)
+    "BoxSize of 4 values": (lambda f: f["Header"].attrs.__setitem__("BoxSize", np.ones(4)),
+                            ["Header/BoxSize has 4 values", "it must have 1"]),
+    "Time of 3 values": (lambda f: f["Header"].attrs.__setitem__("Time", np.zeros(3)), ["Header/Time has 3 values"]),
+    "NumPart_Total of 9 values": (lambda f: f["Header"].attrs.__setitem__("NumPart_Total",
+                                                                          np.array([200] + [0] * 8, np.uint32)),
+                                  ["Header/NumPart_Total has 9 values", "1 to 6"]),
+    "NumPart_Total_HighWord of 12 values": (lambda f: f["Header"].attrs.__setitem__(
+        "NumPart_Total_HighWord", np.zeros(12, np.uint32)), ["Header/NumPart_Total_HighWord has 12 values"]),
+    "BoxSize as text": (lambda f: f["Header"].attrs.__setitem__("BoxSize", "one"), ["Header/BoxSize must hold numbers"]),
+    "duplicate ParticleIDs": (set_value("ParticleIDs", 150, 6), ["PartType0/ParticleIDs", "ID 6 twice", "rows 5 and 150"]),
 }
 
 

@@ -1,5 +1,5 @@
 """The committed fuzz corpora (tests/fuzz/corpus_*, found by libFuzzer with `make fuzz`) replay
-through the parameter parser and the IC reader under AddressSanitizer and UBSan with no report:
+through the parameter parser, the IC reader (its header attributes too) and the restart reader under AddressSanitizer and UBSan with no report:
 every input the fuzzer once kept is still handled without a memory error, undefined behaviour or
 crash. Built with gcc and a replay main() (`make fuzz-replay`), so clang is not needed."""
 
@@ -19,7 +19,7 @@ def replay_build():
     return REPO / "build" / "fuzz-replay"
 
 
-@pytest.mark.parametrize("harness", ["params", "ic"])
+@pytest.mark.parametrize("harness", ["params", "ic", "restart"])
 def test_corpus_replays_clean(replay_build, harness):
     corpus = REPO / "tests" / "fuzz" / f"corpus_{harness}"
     n_inputs = len([p for p in corpus.iterdir() if not p.name.startswith(".")])

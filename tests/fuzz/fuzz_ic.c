@@ -70,25 +70,44 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const long long n = 1 + take(&b) % 12;
     hid_t f = H5Fcreate(file, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     const unsigned hmode = take(&b);
+    /* hmode / 7 picks an attribute whose extent is larger than the reader's buffer (the
+     * reader must refuse it instead of overrunning): 1 NumPart_Total[9], 2 BoxSize[4],
+     * 3 Time[3], 4 NumPart_Total_HighWord[8], 5 BoxSize as a string */
+    const unsigned ext = (hmode / 7) % 6;
     if (hmode % 7 != 0) {
         hid_t h = H5Gcreate2(f, "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        unsigned np[6] = {(unsigned)(hmode % 7 == 1 ? 0 : n), 0, 0, 0, 0, 0};
-        hsize_t six = 6;
+        unsigned np[9] = {(unsigned)(hmode % 7 == 1 ? 0 : n), 0, 0, 0, 0, 0, 0, 0, 0};
+        hsize_t six = ext == 1 ? 9 : 6;
         hid_t sp = H5Screate_simple(1, &six, NULL);
         hid_t a = H5Acreate2(h, "NumPart_Total", H5T_NATIVE_UINT, sp, H5P_DEFAULT, H5P_DEFAULT);
         H5Awrite(a, H5T_NATIVE_UINT, np);
         H5Aclose(a);
-        H5Sclose(sp);
-        hid_t sc = H5Screate(H5S_SCALAR);
-        const double box = hmode % 7 == 2 ? 2.0 : 1.0, t = 0.0;
-        if (hmode % 7 != 3) {
-            a = H5Acreate2(h, "BoxSize", H5T_NATIVE_DOUBLE, sc, H5P_DEFAULT, H5P_DEFAULT);
-            H5Awrite(a, H5T_NATIVE_DOUBLE, &box);
+        if (ext == 4) {
+            a = H5Acreate2(h, "NumPart_Total_HighWord", H5T_NATIVE_UINT, sp, H5P_DEFAULT, H5P_DEFAULT);
+            H5Awrite(a, H5T_NATIVE_UINT, np + 1); /* zeros */
             H5Aclose(a);
         }
-        a = H5Acreate2(h, "Time", H5T_NATIVE_DOUBLE, sc, H5P_DEFAULT, H5P_DEFAULT);
-        H5Awrite(a, H5T_NATIVE_DOUBLE, &t);
+        H5Sclose(sp);
+        hid_t sc = H5Screate(H5S_SCALAR);
+        hsize_t four = ext == 2 ? 4 : 3;
+        hid_t big = H5Screate_simple(1, &four, NULL);
+        const double box[4] = {hmode % 7 == 2 ? 2.0 : 1.0, 1.0, 1.0, 1.0}, t[3] = {0.0, 0.0, 0.0};
+        if (hmode % 7 != 3 && ext == 5) {
+            hid_t str = H5Tcopy(H5T_C_S1);
+            H5Tset_size(str, 4);
+            a = H5Acreate2(h, "BoxSize", str, sc, H5P_DEFAULT, H5P_DEFAULT);
+            H5Awrite(a, str, "1.0");
+            H5Aclose(a);
+            H5Tclose(str);
+        } else if (hmode % 7 != 3) {
+            a = H5Acreate2(h, "BoxSize", H5T_NATIVE_DOUBLE, ext == 2 ? big : sc, H5P_DEFAULT, H5P_DEFAULT);
+            H5Awrite(a, H5T_NATIVE_DOUBLE, box);
+            H5Aclose(a);
+        }
+        a = H5Acreate2(h, "Time", H5T_NATIVE_DOUBLE, ext == 3 ? big : sc, H5P_DEFAULT, H5P_DEFAULT);
+        H5Awrite(a, H5T_NATIVE_DOUBLE, t);
         H5Aclose(a);
+        H5Sclose(big);
         H5Sclose(sc);
         H5Gclose(h);
     }
