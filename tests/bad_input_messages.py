@@ -51,7 +51,7 @@ def bad_ic_rows(root):
 
 
 def parameter_and_fault_rows(root):
-    """Parameter-file errors, build/IC mismatches and the two run-time failures."""
+    """Parameter-file errors, build/IC mismatches, time-line refusals and the run-time failures."""
     rows = [("params: file missing", mpirun(1, binary("sph2d"), root / "nope.txt", timeout=60))]
     pos, vel, mass, phase, H = random_particles(400, 2, seed=1)
     cases = [("params: bad value (CourantFac fast)", "sph2d", pos, dict(CourantFac="fast")),
@@ -62,7 +62,14 @@ def parameter_and_fault_rows(root):
               dict(tmax=0.1, dt_snap=0.01, MinSizeTimestep=0.5)),
              ("run: EOS overflow (reference density 1e-7, gamma 100)", "sph2d", pos,
               dict(tmax=0.1, dt_snap=0.01, phases=[(1e-7, 10.0, 100.0, 0.01)])),
-             ("IC: 2D IC in a 3D build", "sph3d", pos, {})]
+             ("IC: 2D IC in a 3D build", "sph3d", pos, {}),
+             ("params: number below the double range (BoxSize 1e-310)", "sph2d", pos, dict(BoxSize="1e-310")),
+             ("params: empty list entry (PhaseSoundSpeed 10,)", "sph2d", pos, dict(PhaseSoundSpeed="10,")),
+             ("params: 1e6 snapshots (TimeBetSnapshot 1e-6 over 1)", "sph2d", pos, dict(tmax=1.0, dt_snap=1e-6)),
+             ("run: step below the spacing of doubles (TimeBegin 1e12)", "sph2d", pos,
+              dict(TimeBegin=1e12, tmax=1e12 + 10, dt_snap=1.0, phases=[(1.0, 1000.0, 1.0, 0.01)])),
+             ("run: step collapses (viscosity 1e299, MinSizeTimestep 0)", "sph2d", pos,
+              dict(tmax=0.05, dt_snap=0.01, phases=[(1.0, 10.0, 1.0, 1e299)]))]
     flat = pos.copy()
     flat[:, 2] = 0.5
     cases.append(("IC: 3D IC in a 2D build", "sph2d", flat, {}))
