@@ -21,6 +21,17 @@ static void *xrealloc(void *p, size_t n)
     return q;
 }
 
+/* Zeroed array of n elements of `size` bytes, or a stop with a message. */
+static void *xcalloc(size_t n, size_t size)
+{
+    void *q = calloc(n ? n : 1, size);
+    if (!q) {
+        fprintf(stderr, "domain: out of memory (%zu bytes)\n", n * size);
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    return q;
+}
+
 void domain_init(struct domain *D, MPI_Comm comm, int periodic, double box, const struct particles *P)
 {
     memset(D, 0, sizeof *D);
@@ -31,8 +42,8 @@ void domain_init(struct domain *D, MPI_Comm comm, int periodic, double box, cons
     D->box = box;
     D->node = xrealloc(NULL, (size_t)(2 * D->nranks) * sizeof *D->node);
     D->leaf = xrealloc(NULL, (size_t)D->nranks * sizeof *D->leaf);
-    D->send_count = calloc((size_t)D->nranks, sizeof(int));
-    D->recv_count = calloc((size_t)D->nranks, sizeof(int));
+    D->send_count = xcalloc((size_t)D->nranks, sizeof(int));
+    D->recv_count = xcalloc((size_t)D->nranks, sizeof(int));
     D->record_size = P->record_size;
     MPI_Type_contiguous((int)P->record_size, MPI_BYTE, &D->record);
     MPI_Type_commit(&D->record);
@@ -82,7 +93,7 @@ void domain_decompose(struct domain *D, const struct particles *P)
     root->left = root->right = -1;
     D->nnodes = 1;
 
-    int *pnode = calloc(P->n_local + 1, sizeof(int)); /* node each local particle is in */
+    int *pnode = xcalloc(P->n_local + 1, sizeof(int)); /* node each local particle is in */
     int *active = xrealloc(NULL, (size_t)D->nranks * sizeof(int));
     int *slot = xrealloc(NULL, (size_t)(2 * D->nranks) * sizeof(int));
     double *cl = xrealloc(NULL, (size_t)D->nranks * sizeof(double)), *ch = xrealloc(NULL, (size_t)D->nranks * sizeof(double));
@@ -206,7 +217,7 @@ void domain_wrap(const struct domain *D, struct particles *P)
 static size_t exchange(struct domain *D)
 {
     MPI_Alltoall(D->send_count, 1, MPI_INT, D->recv_count, 1, MPI_INT, D->comm);
-    int *sdispl = malloc(sizeof(int) * (size_t)D->nranks), *rdispl = malloc(sizeof(int) * (size_t)D->nranks);
+    int *sdispl = xrealloc(NULL, sizeof(int) * (size_t)D->nranks), *rdispl = xrealloc(NULL, sizeof(int) * (size_t)D->nranks);
     size_t nrecv = 0, nsent = 0;
     for (int r = 0; r < D->nranks; r++) {
         sdispl[r] = (int)nsent;
@@ -241,7 +252,7 @@ void domain_migrate(struct domain *D, struct particles *P)
 {
     P->n_ghost = 0;
     D->nsend = 0;
-    int *dest = malloc(sizeof(int) * (P->n_local + 1));
+    int *dest = xrealloc(NULL, sizeof(int) * (P->n_local + 1));
     memset(D->send_count, 0, sizeof(int) * (size_t)D->nranks);
     size_t nleave = 0;
     for (size_t i = 0; i < P->n_local; i++) {
@@ -252,7 +263,7 @@ void domain_migrate(struct domain *D, struct particles *P)
         }
     }
     reserve_send(D, nleave);
-    size_t *offset = malloc(sizeof(size_t) * (size_t)D->nranks);
+    size_t *offset = xrealloc(NULL, sizeof(size_t) * (size_t)D->nranks);
     size_t o = 0;
     for (int r = 0; r < D->nranks; r++) {
         offset[r] = o;
@@ -377,7 +388,7 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
     /* group by destination rank, keeping the order within each */
     memset(D->send_count, 0, sizeof(int) * (size_t)D->nranks);
     for (size_t g = 0; g < gl.n; g++) D->send_count[gl.v[g].rank]++;
-    size_t *offset = malloc(sizeof(size_t) * (size_t)D->nranks);
+    size_t *offset = xrealloc(NULL, sizeof(size_t) * (size_t)D->nranks);
     size_t o = 0;
     for (int r = 0; r < D->nranks; r++) {
         offset[r] = o;

@@ -895,5 +895,8 @@ int driver_run(const char *paramfile, int flags, MPI_Comm comm)
     cells_free(&S->G);
     particles_free(&S->P);
     free(S);
+    int broken = io_library_broken(), any_broken = 0;
+    MPI_Allreduce(&broken, &any_broken, 1, MPI_INT, MPI_MAX, comm);
+    if (any_broken) MPI_Abort(comm, status ? status : 1); /* MPI_Finalize would crash in HDF5 (io.h) */
     return status;
 }

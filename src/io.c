@@ -372,6 +372,14 @@ static int write_rows(hid_t grp, const char *name, hid_t mem_type, hid_t file_ty
     return e < 0 ? -1 : 0;
 }
 
+/* Set when closing a file failed: HDF5 still holds it and would crash closing it again at exit. */
+static int io_broken = 0;
+
+int io_library_broken(void)
+{
+    return io_broken;
+}
+
 /* Bytes a snapshot of n particles takes at most: its datasets and a generous allowance for the header. */
 static double snapshot_bytes(long long n)
 {
@@ -474,7 +482,10 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     e |= write_rows(g, "Pressure", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 1, P->pressure);
     e |= write_rows(g, "Acceleration", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 3, P->acc);
     H5Gclose(g);
-    if (H5Fclose(f) < 0) e = 1;
+    if (H5Fclose(f) < 0) {
+        e = 1;
+        io_broken = H5Iis_valid(f) > 0; /* a failed close (disk full) leaves the file open in HDF5 */
+    }
     int any = 0;
     MPI_Allreduce(&e, &any, 1, MPI_INT, MPI_MAX, comm);
     if (any) {

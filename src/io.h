@@ -27,4 +27,9 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
 int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P, double time, double box,
                       char *err, size_t errlen);
 
+/* 1 when a snapshot file could not be closed (a write failed at the end, disk full): HDF5
+ * then still holds it and crashes closing it again inside MPI_Finalize, so the process must
+ * end through MPI_Abort instead. */
+int io_library_broken(void);
+
 #endif

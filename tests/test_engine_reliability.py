@@ -353,3 +353,26 @@ def test_file_size_limit_is_a_clean_io_failure(tmp_path):
     assert "file-size limit" in proc.stderr
     assert not list(out.glob("*.tmp")) and not list(out.glob("snapshot_*"))
     assert '"status": "failed' in (out / "run_summary.json").read_text()
+
+
+def test_full_disk_is_a_clean_io_failure(tmp_path):
+    """A real full disk (a small tmpfs; skipped where mounting is not allowed): exit 1 naming the
+    disk, no .tmp left, the logs and a failed run_summary.json written, the lock released."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=320k", "tmpfs", str(disk)], capture_output=True).returncode:
+        pytest.skip("cannot mount a tmpfs here")
+    try:
+        (disk / "filler").write_bytes(b"\0" * 200 * 1024)
+        pos, vel, mass, phase, H = random_particles(400, 2, seed=1)
+        write_ic(tmp_path / "ic.hdf5", pos, vel, mass, phase, H, box_size=1.0)
+        (tmp_path / "params.txt").write_text(params_text(disk / "out", tmp_path / "ic.hdf5", 0.01, 0.01,
+                                                         [(1.0, 10.0, 1.0, 0.01)]))
+        proc = mpirun(2, binary("sph2d"), tmp_path / "params.txt", timeout=TIMEOUT)
+        assert proc.returncode == 1, proc.stdout[-2000:] + proc.stderr[-2000:]
+        assert "disk full" in proc.stderr
+        out = disk / "out"
+        assert not list(out.glob("*.tmp")) and not list(out.glob("snapshot_*")) and not (out / "mfmsph.lock").exists()
+        assert '"status": "failed' in (out / "run_summary.json").read_text()
+    finally:
+        subprocess.run(["umount", str(disk)], capture_output=True)
