@@ -233,6 +233,12 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
     MPI_Comm_size(comm, &nranks);
     err[0] = '\0';
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    if (strlen(file) > IO_MAX_PATH) { /* the same on every rank */
+        snprintf(err, errlen, "IC file path '%s' is %zu characters long; at most %d are accepted (the parallel "
+                 "HDF5 / MPI-IO layer aborts on longer paths): move or link the file to a shorter path", file,
+                 strlen(file), IO_MAX_PATH);
+        return -1;
+    }
 
     FILE *probe = fopen(file, "rb");
     if (!probe) {
@@ -424,6 +430,11 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.tmp", file);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    if (strlen(tmp) > IO_MAX_PATH) { /* the same on every rank */
+        snprintf(err, errlen, "snapshot path '%s' is %zu characters long; at most %d are accepted (the parallel "
+                 "HDF5 / MPI-IO layer aborts on longer paths)", tmp, strlen(tmp), IO_MAX_PATH);
+        return -1;
+    }
     /* a write that fails inside parallel HDF5 can leave the ranks in different collective calls
      * (a hang or a crash at exit): refuse beforehand when the file cannot fit */
     int room = rank == 0 ? io_check_room(tmp, ntot, err, errlen) : 0;

@@ -7,6 +7,11 @@
 #include <stddef.h>
 #include "particles.h"
 
+/* Longest file path handed to parallel HDF5. Open MPI's MPI-IO layer (4.1, its shared-file
+ * component) aborts with a buffer overflow on paths longer than 244 characters, for reading
+ * and writing alike (measured); longer paths are refused with a message instead. */
+#define IO_MAX_PATH 220
+
 /* What the IC reader needs to know to validate a file. */
 struct ic_spec {
     int nphases;     /* CompositionType must lie in [0, nphases) */

@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <sys/time.h>
 #include <unistd.h>
+#include "io.h"
 #include "mpiutil.h"
 
 #define PATHLEN 4200
@@ -92,7 +93,8 @@ int outdir_open(const char *outdir, MPI_Comm comm, int resume, uint64_t *run_id,
     const size_t len = strlen(outdir);
     if (len > OUTDIR_MAX_LEN) {
         snprintf(err, errlen, "OutputDir '%s' is %zu characters long; at most %d are accepted (the parallel HDF5 / "
-                 "MPI-IO layer aborts on longer file paths): use a shorter path", outdir, len, OUTDIR_MAX_LEN);
+                 "MPI-IO layer aborts on file paths beyond %d characters, and the snapshot names add up to 40): use "
+                 "a shorter path", outdir, len, OUTDIR_MAX_LEN, IO_MAX_PATH);
         return -1; /* the same on every rank */
     }
     unsigned long long id = 0;

@@ -10,10 +10,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Longest OutputDir accepted. Open MPI's MPI-IO layer (its shared-file component) aborts
- * with a buffer overflow on file paths longer than 244 characters (measured with Open MPI
- * 4.1); the longest name the run writes in OutputDir adds about 45 characters, and the
- * margin leaves room for the host and job names that layer adds. */
+/* Longest OutputDir accepted: the longest name the run writes in it
+ * ("snapshot_failed_stepN.hdf5.tmp", about 40 characters) must keep every path within
+ * IO_MAX_PATH (io.h), the limit of the parallel I/O layer. */
 #define OUTDIR_MAX_LEN 160
 /* The lock file in OutputDir: "pid PID host HOST". */
 #define OUTDIR_LOCK_NAME "mfmsph.lock"

@@ -328,6 +328,20 @@ def test_too_long_output_dir_is_refused_at_start(tmp_path):
     assert proc.returncode == 1 and "at most 160" in proc.stderr, proc.stderr[-2000:]
 
 
+def test_too_long_ic_path_is_refused(tmp_path):
+    """Open MPI's MPI-IO layer aborts (buffer overflow) reading a file path beyond 244 characters."""
+    deep = tmp_path
+    while len(str(deep)) < 240:
+        deep = deep / ("i" * 40)
+    deep.mkdir(parents=True)
+    pos, vel, mass, phase, H = random_particles(400, 2, seed=1)
+    write_ic(deep / "ic.hdf5", pos, vel, mass, phase, H, box_size=1.0)
+    (tmp_path / "params.txt").write_text(params_text(tmp_path / "out", deep / "ic.hdf5", 1e-9, 1e-9,
+                                                     [(1.0, 10.0, 1.0, 0.01)]))
+    proc = mpirun(2, binary("sph2d"), tmp_path / "params.txt", timeout=TIMEOUT)
+    assert proc.returncode == 1 and "at most 220" in proc.stderr and "IC file path" in proc.stderr, proc.stderr[-2000:]
+
+
 # ---------------------------------------------------------------- 4./5. sizes and failure paths
 
 def test_tiny_smoothing_lengths_in_3d_do_not_exhaust_memory(tmp_path):
