@@ -184,6 +184,10 @@ static int check_unique_ids(MPI_Comm comm, const char *file, const struct partic
     MPI_Comm_size(comm, &nranks);
     int *scount = calloc((size_t)nranks, sizeof(int)), *rcount = calloc((size_t)nranks, sizeof(int));
     int *sdispl = calloc((size_t)nranks, sizeof(int)), *rdispl = calloc((size_t)nranks, sizeof(int));
+    if (!scount || !rcount || !sdispl || !rdispl) {
+        fprintf(stderr, "error: out of memory checking the ParticleIDs of '%s'\n", file);
+        MPI_Abort(comm, 1);
+    }
     for (size_t i = 0; i < P->n_local; i++) scount[P->id[i] % (unsigned long long)nranks] += 2;
     MPI_Alltoall(scount, 1, MPI_INT, rcount, 1, MPI_INT, comm);
     long long nsend = 0, nrecv = 0;

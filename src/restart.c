@@ -33,6 +33,17 @@ struct restart_header {
     struct restart_identity id;
 };
 
+/* Zeroed memory, or a stop with a message (restart files are read and written by every rank). */
+static void *restart_alloc(size_t n)
+{
+    void *p = calloc(1, n ? n : 1);
+    if (!p) {
+        fprintf(stderr, "error: out of memory (%zu bytes) for the restart files\n", n);
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    return p;
+}
+
 /* FNV-1a over n bytes, continuing from h. */
 static uint64_t checksum_add(uint64_t h, const void *p, size_t n)
 {
@@ -97,7 +108,7 @@ int restart_write(const char *outdir, MPI_Comm comm, const struct restart_identi
     MPI_Barrier(comm);
     file_name(path, sizeof path, outdir, D->rank);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    struct restart_header *h = calloc(1, sizeof *h);
+    struct restart_header *h = restart_alloc(sizeof *h);
     memcpy(h->magic, RESTART_MAGIC, sizeof h->magic);
     h->nranks = D->nranks;
     h->rank = D->rank;
@@ -114,7 +125,7 @@ int restart_write(const char *outdir, MPI_Comm comm, const struct restart_identi
         failed = 1;
     } else {
         uint64_t sum = FNV_OFFSET;
-        char *rec = malloc(P->record_size);
+        char *rec = restart_alloc(P->record_size);
         failed |= write_sum(f, h, sizeof *h, &sum) != 0;
         failed |= write_sum(f, D->node, sizeof *D->node * (size_t)D->nnodes, &sum) != 0;
         for (size_t i = 0; i < P->n_local && !failed; i++) {
@@ -300,7 +311,7 @@ static int read_local(const char *path, const struct domain *D, const struct res
     failed = fread(nodes, sizeof *nodes, (size_t)h->nnodes, f) != (size_t)h->nnodes;
     sum = checksum_add(sum, nodes, sizeof *nodes * (size_t)h->nnodes);
     particles_reserve(P, h->n_local + 1);
-    char *rec = malloc(P->record_size);
+    char *rec = restart_alloc(P->record_size);
     for (size_t i = 0; i < h->n_local && !failed; i++) {
         failed |= fread(rec, P->record_size, 1, f) != 1;
         if (!failed) {
@@ -363,7 +374,7 @@ static int check_across_ranks(MPI_Comm comm, const char *outdir, const struct re
     MPI_Comm_size(comm, &nranks);
     MPI_Comm_rank(comm, &rank);
     if (memcmp(lo, hi, sizeof lo) != 0) {
-        long *steps = rank == 0 ? malloc(sizeof(long) * (size_t)nranks) : NULL;
+        long *steps = rank == 0 ? restart_alloc(sizeof(long) * (size_t)nranks) : NULL;
         long step = h->state.step;
         MPI_Gather(&step, 1, MPI_LONG, steps, 1, MPI_LONG, 0, comm);
         if (rank == 0) {
@@ -393,8 +404,8 @@ int restart_read(const char *outdir, MPI_Comm comm, const struct restart_identit
 {
     char path[PATHLEN];
     file_name(path, sizeof path, outdir, D->rank);
-    struct restart_header *h = calloc(1, sizeof *h);
-    struct orb_node *nodes = calloc((size_t)(2 * D->nranks), sizeof *nodes);
+    struct restart_header *h = restart_alloc(sizeof *h);
+    struct orb_node *nodes = restart_alloc(sizeof *nodes * (size_t)(2 * D->nranks));
     int failed = read_local(path, D, id, rp, h, nodes, P, err, errlen) != 0;
     int status = mpi_agree_on_error(comm, failed, err, errlen);
     if (status == 0) status = check_across_ranks(comm, outdir, h, nodes, err, errlen);

@@ -78,7 +78,9 @@ def test_time_limit_then_resume_is_bitwise(tmp_path, reference, time_limit):
     assert whole["status"] == "ok" and whole["part_from_step"] >= first["steps"] > first["part_from_step"] == 0
     for cost in ("cpu_seconds", "wall_seconds"):
         assert first[cost] == first["part_" + cost]
-        assert whole[cost] >= first[cost] + whole["part_" + cost] > whole["part_" + cost]
+        # the first part's summary also counts the writing of its restart files, which those files
+        # cannot carry (their cost so far is taken just before): allow that 5 %
+        assert whole[cost] >= 0.95 * first[cost] + whole["part_" + cost] > whole["part_" + cost]
     phases = lambda summary: sum(summary["phase_seconds"].values())  # noqa: E731
     assert phases(first) < phases(whole) <= whole["wall_seconds"]
     cons = np.loadtxt(out / "conservation.txt")
