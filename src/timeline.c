@@ -62,7 +62,7 @@ int timeline_check_step(const struct timeline *T, long step, double t, double dt
     if (dt_phys < dt_min)
         snprintf(msg, msglen, "step %ld, t = %.9g: the time step %.4g %s %.4g", step, t, dt_phys, why, dt_min);
     else
-        snprintf(msg, msglen, "step %ld, t = %.9g: the time step dt = %.4g %s (TimeBegin %.17g, TimeMax %.17g); %s",
+        snprintf(msg, msglen, "step %ld, t = %.9g: the time step dt = %.4g %s (TimeBegin %.15g, TimeMax %.15g); %s",
                  step, t, dt_phys, why, T->t0, T->t1, hint);
     return -1;
 }
