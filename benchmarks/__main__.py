@@ -1,5 +1,5 @@
 """Command line: python -m benchmarks run SCENE --method sph|mfm [--N n] [--dims 2|3]
-[--hdx x] [--np k] [--out DIR] [--tmax t] [--kernel k] [--restart-every s]
+[--hdx x] [--np k] [--out DIR] [--tmax t] [--kernel k] [--restart-every s] [--reuse | --force]
 [--sigma S] [--density-ratio R] [--outer-sound-speed a] [--viscosity-ratio r]  (droplet scenes' options)
               python -m benchmarks compare SCENE --methods mfm,sph [...]   (benchmarks/compare.py)
               python -m benchmarks perf --out DIR [--quick]                (benchmarks/perf.py)
@@ -40,7 +40,9 @@ def add_run_parser(subparsers):
     run.add_argument("--tmax", type=cli.positive_float, default=None, help="end time (scene default)")
     run.add_argument("--restart-every", type=float, default=0.0,
                      help="seconds between restart files (CpuTimeBetRestartFile; 0: none)")
-    run.add_argument("--reuse", action="store_true", help="resume a run cut short from its restart files")
+    run.add_argument("--reuse", action="store_true",
+                     help="keep a finished run in --out (analyse it again) or resume a cut-short one")
+    run.add_argument("--force", action="store_true", help="replace an earlier run in --out")
     cli.add_verbose(run)
     for name, text in SCENE_OPTIONS.items():
         run.add_argument("--" + name.replace("_", "-"), type=float, default=None, dest=name, help=text)
@@ -70,7 +72,7 @@ def command_run(args):
         setup = compare.SceneSetup(**setup.as_dict(), options=options)
     print(f"{args.scene} {args.method.upper()} N = {setup.N} ({setup.dims}D) to t = {setup.tmax:g} "
           f"on {setup.nranks} rank(s): {setup.run_dir}", flush=True)
-    metrics = run_scene(setup, resume=args.reuse)
+    metrics = run_scene(setup, resume=args.reuse, force=args.force)
     if args.verbose:
         print(json.dumps(metrics, indent=2))
     print(f"done: {metrics.get('steps')} steps, {metrics.get('wall_seconds') or 0:.1f} s wall, "

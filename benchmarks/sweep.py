@@ -74,6 +74,7 @@ def add_parser(subparsers):
     p.add_argument("--out", default=None, help="folder for figure and tables")
     p.add_argument("--reuse", action="store_true",
                    help="keep runs whose metrics.json exists, and resume unfinished ones from their restart files")
+    p.add_argument("--force", action="store_true", help="replace earlier runs in the run folders")
     p.add_argument("--restart-every", type=float, default=300.0,
                    help="seconds between each run's restart files (CpuTimeBetRestartFile; 0: none)")
     p.add_argument("--collect-only", action="store_true",
@@ -187,7 +188,7 @@ def previous_entries(out_dir):
         return {e["label"]: e for e in json.load(f).get("runs", [])}
 
 
-def run_all(setups, reuse=False, collect_only=False, reanalyse=False, previous=None):
+def run_all(setups, reuse=False, collect_only=False, reanalyse=False, previous=None, force=True):
     """Run every setup in turn; return [(setup, metrics or None, error or None), ...].
 
     reuse: keep a run whose metrics.json exists; collect_only: run nothing, and record a run
@@ -214,7 +215,7 @@ def run_all(setups, reuse=False, collect_only=False, reanalyse=False, previous=N
             print("   not run", flush=True)
             continue
         try:
-            metrics = run_scene(setup, resume=reuse)
+            metrics = run_scene(setup, resume=reuse, force=force)
             results.append((setup, metrics, None))
         except (RuntimeError, ValueError) as err:
             print(f"   failed: {err}", flush=True)
@@ -324,7 +325,7 @@ def command(args):
         f.write(cmdline + "\n")
     previous = previous_entries(out_dir) if args.collect_only and args.reanalyse else {}
     results = run_all(setups, reuse=args.reuse, collect_only=args.collect_only, reanalyse=args.reanalyse,
-                      previous=previous)
+                      previous=previous, force=args.force)
     entries = [_summary(s, m, e) for s, m, e in results]
     fig = figure(args.scene, entries, out_dir, args.dims)
     record = {"scene": args.scene, "dims": args.dims, "command": cmdline, "figure": fig, "runs": entries}

@@ -184,6 +184,10 @@ static int check_unique_ids(MPI_Comm comm, const char *file, const struct partic
     MPI_Comm_size(comm, &nranks);
     int *scount = calloc((size_t)nranks, sizeof(int)), *rcount = calloc((size_t)nranks, sizeof(int));
     int *sdispl = calloc((size_t)nranks, sizeof(int)), *rdispl = calloc((size_t)nranks, sizeof(int));
+    if (!scount || !rcount || !sdispl || !rdispl) {
+        fprintf(stderr, "error: out of memory checking the ParticleIDs of '%s'\n", file);
+        MPI_Abort(comm, 1);
+    }
     for (size_t i = 0; i < P->n_local; i++) scount[P->id[i] % (unsigned long long)nranks] += 2;
     MPI_Alltoall(scount, 1, MPI_INT, rcount, 1, MPI_INT, comm);
     long long nsend = 0, nrecv = 0;
@@ -233,6 +237,12 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
     MPI_Comm_size(comm, &nranks);
     err[0] = '\0';
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    if (strlen(file) > IO_MAX_PATH) { /* the same on every rank */
+        snprintf(err, errlen, "IC file path '%s' is %zu characters long; at most %d are accepted (the parallel "
+                 "HDF5 / MPI-IO layer aborts on longer paths): move or link the file to a shorter path", file,
+                 strlen(file), IO_MAX_PATH);
+        return -1;
+    }
 
     FILE *probe = fopen(file, "rb");
     if (!probe) {
@@ -400,6 +410,14 @@ static void write_units(hid_t hdr, const struct io_units *u)
                                            "Density is mass/length^3, Coordinates z = 0");
 }
 
+/* Set when closing a file failed: HDF5 still holds it and would crash closing it again at exit. */
+static int io_broken = 0;
+
+int io_library_broken(void)
+{
+    return io_broken;
+}
+
 /* Bytes a snapshot of n particles takes at most: its datasets and a generous allowance for the header. */
 static double snapshot_bytes(long long n)
 {
@@ -444,6 +462,11 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.tmp", file);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    if (strlen(tmp) > IO_MAX_PATH) { /* the same on every rank */
+        snprintf(err, errlen, "snapshot path '%s' is %zu characters long; at most %d are accepted (the parallel "
+                 "HDF5 / MPI-IO layer aborts on longer paths)", tmp, strlen(tmp), IO_MAX_PATH);
+        return -1;
+    }
     /* a write that fails inside parallel HDF5 can leave the ranks in different collective calls
      * (a hang or a crash at exit): refuse beforehand when the file cannot fit */
     int room = rank == 0 ? io_check_room(tmp, ntot, err, errlen) : 0;
@@ -501,7 +524,10 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     e |= write_rows(g, "Pressure", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 1, P->pressure);
     e |= write_rows(g, "Acceleration", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 3, P->acc);
     H5Gclose(g);
-    if (H5Fclose(f) < 0) e = 1;
+    if (H5Fclose(f) < 0) {
+        e = 1;
+        io_broken = H5Iis_valid(f) > 0; /* a failed close (disk full) leaves the file open in HDF5 */
+    }
     int any = 0;
     MPI_Allreduce(&e, &any, 1, MPI_INT, MPI_MAX, comm);
     if (any) {

@@ -7,6 +7,11 @@
 #include <stddef.h>
 #include "particles.h"
 
+/* Longest file path handed to parallel HDF5. Open MPI's MPI-IO layer (4.1, its shared-file
+ * component) aborts with a buffer overflow on paths longer than 244 characters, for reading
+ * and writing alike (measured); longer paths are refused with a message instead. */
+#define IO_MAX_PATH 220
+
 /* What the IC reader needs to know to validate a file. */
 struct ic_spec {
     int nphases;     /* CompositionType must lie in [0, nphases) */
@@ -35,5 +40,10 @@ struct io_units {
  * the header declaring `units`. Returns 0 or -1 with err set. */
 int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P, double time, double box,
                       const struct io_units *units, char *err, size_t errlen);
+
+/* 1 when a snapshot file could not be closed (a write failed at the end, disk full): HDF5
+ * then still holds it and crashes closing it again inside MPI_Finalize, so the process must
+ * end through MPI_Abort instead. */
+int io_library_broken(void);
 
 #endif
