@@ -31,16 +31,14 @@ def mpirun_command(executable, params_file, nranks, threads=1, resume=False):
             *(["1"] if resume else [])]
 
 
-def run_logged(cmd, log_path, cwd=None, timeout=None, env=None, progress=True, stream=None, poll=0.5):
-    """Run `cmd` with stdout and stderr to `log_path`; raise RuntimeError on failure.
+def run_watched(cmd, log_path, cwd=None, timeout=None, env=None, progress=True, stream=None, poll=0.5):
+    """Run `cmd` with stdout and stderr to `log_path`; return its exit status (None: killed
+    after `timeout` seconds). `env` is the whole environment (None: this process's).
 
-    The error message names the command, its exit status and the log's tail.
-    `timeout` is in seconds (None: no limit); `env` adds variables. With `progress`, the
-    log's path is printed first and the engine's progress lines in the log are shown live
-    on `stream` (default stdout) as one line: fraction done, simulated time, steps per
-    second, ETA (benchmarks.progress); `poll`: seconds between looks at the log.
+    With `progress`, the log's path is printed first and the engine's progress lines in the
+    log are shown live on `stream` (default stdout) as one line: fraction done, simulated
+    time, steps per second, ETA (benchmarks.progress); `poll`: seconds between looks at the log.
     """
-    env = dict(os.environ, **MPI_ENV, **(env or {}))
     stream = stream or sys.stdout
     tracker, display = ProgressTracker(), None
     if progress:
@@ -60,13 +58,24 @@ def run_logged(cmd, log_path, cwd=None, timeout=None, env=None, progress=True, s
                 if timeout is not None and time.monotonic() - started > timeout:
                     proc.kill()
                     proc.wait()
-                    rc = f"timeout after {timeout} s"
+                    rc = None
                     break
                 if display and tracker.feed(reader.read()):
                     display.show(tracker)
             tracker.feed(reader.read() + "\n")
     if display:
         display.finish(tracker, time.monotonic() - started)
+    return rc
+
+
+def run_logged(cmd, log_path, cwd=None, timeout=None, env=None, progress=True, stream=None, poll=0.5):
+    """Run `cmd` with stdout and stderr to `log_path` (run_watched: live progress); raise
+    RuntimeError on failure, naming the command, its exit status and the log's tail.
+    `timeout` is in seconds (None: no limit); `env` adds variables.
+    """
+    env = dict(os.environ, **MPI_ENV, **(env or {}))
+    rc = run_watched(cmd, log_path, cwd=cwd, timeout=timeout, env=env, progress=progress, stream=stream, poll=poll)
     if rc != 0:
+        rc = f"timeout after {timeout} s" if rc is None else rc
         raise RuntimeError(f"command failed (exit {rc}): {' '.join(cmd)}\n"
                            f"--- tail of {log_path} ---\n{log_tail(log_path)}")

@@ -18,14 +18,13 @@ what the run wrote before it stopped can still be read.
 import os
 import re
 import shutil
-import subprocess
 import warnings
 from dataclasses import dataclass, field
 
 from analysis.snapshot import list_snapshots, read_conservation, read_snapshot, read_summary
 
 from .compare import SceneSetup
-from .launch import MPI_ENV, log_tail, mpirun_command
+from .launch import MPI_ENV, log_tail, mpirun_command, run_watched
 from . import runner
 from .runner import collect_metrics, run_flags, run_params
 from .scenes import scene_module
@@ -155,12 +154,8 @@ def run_variant(setup, timeout=None, analyse=True):
     shutil.rmtree(setup.output_dir, ignore_errors=True)
     cmd = mpirun_command(executable, params_file, setup.nranks, setup.threads)
     env = dict(os.environ, **MPI_ENV, OMP_NUM_THREADS=str(setup.threads))
-    with open(outcome["log"], "w") as log:
-        try:
-            outcome["exit"] = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=setup.run_dir,
-                                              env=env, timeout=timeout)
-        except subprocess.TimeoutExpired:
-            outcome["exit"] = None
+    # the exit status, None when killed at the timeout; the log's path and live progress are shown
+    outcome["exit"] = run_watched(cmd, outcome["log"], cwd=setup.run_dir, env=env, timeout=timeout)
     with open(outcome["log"], errors="replace") as f:
         text = f.read()
     outcome["log_tail"] = log_tail(outcome["log"], 15)
