@@ -1,9 +1,9 @@
 """Command line: python -m benchmarks run SCENE --method sph|mfm [--N n] [--dims 2|3]
-[--hdx x] [--np k] [--out DIR] [--tmax t] [--kernel k]
+[--hdx x] [--np k] [--out DIR] [--tmax t] [--kernel k] [--verbose]
               python -m benchmarks compare SCENE --methods mfm,sph [...]   (benchmarks/compare.py)
               python -m benchmarks perf --out DIR [--quick]                (benchmarks/perf.py)
-              python -m benchmarks sweep oscillating_droplet --method mfm,sph --sigma s1,s2 (benchmarks/sweep.py)
-              python -m benchmarks tradeoff [--scenes ...] [--out DIR] [--quick]    (benchmarks/tradeoff.py)
+              python -m benchmarks sweep oscillating_droplet --methods mfm,sph --sigma s1,s2 (benchmarks/sweep.py)
+              python -m benchmarks tradeoff [--scenes ...] [--methods ...] [--out DIR] [--quick] (benchmarks/tradeoff.py)
               python -m benchmarks stability [--out DIR] [--quick]                  (benchmarks/stability.py)
 
 `run` shows the run's progress and prints where its metrics.json is (--verbose: the metrics
