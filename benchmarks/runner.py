@@ -9,7 +9,7 @@ import shutil
 
 from analysis.conservation import drifts
 from analysis.snapshot import read_summary
-from ics.gizmo_hdf5 import unit_tags, write_particles
+from ics.gizmo_hdf5 import write_particles
 from ics.kernels import DEFAULT_KERNEL
 
 from .build import build, config_text
@@ -49,9 +49,7 @@ def run_params(setup):
               "OutputDir": setup.output_dir,
               "TimeLimitCPU": 0,            # engine tags a scene may override
               "CpuTimeBetRestartFile": setup.restart_every}
-    module = scene_module(setup.scene)
-    params.update(unit_tags(getattr(module, "UNITS", None)))  # a scene's UNITS; default code units
-    params.update(module.params(setup))
+    params.update(scene_module(setup.scene).params(setup))
     return params
 
 

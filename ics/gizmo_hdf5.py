@@ -3,9 +3,8 @@
 The header declares the scene's units as GIZMO does (UnitLength_In_CGS,
 UnitMass_In_CGS, UnitVelocity_In_CGS, and UnitTime_In_CGS = length/velocity) plus
 Unit_System in words: SI scenes (the KH jet) 100, 1000, 100; dimensionless scenes
-write 1 as a placeholder and say "code units". The engine writes the same block into
-its snapshots from the parameter file's UnitLength_in_cm, UnitMass_in_g and
-UnitVelocity_in_cm_per_s (all 0 for code units; `unit_tags` gives them).
+write 1 as a placeholder and say "code units". The engine is unit-agnostic: it reads
+these attributes from the IC and states the same units in every snapshot.
 """
 
 import h5py
@@ -17,16 +16,6 @@ SI_UNITS = (100.0, 1000.0, 100.0)
 """(length in cm, mass in g, velocity in cm/s) of metres, kilograms and m/s."""
 CODE_UNITS = None
 """Dimensionless code units: no physical scale (the header carries placeholders of 1)."""
-UNIT_TAGS = ("UnitLength_in_cm", "UnitMass_in_g", "UnitVelocity_in_cm_per_s")
-"""The engine's parameter tags of the unit system (GIZMO's names)."""
-
-
-def unit_tags(units):
-    """Return the parameter-file tags of `units` ((cm, g, cm/s) or CODE_UNITS: all 0)."""
-    values = (0.0, 0.0, 0.0) if units is None else tuple(float(u) for u in _checked_units(units))
-    return dict(zip(UNIT_TAGS, values))
-
-
 def _checked_units(units):
     """Return units as three positive finite numbers, or raise ValueError."""
     values = np.asarray(units, dtype=float)
@@ -124,7 +113,7 @@ def _write_header(group, n, box_size, time, units=CODE_UNITS):
     group.attrs["UnitMass_In_CGS"] = np.float64(mass)
     group.attrs["UnitVelocity_In_CGS"] = np.float64(velocity)
     group.attrs["UnitTime_In_CGS"] = np.float64(length / velocity)
-    group.attrs["Unit_System"] = unit_system_text(units)
+    group.attrs["Unit_System"] = np.bytes_(unit_system_text(units))  # fixed-length ASCII, as the engine writes
 
 
 def write_ic(path, pos, vel, mass, phase, H, box_size, time=0.0, ids=None, units=CODE_UNITS):

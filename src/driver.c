@@ -63,6 +63,7 @@ struct sim {
     double ghost_sum;           /* ghosts summed over the force computations (this rank) */
     long nforce;                /* force computations done */
     double last_restart;        /* MPI_Wtime of the last restart file */
+    struct io_units units;      /* the IC's unit system, stated in every snapshot */
 };
 
 /* Set by SIGTERM and SIGINT: the run writes a restart and stops after this step. */
@@ -380,7 +381,7 @@ static int fail_run(struct sim *S, int mine, const char *msg)
     if (S->rank == 0) fprintf(stderr, "error: %s\n", buf);
     char path[PARAM_STRLEN + 64], err[ERRLEN];
     snprintf(path, sizeof path, "%s/snapshot_failed_step%ld.hdf5", S->rp.OutputDir, S->step);
-    if (io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, &S->rp.units, err, sizeof err) == 0) {
+    if (io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, &S->units, err, sizeof err) == 0) {
         if (S->rank == 0) fprintf(stderr, "the state at failure is in %s\n", path);
     } else if (S->rank == 0) {
         fprintf(stderr, "error: %s\n", err);
@@ -566,7 +567,7 @@ static int write_snapshot(struct sim *S, int num)
     const double t0 = MPI_Wtime();
     char path[PARAM_STRLEN + 32], err[ERRLEN];
     snprintf(path, sizeof path, "%s/snapshot_%03d.hdf5", S->rp.OutputDir, num);
-    const int e = io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, &S->rp.units, err, sizeof err);
+    const int e = io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, &S->units, err, sizeof err);
     if (e && S->rank == 0) fprintf(stderr, "error: %s\n", err);
     timer_add(S, T_IO, t0);
     return e;
@@ -690,6 +691,8 @@ static int setup(struct sim *S, const char *paramfile)
 #else
     const int periodic = 0;
 #endif
+    io_read_units(S->rp.InitCondFile, S->comm, &S->units); /* a resumed run states them too */
+    if (S->rank == 0) printf("units (from the IC header): %s\n", S->units.system);
     if (S->resumed) return resume_setup(S, periodic);
     const struct ic_spec spec = {S->rp.nphases, S->rp.DesNumNgb == 0.0, periodic, S->rp.BoxSize};
     double ic_time;

@@ -228,6 +228,82 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
     return mpi_agree_on_error(comm, failed, err, errlen);
 }
 
+/* Header/Unit_System: the units in words, so that a reader need not guess from the numbers. */
+static const char *units_text(const struct io_units *u)
+{
+    if (u->system[0]) return u->system;
+    if (u->length_cm == 0.0) return "not stated by the IC; the UnitX_In_CGS values of 1 are placeholders";
+    if (u->length_cm == 100.0 && u->mass_g == 1000.0 && u->velocity_cm_s == 100.0)
+        return "SI: length m, mass kg, velocity m/s, time s";
+    if (u->length_cm == 1.0 && u->mass_g == 1.0 && u->velocity_cm_s == 1.0)
+        return "CGS: length cm, mass g, velocity cm/s, time s";
+    return "length, mass and velocity units as in UnitLength/Mass/Velocity_In_CGS (cm, g, cm/s)";
+}
+
+/* Read a scalar string attribute, fixed-length or variable-length (as h5py writes str), into
+ * buf (len bytes, NUL-terminated, cut to fit); 0 or -1. */
+static int read_string_attr(hid_t hdr, const char *name, char *buf, size_t len)
+{
+    if (H5Aexists(hdr, name) <= 0) return -1;
+    hid_t a = H5Aopen(hdr, name, H5P_DEFAULT), ty = H5Aget_type(a);
+    int status = -1;
+    if (H5Tget_class(ty) == H5T_STRING) {
+        hid_t mem = H5Tcopy(H5T_C_S1);
+        H5Tset_cset(mem, H5Tget_cset(ty));
+        if (H5Tis_variable_str(ty) > 0) {
+            char *text = NULL;
+            H5Tset_size(mem, H5T_VARIABLE);
+            if (H5Aread(a, mem, &text) >= 0 && text) {
+                snprintf(buf, len, "%s", text);
+                status = 0;
+            }
+            if (text) H5free_memory(text);
+        } else {
+            const size_t n = H5Tget_size(ty);
+            char *text = calloc(n + 1, 1);
+            H5Tset_size(mem, n + 1);
+            if (text && H5Aread(a, mem, text) >= 0) {
+                snprintf(buf, len, "%s", text);
+                status = 0;
+            }
+            free(text);
+        }
+        H5Tclose(mem);
+    }
+    H5Tclose(ty);
+    H5Aclose(a);
+    return status;
+}
+
+void io_read_units(const char *file, MPI_Comm comm, struct io_units *u)
+{
+    int rank;
+    MPI_Comm_rank(comm, &rank);
+    memset(u, 0, sizeof *u);
+    if (rank == 0) {
+        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+        hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
+        hid_t hdr = f >= 0 && H5Lexists(f, "Header", H5P_DEFAULT) > 0 ? H5Gopen2(f, "Header", H5P_DEFAULT) : -1;
+        double v[3] = {0.0, 0.0, 0.0};
+        const int have = hdr >= 0 && read_attr(hdr, "UnitLength_In_CGS", H5T_NATIVE_DOUBLE, &v[0]) == 0 &&
+                         read_attr(hdr, "UnitMass_In_CGS", H5T_NATIVE_DOUBLE, &v[1]) == 0 &&
+                         read_attr(hdr, "UnitVelocity_In_CGS", H5T_NATIVE_DOUBLE, &v[2]) == 0;
+        if (have && v[0] > 0.0 && v[1] > 0.0 && v[2] > 0.0 && isfinite(v[0] * v[1] * v[2])) {
+            u->length_cm = v[0];
+            u->mass_g = v[1];
+            u->velocity_cm_s = v[2];
+            if (read_string_attr(hdr, "Unit_System", u->system, sizeof u->system) || !u->system[0])
+                snprintf(u->system, sizeof u->system, "%s", units_text(u)); /* from the numbers */
+        } else {
+            snprintf(u->system, sizeof u->system, "not stated: IC '%.120s' is unreadable or has no valid Header/UnitX_In_CGS; the "
+                     "values of 1 are placeholders", file);
+        }
+        if (hdr >= 0) H5Gclose(hdr);
+        if (f >= 0) H5Fclose(f);
+    }
+    MPI_Bcast(u, (int)sizeof *u, MPI_BYTE, 0, comm);
+}
+
 /* ---------------------------------------------------------------- writing */
 
 static void write_attr(hid_t loc, const char *name, hid_t mem_type, hid_t file_type, int count, const void *v)
@@ -276,17 +352,6 @@ static int write_rows(hid_t grp, const char *name, hid_t mem_type, hid_t file_ty
     H5Sclose(fsp);
     H5Dclose(ds);
     return e < 0 ? -1 : 0;
-}
-
-/* Header/Unit_System: the units in words, so that a reader need not guess from the numbers. */
-static const char *units_text(const struct io_units *u)
-{
-    if (u->length_cm == 0.0) return "code units (dimensionless); the UnitX_In_CGS values of 1 are placeholders";
-    if (u->length_cm == 100.0 && u->mass_g == 1000.0 && u->velocity_cm_s == 100.0)
-        return "SI: length m, mass kg, velocity m/s, time s";
-    if (u->length_cm == 1.0 && u->mass_g == 1.0 && u->velocity_cm_s == 1.0)
-        return "CGS: length cm, mass g, velocity cm/s, time s";
-    return "length, mass and velocity units as in UnitLength/Mass/Velocity_In_CGS (cm, g, cm/s)";
 }
 
 /* Write the unit attributes: GIZMO's three numbers, the time unit they imply, Unit_System,
@@ -351,8 +416,8 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     write_attr(hdr, "Flag_Feedback", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &izero);
     write_attr(hdr, "Flag_DoublePrecision", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &ione);
     write_attr(hdr, "GIZMO_version", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &version);
-    static const struct io_units code_units = {0.0, 0.0, 0.0};
-    write_units(hdr, units ? units : &code_units);
+    static const struct io_units unstated = {0.0, 0.0, 0.0, ""};
+    write_units(hdr, units ? units : &unstated);
     write_attr(hdr, "Spatial_Dimension", H5T_NATIVE_INT, H5T_STD_I32LE, 1, &dim);
     write_string_attr(hdr, "Compile_Flags", MFMSPH_CONFIG_LINES);
     write_string_attr(hdr, "Code", "mfmsph " MFMSPH_VERSION);

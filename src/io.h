@@ -22,17 +22,22 @@ struct ic_spec {
 int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, struct particles *P, double *time,
                char *err, size_t errlen);
 
-/* The unit system a snapshot header declares (the parameter file's Unit* tags).
- * All three 0: dimensionless code units (the header then carries 1 as a placeholder and
- * says so in Header/Unit_System). */
+/* The unit system of the data: the engine is unit-agnostic, so a snapshot states the units
+ * its IC states (Header/UnitLength_In_CGS, UnitMass_In_CGS, UnitVelocity_In_CGS, Unit_System). */
 struct io_units {
-    double length_cm;     /* code length in cm (100: metres) */
+    double length_cm;     /* code length in cm (100: metres); 0: not stated (placeholders of 1 are written) */
     double mass_g;        /* code mass in g (1000: kilograms) */
     double velocity_cm_s; /* code velocity in cm/s (100: m/s) */
+    char system[240];     /* Header/Unit_System in words ("" : derived from the numbers when written) */
 };
 
+/* Read the unit attributes of an IC's header into u (rank 0 reads, all ranks receive).
+ * Never fails: attributes that are missing or unreadable leave the units "not stated",
+ * and u->system says so. */
+void io_read_units(const char *file, MPI_Comm comm, struct io_units *u);
+
 /* Write P's local particles to `file` (written under file.tmp, renamed when complete),
- * the header declaring `units`. Returns 0 or -1 with err set. */
+ * the header declaring `units` (NULL: not stated). Returns 0 or -1 with err set. */
 int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P, double time, double box,
                       const struct io_units *units, char *err, size_t errlen);
 

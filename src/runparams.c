@@ -23,9 +23,6 @@ int runparams_defs(struct run_params *rp, struct param_def *defs)
         {"BackgroundPressure", PARAM_DOUBLE, &rp->BackgroundPressure, -big, big, "background pressure p0 of the Tait EOS"},
         {"TimeLimitCPU", PARAM_DOUBLE, &rp->TimeLimitCPU, 0.0, big, "wall seconds before writing a restart and stopping; 0: no limit"},
         {"CpuTimeBetRestartFile", PARAM_DOUBLE, &rp->CpuTimeBetRestartFile, 0.0, big, "wall seconds between restart files; 0: none"},
-        {"UnitLength_in_cm", PARAM_DOUBLE, &rp->UnitLength_in_cm, 0.0, big, "length unit in cm written to snapshot headers (SI: 100); 0, 0, 0: dimensionless code units"},
-        {"UnitMass_in_g", PARAM_DOUBLE, &rp->UnitMass_in_g, 0.0, big, "mass unit in g (SI: 1000)"},
-        {"UnitVelocity_in_cm_per_s", PARAM_DOUBLE, &rp->UnitVelocity_in_cm_per_s, 0.0, big, "velocity unit in cm/s (SI: 100)"},
         {"PhaseReferenceDensity", PARAM_LIST, &rp->PhaseReferenceDensity, DBL_MIN, big, "reference density rho0 per phase"},
         {"PhaseSoundSpeed", PARAM_LIST, &rp->PhaseSoundSpeed, DBL_MIN, big, "artificial sound speed a per phase"},
         {"PhasePolytropicIndex", PARAM_LIST, &rp->PhasePolytropicIndex, 1.0, 100.0, "polytropic exponent gamma per phase"},
@@ -80,15 +77,7 @@ int runparams_finish(struct run_params *rp, const char *filename, char *err, siz
                  rp->MinSizeTimestep, rp->MaxSizeTimestep);
         return -1;
     }
-    const int nzero = (rp->UnitLength_in_cm == 0.0) + (rp->UnitMass_in_g == 0.0) + (rp->UnitVelocity_in_cm_per_s == 0.0);
-    if (nzero != 0 && nzero != 3) {
-        snprintf(err, errlen, "%s: UnitLength_in_cm (%g), UnitMass_in_g (%g) and UnitVelocity_in_cm_per_s (%g) must be "
-                 "all positive, or all 0 for dimensionless code units", filename, rp->UnitLength_in_cm,
-                 rp->UnitMass_in_g, rp->UnitVelocity_in_cm_per_s);
-        return -1;
-    }
     runparams_complete_ic_name(rp->InitCondFile);
-    rp->units = (struct io_units){rp->UnitLength_in_cm, rp->UnitMass_in_g, rp->UnitVelocity_in_cm_per_s};
     rp->nphases = rp->PhaseReferenceDensity.n;
     if (check_list(&rp->PhaseSoundSpeed, "PhaseSoundSpeed", rp->nphases, filename, err, errlen) ||
         check_list(&rp->PhasePolytropicIndex, "PhasePolytropicIndex", rp->nphases, filename, err, errlen))

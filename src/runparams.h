@@ -5,7 +5,6 @@
 
 #include "common.h"
 #include "eos.h"
-#include "io.h"
 #include "params.h"
 
 struct run_params {
@@ -22,9 +21,6 @@ struct run_params {
     double BackgroundPressure;       /* p0 of the Tait EOS [pressure] */
     double TimeLimitCPU;             /* wall-clock seconds after which the run writes a restart and stops; 0: none */
     double CpuTimeBetRestartFile;    /* wall-clock seconds between restart files; 0: none */
-    double UnitLength_in_cm;         /* code length in cm (100: metres); 0 with the other two: code units */
-    double UnitMass_in_g;            /* code mass in g (1000: kilograms) */
-    double UnitVelocity_in_cm_per_s; /* code velocity in cm/s (100: m/s) */
     struct param_list PhaseReferenceDensity; /* rho0 per phase */
     struct param_list PhaseSoundSpeed;       /* a per phase */
     struct param_list PhasePolytropicIndex;  /* gamma per phase */
@@ -33,7 +29,6 @@ struct run_params {
 #endif
 
     /* derived */
-    struct io_units units;             /* the Unit* tags, as the snapshot header declares them */
     int nphases;                       /* number of phases */
     struct eos_phase eos[MAX_PHASES];  /* EOS constants per phase */
     double nu[MAX_PHASES];             /* kinematic viscosity mu/rho0 per phase (0 without VISCOSITY) */

@@ -24,7 +24,6 @@ def params_text(outdir, ic, tmax, dt_snap, phases, **extra):
         "TimeBetSnapshot": dt_snap, "CourantFac": 0.25, "MaxSizeTimestep": 1.0,
         "MinSizeTimestep": 0.0, "BoxSize": 1.0, "DesNumNgb": 0, "BackgroundPressure": 0.0,
         "TimeLimitCPU": 0, "CpuTimeBetRestartFile": 0,
-        "UnitLength_in_cm": 0, "UnitMass_in_g": 0, "UnitVelocity_in_cm_per_s": 0,  # code units
         "PhaseReferenceDensity": ",".join(str(p[0]) for p in phases),
         "PhaseSoundSpeed": ",".join(str(p[1]) for p in phases),
         "PhasePolytropicIndex": ",".join(str(p[2]) for p in phases),

@@ -1,10 +1,10 @@
 """Snapshots state their units, and analysis.snapshot.load_yt opens them in those units.
 
-A 2D SI snapshot (metres, kilograms: UnitLength_in_cm 100, UnitMass_in_g 1000,
-UnitVelocity_in_cm_per_s 100) and a 3D code-unit one, each written by a one-step engine
-run on a uniform lattice: the header says the units the parameter file gives, and what yt
-derives from the file (densities, positions, smoothing lengths, the box, and an SPH slice
-through the particles) equals h5py's values in those units.
+A 2D SI snapshot (metres, kilograms: the IC header's UnitLength_In_CGS 100,
+UnitMass_In_CGS 1000, UnitVelocity_In_CGS 100) and a 3D code-unit one, each written by a
+one-step engine run on a uniform lattice: the snapshot states the units its IC states, and
+what yt derives from the file (densities, positions, smoothing lengths, the box, and an SPH
+slice through the particles) equals h5py's values in those units.
 """
 
 import h5py
@@ -13,7 +13,7 @@ import pytest
 
 from analysis.snapshot import load_yt
 from tests.cbuild import CONFIG_DIR, REPO, build_exec, mpirun
-from ics.gizmo_hdf5 import SI_UNITS, unit_tags, write_ic
+from ics.gizmo_hdf5 import SI_UNITS, write_ic
 from tests.engine_run import params_text
 
 yt = pytest.importorskip("yt")
@@ -26,8 +26,9 @@ RHO = 1000.0
 """Reference density (kg/m^3 in the SI case)."""
 
 
-def snapshot(tmp_path, dims, units):
-    """Run the sph<dims>d test build for one step on a uniform lattice; return snapshot_000's path."""
+def snapshot(tmp_path, dims, units, edit_header=None):
+    """Run the sph<dims>d test build for one step on a uniform lattice; return snapshot_000's path.
+    edit_header: a function of the IC's h5py Header group, to change it before the run."""
     # a binary of this worktree's sources (the shared test build folder may hold another's)
     exe = build_exec(CONFIG_DIR / f"sph{dims}d.sh", REPO / "build" / "test_yt" / f"sph{dims}d" / "mfmsph")
     n, box = N[dims], BOX[dims]
@@ -38,11 +39,15 @@ def snapshot(tmp_path, dims, units):
     for k in range(dims):
         pos[:, k] = axes[k].ravel()
     H = np.full(len(pos), 2.171 * 1.5 * dx)  # Wendland C4 support at h/dx = 1.5
+    tmp_path.mkdir(parents=True, exist_ok=True)
     ic = tmp_path / "ic.hdf5"
     write_ic(ic, pos, np.zeros_like(pos), np.full(len(pos), RHO * dx**dims), np.zeros(len(pos), int), H, box,
              units=units)
+    if edit_header:
+        with h5py.File(ic, "a") as f:
+            edit_header(f["Header"])
     a = 10.0 * (box / 1e-3 if units else 1.0)
-    tags = dict(unit_tags(units), BoxSize=box, MaxSizeTimestep=1e-12 * box)
+    tags = dict(BoxSize=box, MaxSizeTimestep=1e-12 * box)
     par = tmp_path / "params.txt"
     par.write_text(params_text(tmp_path / "out", ic, 1e-12 * box, 1e-12 * box, [(RHO, a, 1.0, 0.0)], **tags))
     proc = mpirun(1, exe, par, timeout=120)
@@ -69,7 +74,7 @@ def check_yt_against_h5py(path, length_m_per_unit, density_kg_m3_per_unit):
 
 
 def test_2d_si_snapshot_reads_in_si_with_a_slice_at_z0(tmp_path):
-    """2D SI: header 100/1000/100 and 'SI'; yt in m and kg; the ready slice at z = 0 gives
+    """2D SI: the IC's 100/1000/100 and 'SI' in the snapshot; yt in m and kg; the slice at z = 0 gives
     the particles' density (yt's default slice at z = BoxSize/2 would be empty)."""
     path = snapshot(tmp_path, 2, SI_UNITS)
     with h5py.File(path, "r") as f:
@@ -94,8 +99,30 @@ def test_3d_code_unit_snapshot_says_so_and_reads_as_code_values(tmp_path):
     with h5py.File(path, "r") as f:
         attrs = dict(f["Header"].attrs)
     assert attrs["UnitLength_In_CGS"] == 1.0 and attrs["UnitMass_In_CGS"] == 1.0
-    assert attrs["Unit_System"].decode().startswith("code units") and "Units_2D" not in attrs
+    assert attrs["Unit_System"].decode().startswith("code units") and "Units_2D" not in attrs  # as the IC says
     # placeholders of 1 are read as cm and g: 1 code length = 0.01 m, 1 code density = 1 g/cm^3 = 1000 kg/m^3
     ds, rho, box = check_yt_against_h5py(path, 0.01, 1000.0)
     frb = ds.slice("z", box / 2).to_frb(width=(box, "cm"), resolution=16, center=[box / 2] * 3)
     np.testing.assert_allclose(frb["gas", "density"].to("g/cm**3").value, np.mean(rho), rtol=1e-6)
+
+
+def test_snapshot_states_what_the_ic_states(tmp_path):
+    """Any unit system the IC states, with its words (h5py's variable-length string too), reaches
+    the snapshot; an IC without unit attributes gives "not stated" with placeholders of 1."""
+    def custom(header):
+        header.attrs["UnitLength_In_CGS"], header.attrs["UnitMass_In_CGS"] = 0.1, 1e-3
+        header.attrs["UnitVelocity_In_CGS"] = 0.1
+        header.attrs["Unit_System"] = "mm, mg, mm/s"  # h5py: a variable-length UTF-8 string
+
+    with h5py.File(snapshot(tmp_path / "custom", 2, SI_UNITS, custom), "r") as f:
+        attrs = dict(f["Header"].attrs)
+    assert (attrs["UnitLength_In_CGS"], attrs["UnitMass_In_CGS"], attrs["UnitVelocity_In_CGS"]) == (0.1, 1e-3, 0.1)
+    assert attrs["UnitTime_In_CGS"] == pytest.approx(1.0) and attrs["Unit_System"].decode() == "mm, mg, mm/s"
+
+    def bare(header):
+        for name in ("UnitLength_In_CGS", "UnitMass_In_CGS", "UnitVelocity_In_CGS", "UnitTime_In_CGS", "Unit_System"):
+            del header.attrs[name]
+
+    with h5py.File(snapshot(tmp_path / "bare", 2, SI_UNITS, bare), "r") as f:
+        attrs = dict(f["Header"].attrs)
+    assert attrs["UnitLength_In_CGS"] == 1.0 and attrs["Unit_System"].decode().startswith("not stated")

@@ -1,7 +1,6 @@
 """Benchmark scenes: one module per scene.
 
-Each module defines DEFAULT_N, DEFAULT_TMAX, optionally UNITS ((cm, g, cm/s) of its
-length, mass and velocity, as ics.gizmo_hdf5.SI_UNITS; absent: dimensionless), and
+Each module defines DEFAULT_N, DEFAULT_TMAX, and
   flags(setup)   -> Config.sh flags beyond the method, dimension, box and kernel,
   params(setup)  -> dict of parameter-file tags (all but InitCondFile, OutputDir),
   make_ic(setup) -> ics.particles.Particles,

@@ -19,8 +19,6 @@ from ics import kh_jet as ic
 
 from .capillary import flags, surface_tension_on  # noqa: F401 - flags is the scene interface
 
-UNITS = ic.UNITS
-"""SI: the parameter file's Unit* tags and the snapshot headers say metres and kilograms."""
 DEFAULT_N = ic.DEFAULT_N
 """Default particles per side."""
 DEFAULT_TMAX = 0.6e-3

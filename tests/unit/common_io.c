@@ -61,6 +61,17 @@ int main(int argc, char **argv)
     check_true("a text file is refused as not HDF5", strstr(err, "not an HDF5 file") != NULL);
     io_read_ic("/tmp/does/not/exist.hdf5", MPI_COMM_WORLD, &spec, &Q, &t, err, sizeof err);
     check_true("a missing file is named", strstr(err, "/tmp/does/not/exist.hdf5") && strstr(err, "cannot be opened"));
+    /* units: the header states what it is given, and io_read_units reads it back (numbers and words) */
+    struct io_units u;
+    io_read_units(file, MPI_COMM_WORLD, &u);
+    check_true("no units given: not stated, placeholders of 1", u.length_cm == 1.0 && strstr(u.system, "not stated"));
+    const struct io_units si = {100.0, 1000.0, 100.0, ""};
+    io_write_snapshot(file, MPI_COMM_WORLD, &P, 0.25, 2.0, &si, err, sizeof err);
+    io_read_units(file, MPI_COMM_WORLD, &u);
+    check_true("SI units round trip", u.length_cm == 100.0 && u.mass_g == 1000.0 && u.velocity_cm_s == 100.0 &&
+                                          strncmp(u.system, "SI:", 3) == 0);
+    io_read_units("/tmp/does/not/exist.hdf5", MPI_COMM_WORLD, &u);
+    check_true("a missing IC leaves the units not stated", u.length_cm == 0.0 && strstr(u.system, "not stated"));
     remove(file);
     particles_free(&P);
     particles_free(&Q);

@@ -9,8 +9,7 @@ static const char *good =
     "% comment line\n"
     "InitCondFile ic.hdf5\nOutputDir out  % trailing comment\nTimeBegin 0\nTimeMax 1.5\n"
     "TimeBetSnapshot 0.1\nCourantFac 0.25\nMaxSizeTimestep 0.01\nMinSizeTimestep 0\nBoxSize 2\n"
-    "DesNumNgb 0\nBackgroundPressure 100\nTimeLimitCPU 0\nCpuTimeBetRestartFile 0\n"
-    "UnitLength_in_cm 100\nUnitMass_in_g 1000\nUnitVelocity_in_cm_per_s 100\nPhaseReferenceDensity 1, 0.001\nPhaseSoundSpeed 30,359\n"
+    "DesNumNgb 0\nBackgroundPressure 100\nTimeLimitCPU 0\nCpuTimeBetRestartFile 0\nPhaseReferenceDensity 1, 0.001\nPhaseSoundSpeed 30,359\n"
     "PhasePolytropicIndex 7,1\n"
 #ifdef VISCOSITY
     "PhaseDynamicViscosity 0.05,0.0005\n"
@@ -66,8 +65,6 @@ int main(void)
     check_small("TimeMax", rp.TimeMax - 1.5, 0.0);
     check_true("two phases", rp.nphases == 2);
     check_small("gas reference density", rp.eos[1].rho0 - 0.001, 0.0);
-    check_true("SI units carried to the header's struct", rp.units.length_cm == 100.0 && rp.units.mass_g == 1000.0 &&
-                                                              rp.units.velocity_cm_s == 100.0);
     check_true("OutputDir without the comment", strcmp(rp.OutputDir, "out") == 0);
     char dup[4096];
     snprintf(dup, sizeof dup, "%sTimeMax 2\n", good);
@@ -81,8 +78,6 @@ int main(void)
     expect("bad list entry", with_line("PhaseSoundSpeed", "PhaseSoundSpeed 30,x"), "'PhaseSoundSpeed'", "entry 2");
     expect("list lengths differ", with_line("PhaseSoundSpeed", "PhaseSoundSpeed 30"), "'PhaseSoundSpeed' has 1",
            "one per phase");
-    expect("units partly code units", with_line("UnitMass_in_g", "UnitMass_in_g 0"), "UnitMass_in_g (0)",
-           "all 0 for dimensionless code units");
     expect("TimeMax before TimeBegin", with_line("TimeMax", "TimeMax -1"), "TimeMax", "TimeBegin");
     expect("a tag of another build names the flag", with_line("BoxSize", "BoxSize 2\nSurfaceTensionCoeff 1"),
            "SurfaceTensionCoeff", "SURFACE_TENSION");
