@@ -517,12 +517,11 @@ def command(args):
         record["scenes"][scene] = block
     record["reach_figure"] = reach_figure(record, os.path.join(out_dir, "cost_to_reach.png"))
     if not args.no_modules:
-        modules = []
-        for case in MODULE_CASES:
-            for method in args.methods.split(","):
-                print(f"== module {case.module}: {case.variant} ({method})", flush=True)
-                modules.append(module_run(case, method, args.quick, work, repeat, reuse=args.reuse,
-                                          nranks=args.nranks))
+        modules, methods = [], args.methods.split(",")
+        for k, (case, method) in enumerate(((c, m) for c in MODULE_CASES for m in methods), 1):
+            print(f"== module [{k}/{len(MODULE_CASES) * len(methods)}] {case.module}: {case.variant} ({method})",
+                  flush=True)
+            modules.append(module_run(case, method, args.quick, work, repeat, reuse=args.reuse, nranks=args.nranks))
         record["module_savings"] = module_summary(modules)
         record["modules"] = modules
     with open(os.path.join(out_dir, "tradeoff.json"), "w") as f:
