@@ -1,6 +1,7 @@
 """Read what an mfmsph run writes: snapshots, conservation.txt, run_summary.json.
 
-Layouts are those of README.md; all values are in code units.
+Layouts are those of README.md; the readers return values in the file's units (the header's
+UnitX_In_CGS and Unit_System say which); load_yt opens a snapshot with yt in those units.
 """
 
 import json
