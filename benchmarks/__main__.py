@@ -47,6 +47,8 @@ SCENE_OPTIONS = {
     "outer_sound_speed": "oscillating_droplet: outer sound speed (default: the drop's stiffness B)",
     "viscosity_ratio": "oscillating_droplet: mu_d / mu_o (default 100)",
     "shape_amplitude": "oscillating_droplet: start at rest deformed by this eps cos 2 phi (default 0: the paper's start)",
+    "sph_transport_velocity": "oscillating_droplet: 1 / 0 forces SPH_TRANSPORT_VELOCITY on / off (default: on at "
+                              "density ratio >= 1000 only)",
 }
 """Scene options of the run command (passed to the scene as SceneSetup options when given)."""
 

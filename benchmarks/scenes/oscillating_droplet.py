@@ -26,7 +26,8 @@ Options read from the setup when present (benchmarks.sweep.SceneSetup carries th
   sigma (default SIGMA), surface_tension (default True), density_ratio (rho_d / rho_o; default
   the paper's 1000 with its constants), outer_sound_speed (default: equal B), viscosity_ratio
   (default 100); see ics.oscillating_droplet.constants_for_ratio; shape_amplitude (default 0:
-  the paper's velocity start; eps > 0: at rest, deformed by eps cos 2 phi). The end time the runner
+  the paper's velocity start; eps > 0: at rest, deformed by eps cos 2 phi), sph_transport_velocity
+  (1 / 0: force SPH_TRANSPORT_VELOCITY on or off whatever the ratio, to measure its range). The end time the runner
   fills in is PERIODS Lamb periods of sigma = 1; benchmarks.sweep sets it per sigma.
 """
 
@@ -73,14 +74,24 @@ def constants_of(setup):
 
 
 def transport_velocity(setup):
-    """True if the run's SPH takes SPH_TRANSPORT_VELOCITY (density ratio >= TV_MIN_DENSITY_RATIO)."""
-    return setup.method == "sph" and constants_of(setup).density_ratio >= TV_MIN_DENSITY_RATIO * (1 - 1e-12)
+    """True if the run's SPH takes SPH_TRANSPORT_VELOCITY: at density ratios >= TV_MIN_DENSITY_RATIO,
+    unless the option sph_transport_velocity (1 or 0) forces the choice (to measure the range)."""
+    forced = getattr(setup, "sph_transport_velocity", None)
+    if setup.method != "sph":
+        return False
+    if forced is not None:
+        return bool(forced)
+    return constants_of(setup).density_ratio >= TV_MIN_DENSITY_RATIO * (1 - 1e-12)
 
 
 def flags(setup):
     """Config.sh flags: the capillary scenes' ones, and Adami's transport velocity for SPH at
     density ratios where it is stable (else the paper's SPH, with a note on stderr)."""
-    if setup.method == "sph" and not transport_velocity(setup):
+    ratio = constants_of(setup).density_ratio
+    if transport_velocity(setup) and ratio < TV_MIN_DENSITY_RATIO * (1 - 1e-12):
+        print(f"oscillating_droplet: warning: SPH_TRANSPORT_VELOCITY forced at density ratio {ratio:g} < "
+              f"{TV_MIN_DENSITY_RATIO:g}, where it is known to blow up or miss the period", file=sys.stderr)
+    elif setup.method == "sph" and not transport_velocity(setup) and getattr(setup, "sph_transport_velocity", None) is None:
         print(f"oscillating_droplet: density ratio {constants_of(setup).density_ratio:g} < "
               f"{TV_MIN_DENSITY_RATIO:g}: SPH without SPH_TRANSPORT_VELOCITY (the transport velocity "
               "blows up or misses the period by 20 % there; see benchmarks/scenes/oscillating_droplet.py)",
