@@ -235,7 +235,7 @@ def _summary(setup, metrics, error):
 
 
 TABLE_COLUMNS = {
-    "oscillating_droplet": ("method", "density_ratio", "sigma", "period", "period_theory", "period_rel_error",
+    "oscillating_droplet": ("method", "sph_transport_velocity", "density_ratio", "sigma", "period", "period_theory", "period_rel_error",
                             "period_lamb_rel_error", "damping", "damping_theory", "damping_rel_error",
                             "fit_residual", "periods_fitted", "steps", "cpu_seconds"),
     "square_droplet": ("method", "pressure_jump", "pressure_jump_laplace", "pressure_jump_rel_error",
