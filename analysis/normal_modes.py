@@ -18,7 +18,7 @@ The default mu_L = 4/3 mu is the Stokes hypothesis of 3D (no bulk viscosity), an
 what the engine's MFM applies in 2D (tau = mu (G + G^T - 2/3 tr G I) in both dimensions,
 hydro/mfm/hydro_mfm.h); the SPH viscosity of Szewc et al. approximates
 nu (lap u + 2 grad div u), i.e. mu_L = 3 mu (pass longitudinal=3). It acts on the acoustic part
-only: at the oscillating drop's constants the choice moves the period by ~1e-4.
+only: at the oscillating drop's constants mu_L = 3 mu instead moves the period by 6e-6.
 
 The velocity splits into u = grad phi + u_v:
   * phi solves (lap - q_p**2) phi = 0, q_p**2 = s**2 / (c**2 + s nu_L)  (nu_L = mu_L / rho), and

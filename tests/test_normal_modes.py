@@ -135,3 +135,13 @@ def test_scaled_bessel_columns_at_large_argument():
     assert abs(s - mode.s) < 1e-9 * abs(mode.s)
     tiny = nm.normal_mode(2, 3, R, SIGMA, nm.Fluid(1.0, 1e-10, 50.0), nm.Fluid(0.1, 1e-11, 50.0))
     assert np.isfinite(tiny.s) and tiny.omega > 0
+
+
+def test_command_line_prints_the_mode(capsys):
+    """python -m analysis.normal_modes: the inviscid, incompressible drop's period is Lamb's."""
+    import json
+
+    assert nm.main(["--radius", "0.2", "--sigma", "10", "--inner", "1", "--outer", "0.5"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["period"] == pytest.approx(out["period_lamb"], rel=1e-10)
+    assert out["period_lamb"] == pytest.approx(2 * math.pi / nm.lamb_omega(2, 2, R, SIGMA, 1.0, 0.5), rel=1e-12)
