@@ -7,8 +7,9 @@ resolutions, on the scenes with analytic answers:
   shear_wave           |decay rate / (nu k^2) - 1|
   square_droplet       |Laplace-jump error|, mean over 0.4 <= t <= 1.0 (the scene averages to
                        t = 3 by default; the shorter window costs a third and adds ~1 % noise)
-  oscillating_droplet  |period error| against Lamb's, sigma = 10 (period 0.0726, a third of
-                       sigma = 1's, so the runs fit the hour), 2.5 periods
+  oscillating_droplet  |period error| against the exact linear theory (analysis.normal_modes; the
+                       results committed before issue #16 are against Lamb's), sigma = 10 (Lamb period
+                       0.0726, a third of sigma = 1's, so the runs fit the hour), 2.5 periods
 Cost is whole-process CPU seconds and peak resident memory of the run (run_summary.json; the
 memory of small runs is mostly the MPI and library baseline). For each scene and method the
 Pareto front (runs that no other run of the method beats in both cost and error), a figure
