@@ -63,7 +63,22 @@ struct sim {
     double ghost_sum;           /* ghosts summed over the force computations (this rank) */
     long nforce;                /* force computations done */
     double last_restart;        /* MPI_Wtime of the last restart file */
+    double *H_inv;              /* 1/H of each local and ghost slot, refreshed by every pair loop [1/length] */
+    size_t H_inv_cap;           /* slots of H_inv */
 };
+
+/* 1/H of every local and ghost slot, for the pair loops (a division per particle, not per pair). */
+static void sim_fill_H_inv(struct sim *S)
+{
+    const size_t n = S->P.n_local + S->P.n_ghost;
+    if (S->H_inv_cap < n) {
+        S->H_inv_cap = n + n / 4 + 16;
+        free(S->H_inv);
+        S->H_inv = malloc(S->H_inv_cap * sizeof *S->H_inv);
+    }
+PARALLEL_FOR
+    for (size_t i = 0; i < n; i++) S->H_inv[i] = 1.0 / S->P.H[i];
+}
 
 /* Set by SIGTERM and SIGINT: the run writes a restart and stops after this step. */
 static volatile sig_atomic_t stop_signal = 0;
@@ -83,14 +98,14 @@ static inline __attribute__((always_inline)) void pair_interact(struct sim *S, e
 {
     struct particles *P = &S->P;
     struct pair_geom g;
-    pair_geom_make(P, i, j, dx, r2, &g);
+    pair_geom_make_inv(dx, r2, S->H_inv[i], S->H_inv[j], &g);
     switch (kind) {
     case LOOP_DENSITY:
         P->wsum[i] += g.Wi;
         if (both) P->wsum[j] += g.Wj;
         if (S->rp.DesNumNgb > 0.0) { /* only the smoothing-length iteration needs d omega / dH */
-            P->dwsum_dH[i] += kernel_dW_dH(g.r, 1.0 / P->H[i]);
-            if (both) P->dwsum_dH[j] += kernel_dW_dH(g.r, 1.0 / P->H[j]);
+            P->dwsum_dH[i] += kernel_dW_dH(g.r, S->H_inv[i]);
+            if (both) P->dwsum_dH[j] += kernel_dW_dH(g.r, S->H_inv[j]);
         }
         hydro_density_pair(P, &S->rp, i, j, &g, both);
         break;
@@ -183,6 +198,7 @@ static inline __attribute__((always_inline)) void neighbour_loop(struct sim *S, 
 {
     const struct cell_grid *G = &S->G;
     const int layers = G->n[DIM - 1];
+    sim_fill_H_inv(S);
 #ifdef OPENMP
     const int nslab = (layers + 1) / 2;
     switch (kind) {
@@ -877,6 +893,7 @@ int driver_run(const char *paramfile, int resume, MPI_Comm comm)
     domain_free(&S->D);
     cells_free(&S->G);
     particles_free(&S->P);
+    free(S->H_inv);
     free(S);
     return status;
 }

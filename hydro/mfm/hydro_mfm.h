@@ -59,6 +59,7 @@
 #include "common.h"
 #include "eos.h"
 #include "hydro/mfm/mfm_diag.h"
+#include "hydro/mfm/mfm_face.h"
 #include "hydro/mfm/mfm_limiter.h"
 #include "hydro/mfm/mfm_matrix.h"
 #include "hydro/mfm/mfm_riemann.h"
@@ -85,7 +86,6 @@ struct hydro_part {
                             [1/length^2], 0 under the condition-number guard */
     double V;            /* effective volume 1/omega [length^d] */
     double sph;          /* 1 when the guard gives i the SPH half of its faces, else 0 */
-    double mu;           /* dynamic viscosity of the phase [pressure time] (0 without VISCOSITY) */
     double m_inv;        /* 1 / mass [1/mass] */
     double Z;            /* acoustic impedance rho c at the particle's state [mass/(length^(d-1) time)] */
     double zeta;         /* (gamma + 1) / (2 gamma (p - p0 + B)): d ln Z / dp on the isentrope [1/pressure] */
@@ -130,7 +130,6 @@ static inline void hydro_end_density(struct particles *P, const struct run_param
     P->rho[i] = P->mass[i] * omega;
     P->pressure[i] = eos_pressure_from_density(e, P->rho[i]);
     P->csound[i] = eos_soundspeed_from_density(e, P->rho[i]);
-    hp->mu = rp->nu[ph] * e->rho0;
     hp->m_inv = 1.0 / P->mass[i];
     /* rho c^2 / gamma = B (rho/rho0)^gamma, from the density: p - p0 + B loses it to round-off
      * for a nearly empty particle */
@@ -147,6 +146,10 @@ static inline void hydro_end_density(struct particles *P, const struct run_param
 }
 
 /* ------------------------------------------------------------- gradient loop */
+
+/* Fraction s = H_i / (H_i + H_j) of the way from x_i to x_j where the face lies; exactly
+ * 1/2 for equal H (H / 2H rounds to 1/2), without the division. */
+static inline double mfm_face_fraction(double Hi, double Hj) { return Hi == Hj ? 0.5 : Hi / (Hi + Hj); }
 
 static inline void hydro_init_gradient(struct particles *P, const struct run_params *rp, size_t i)
 {
@@ -178,7 +181,7 @@ static inline __attribute__((always_inline)) void hydro_gradient_pair(struct par
     double dv[DIM];
     for (int k = 0; k < DIM; k++) dv[k] = P->vel_pred[j][k] - P->vel_pred[i][k];
     /* distances from x_i and from x_j to the face */
-    const double s = P->H[i] / (P->H[i] + P->H[j]);
+    const double s = mfm_face_fraction(P->H[i], P->H[j]);
     a->r_face = mfm_max(a->r_face, s * g->r);
     a->p_min = mfm_min(a->p_min, P->pressure[j]);
     a->p_max = mfm_max(a->p_max, P->pressure[j]);
@@ -247,8 +250,10 @@ static inline void mfm_face_area(const struct particles *P, size_t i, size_t j, 
 
 static inline void hydro_init_force(struct particles *P, const struct run_params *rp, size_t i)
 {
-    (void)rp;
-    if (i == 0) mfm_step++;
+    if (i == 0) { /* once per force loop (one thread; the pair loop starts after all of them) */
+        mfm_step++;
+        mfm_face_tables(rp);
+    }
     P->acc[i][0] = P->acc[i][1] = P->acc[i][2] = 0.0;
 }
 
@@ -282,7 +287,7 @@ static inline __attribute__((always_inline)) void hydro_force_pair(struct partic
     if (!(A2 > 0.0)) return; /* both kernels vanish at this distance: no face */
     const double A_inv = 1.0 / sqrt(A2);
     /* face at x_i + s (x_j - x_i): displacements from x_i and from x_j */
-    const double s = P->H[i] / (P->H[i] + P->H[j]);
+    const double s = mfm_face_fraction(P->H[i], P->H[j]);
     double di[DIM], dj[DIM];
     for (int k = 0; k < DIM; k++) {
         di[k] = -s * g->dx[k];
@@ -331,8 +336,7 @@ static inline __attribute__((always_inline)) void hydro_force_pair(struct partic
     for (int k = 0; k < DIM; k++) F[k] = -ps * A[k];
 #ifdef VISCOSITY
     /* + tau A with the face-averaged velocity gradient and the harmonic-mean viscosity */
-    const double msum = a->mu + b->mu;
-    const double mu_f = msum > 0.0 ? 2.0 * a->mu * b->mu / msum : 0.0;
+    const double mu_f = mfm_mu_face[P->phase[i]][P->phase[j]]; /* 2 mu_i mu_j / (mu_i + mu_j) */
     double G[DIM][DIM], trace = 0.0;
     for (int k = 0; k < DIM; k++) {
         for (int c = 0; c < DIM; c++) G[k][c] = 0.5 * (a->grad_v[k][c] + b->grad_v[k][c]);
