@@ -115,7 +115,8 @@ def run_once(setup, exe, params_file, side, k):
     if s.get("status") != "ok":
         raise RuntimeError(f"{side} run of {setup.run_dir}: status {s.get('status')!r}")
     return {"side": side, "pair": k, "cpu_seconds": s["cpu_seconds"], "wall_seconds": s["wall_seconds"],
-            "steps": s["steps"], "n_particles": s["n_particles"], "load_before": before, "load_after": after}
+            "steps": s["steps"], "n_particles": s["n_particles"], "max_rss_bytes": s.get("max_rss_bytes"),
+            "load_before": before, "load_after": after}
 
 
 def snapshot_difference(setup):
