@@ -389,9 +389,11 @@ void io_read_units(const char *file, MPI_Comm comm, struct io_units *u)
         hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
         hid_t hdr = f >= 0 && H5Lexists(f, "Header", H5P_DEFAULT) > 0 ? H5Gopen2(f, "Header", H5P_DEFAULT) : -1;
         double v[3] = {0.0, 0.0, 0.0};
-        const int have = hdr >= 0 && read_attr(hdr, "UnitLength_In_CGS", H5T_NATIVE_DOUBLE, &v[0]) == 0 &&
-                         read_attr(hdr, "UnitMass_In_CGS", H5T_NATIVE_DOUBLE, &v[1]) == 0 &&
-                         read_attr(hdr, "UnitVelocity_In_CGS", H5T_NATIVE_DOUBLE, &v[2]) == 0;
+        char msg[512]; /* the units are optional: a missing or malformed one means "not stated" */
+        const int have = hdr >= 0 &&
+                         read_attr(hdr, file, "UnitLength_In_CGS", H5T_NATIVE_DOUBLE, &v[0], 1, msg, sizeof msg) == 0 &&
+                         read_attr(hdr, file, "UnitMass_In_CGS", H5T_NATIVE_DOUBLE, &v[1], 1, msg, sizeof msg) == 0 &&
+                         read_attr(hdr, file, "UnitVelocity_In_CGS", H5T_NATIVE_DOUBLE, &v[2], 1, msg, sizeof msg) == 0;
         if (have && v[0] > 0.0 && v[1] > 0.0 && v[2] > 0.0 && isfinite(v[0] * v[1] * v[2])) {
             u->length_cm = v[0];
             u->mass_g = v[1];
