@@ -13,6 +13,7 @@ import importlib
 import os
 import sys
 
+from .params import as_list, find_params, read_params
 from .snapshot import list_snapshots, read_snapshot
 
 SCENES = {
@@ -49,17 +50,8 @@ def output_dir(run_dir):
 
 def run_params(outdir):
     """Return the tags of the run's params.txt (beside output/ or in the OutputDir), {} if there is none."""
-    for path in (os.path.join(os.path.dirname(os.path.abspath(outdir)), "params.txt"),
-                 os.path.join(outdir, "params.txt")):
-        if os.path.isfile(path):
-            tags = {}
-            with open(path) as f:
-                for line in f:
-                    words = line.split("%", 1)[0].split(None, 1)
-                    if len(words) == 2:
-                        tags[words[0]] = words[1].strip()
-            return tags
-    return {}
+    path = find_params(outdir)
+    return read_params(path) if path else {}
 
 
 def param_entry(tags, spec):
@@ -67,7 +59,7 @@ def param_entry(tags, spec):
     tag, _, index = spec.partition(":")
     if tag not in tags:
         return None
-    entries = [e.strip() for e in tags[tag].split(",")]
+    entries = [repr(v) if isinstance(v, float) else str(v) for v in as_list(tags[tag])]
     k = int(index or 0)
     return entries[k] if k < len(entries) else None
 

@@ -19,6 +19,7 @@ import sys
 
 import numpy as np
 
+from .params import read_params
 from .snapshot import list_snapshots, read_snapshot
 
 DROP_PHASE = 0
@@ -203,17 +204,6 @@ def lamb_period(sigma, radius, rho_drop, rho_outer, dims, mode=2):
     else:
         omega2 = n * (n - 1) * (n + 1) * (n + 2) * sigma / (((n + 1) * rho_drop + n * rho_outer) * radius**3)
     return float(2.0 * np.pi / np.sqrt(omega2))
-
-
-def read_params(path):
-    """Return a run's params.txt as {tag: value text} (lists stay comma-separated text)."""
-    params = {}
-    with open(path) as f:
-        for line in f:
-            parts = line.split(None, 1)
-            if parts and not parts[0].startswith("%"):
-                params[parts[0]] = parts[1].strip() if len(parts) > 1 else ""
-    return params
 
 
 def drop_theory(params, sigma, dims, radius, rho_drop, rho_outer=None, mode=2, nominal_radius=None):

@@ -56,6 +56,7 @@ import numpy as np
 from ics.kernels import kernel_gradient, support_over_h
 
 from .fragments import pairs_within
+from .params import as_list, find_params, read_params
 from .snapshot import list_snapshots, read_snapshot
 
 KERNEL = 7
@@ -68,48 +69,19 @@ REGIONS = ("liquid", "gas", "interface")
 """Region names; phases 0 and 1 are liquid and gas, the band is the mixed-kernel particles."""
 
 
-# ---------------------------------------------------------------- parameters
+# ---------------------------------------------------------------- parameters (analysis.params)
 
-def read_params(path):
-    """Read a GIZMO-style parameter file ('Tag value' lines, '%' comments) into {tag: value}.
-
-    Values are floats where they parse, comma-separated lists become lists of floats,
-    anything else stays a string."""
-    out = {}
-    with open(path) as f:
-        for line in f:
-            line = line.split("%", 1)[0].strip()
-            if not line:
-                continue
-            tag, _, value = line.partition(" ")
-            value = value.strip()
-            try:
-                out[tag] = [float(v) for v in value.split(",")] if "," in value else float(value)
-            except ValueError:
-                out[tag] = value
-    return out
-
-
-def find_params(outdir):
-    """Return the path of the run's params.txt: in OUTDIR or in the folder above it."""
-    for folder in (outdir, os.path.dirname(os.path.abspath(outdir))):
-        path = os.path.join(folder, "params.txt")
-        if os.path.exists(path):
-            return path
-    raise FileNotFoundError(f"{outdir}: no params.txt in it or in the folder above; pass --params")
-
-
-def as_list(value):
+def floats(value):
     """A per-phase parameter as a list of floats (one phase: a single number)."""
-    return [float(v) for v in value] if isinstance(value, list) else [float(value)]
+    return [float(v) for v in as_list(value)]
 
 
 def phase_constants(params):
     """Return per-phase arrays (rho0, B, gamma, mu) and sigma (0 without SurfaceTensionCoeff)."""
-    rho0 = np.array(as_list(params["PhaseReferenceDensity"]))
-    a = np.array(as_list(params["PhaseSoundSpeed"]))
-    gamma = np.array(as_list(params["PhasePolytropicIndex"]))
-    mu = np.array(as_list(params.get("PhaseDynamicViscosity", [0.0] * len(rho0))))
+    rho0 = np.array(floats(params["PhaseReferenceDensity"]))
+    a = np.array(floats(params["PhaseSoundSpeed"]))
+    gamma = np.array(floats(params["PhasePolytropicIndex"]))
+    mu = np.array(floats(params.get("PhaseDynamicViscosity", [0.0] * len(rho0))))
     if len(mu) == 1 and len(rho0) > 1:
         mu = np.full(len(rho0), mu[0])
     return rho0, rho0 * a * a / gamma, gamma, mu, float(params.get("SurfaceTensionCoeff", 0.0))
@@ -275,7 +247,11 @@ def analyse(outdir, params=None, interfaces=None, dims=None):
 
     interfaces: per-snapshot interface measures (2D length, 3D area) for E_s, or None (E_s = 0).
     dims: spatial dimension (default: the snapshot header's Spatial_Dimension, else from z)."""
-    params = read_params(find_params(outdir)) if params is None else params
+    if params is None:
+        path = find_params(outdir)
+        if path is None:
+            raise FileNotFoundError(f"{outdir}: no params.txt in it or in the folder above; pass --params")
+        params = read_params(path)
     rows = []
     for k, path in enumerate(list_snapshots(outdir)):
         snap = read_snapshot(path)

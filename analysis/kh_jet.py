@@ -43,6 +43,7 @@ from ics.kernels import kernel_value, support_over_h
 from ics.kh_jet import BOX_SIZE, GAS_PHASE, JET_DIAMETER, LIQUID_PHASE, OUTPUT_TIMES
 
 from . import energy_budget, kh_growth
+from .params import find_params, read_params
 from .fragments import LINK_DX, MIN_DISPLAY_SIZE, pairs_within, snapshot_fragments
 from .snapshot import list_snapshots, read_conservation, read_snapshot
 
@@ -344,10 +345,8 @@ def analyse(outdir, dims, N, params=None):
     if not paths:
         raise ValueError(f"{outdir}: no snapshots")
     if params is None:
-        try:
-            params = energy_budget.read_params(energy_budget.find_params(outdir))
-        except FileNotFoundError:
-            params = None
+        path = find_params(outdir)
+        params = read_params(path) if path else None
     rows, budget_rows = [], []
     for p in paths:
         snap = read_snapshot(p)

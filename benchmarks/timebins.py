@@ -27,31 +27,13 @@ import sys
 
 import numpy as np
 
+from analysis.params import read_params
 from analysis.snapshot import list_snapshots, read_snapshot
 
 H_OVER_DX = 1.5
 """The h/dx of the engine's step limits (src/timestep.h)."""
 SURFTEN_DT_FACTOR = 0.25
 """The capillary limit's factor (surface_tension/surften_params.h)."""
-
-
-def read_params(path):
-    """Return the tags of a parameter file as {tag: [values]} (numbers where they parse)."""
-    tags = {}
-    with open(path) as f:
-        for line in f:
-            line = line.split("%", 1)[0].strip()
-            if not line:
-                continue
-            tag, _, value = line.partition(" ")
-            values = []
-            for v in value.strip().split(","):
-                try:
-                    values.append(float(v))
-                except ValueError:
-                    values.append(v)
-            tags[tag] = values
-    return tags
 
 
 def particle_steps(snap, params, dims):
@@ -140,7 +122,7 @@ def ideal_speedup(k, k_max):
 
 def analyse_run(run_dir, every=1):
     """Return the per-snapshot bin statistics of one run folder (params.txt, output/)."""
-    params = read_params(os.path.join(run_dir, "params.txt"))
+    params = read_params(os.path.join(run_dir, "params.txt"), lists=True)
     snaps = list_snapshots(os.path.join(run_dir, "output"))[::every]
     rows = []
     for path in snaps:

@@ -174,7 +174,8 @@ def test_droplet_scenes_dispatch_with_run_defaults(tmp_path):
              np.full(4, 0.1), 1.0)
     (run / "params.txt").write_text("SurfaceTensionCoeff 10\nPhaseReferenceDensity 1.0,0.001\n")
     extra = analysis_cli.defaults("oscillating_droplet", str(run / "output"), [])
-    assert extra[:6] == ["--sigma", "10", "--rho-drop", "1.0", "--rho-outer", "0.001"]
+    assert extra[:6:2] == ["--sigma", "--rho-drop", "--rho-outer"]
+    assert [float(v) for v in extra[1:6:2]] == [10.0, 1.0, 0.001]
     assert analysis_cli.defaults("square_droplet", str(run / "output"), ["--sigma=3"]) == []
 
 
