@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 
@@ -66,6 +67,7 @@ struct sim {
     double last_restart;        /* MPI_Wtime of the last restart file */
     struct restart_identity ident; /* the run's identity, carried by its restart files */
     int set_aside;              /* a fresh run may move an earlier run's output aside */
+    int dry_run;                /* set up, one force computation, report, write nothing */
     int locked;                 /* OutputDir's lock is held */
     struct io_units units;      /* the IC's unit system, stated in every snapshot */
     double *H_inv;              /* 1/H of each local and ghost slot, refreshed by every pair loop [1/length] */
@@ -403,6 +405,7 @@ static int fail_run(struct sim *S, int mine, const char *msg)
     snprintf(buf, sizeof buf, "%s", mine ? msg : "");
     mpi_agree_on_error(S->comm, mine, buf, sizeof buf);
     if (S->rank == 0) fprintf(stderr, "error: %s\n", buf);
+    if (S->dry_run) return 3; /* a dry run writes nothing, not even the failed state */
     char path[PARAM_STRLEN + 64], err[ERRLEN];
     snprintf(path, sizeof path, "%s/snapshot_failed_step%ld.hdf5", S->rp.OutputDir, S->step);
     if (io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, &S->units, err, sizeof err) == 0) {
@@ -705,17 +708,17 @@ static int setup(struct sim *S, const char *paramfile)
         if (S->rank == 0) fprintf(stderr, "error: %s\n", err);
         return 1;
     }
-    int ok = S->rank == 0 ? make_dir(S->rp.OutputDir) == 0 : 1;
+    int ok = S->rank == 0 && !S->dry_run ? make_dir(S->rp.OutputDir) == 0 : 1;
     MPI_Bcast(&ok, 1, MPI_INT, 0, S->comm);
     if (!ok) {
         if (S->rank == 0) fprintf(stderr, "error: cannot create OutputDir '%s': %s\n", S->rp.OutputDir, strerror(errno));
         return 1;
     }
-    if (outdir_open(S->rp.OutputDir, S->comm, S->resumed, &S->ident.run_id, err, sizeof err)) {
+    if (!S->dry_run && outdir_open(S->rp.OutputDir, S->comm, S->resumed, &S->ident.run_id, err, sizeof err)) {
         if (S->rank == 0) fprintf(stderr, "error: %s\n", err);
         return 1;
     }
-    S->locked = 1;
+    S->locked = !S->dry_run;
     particles_init(&S->P, sizeof(struct hydro_part), SURFTEN_PART_SIZE);
 #ifdef BOX_PERIODIC
     const int periodic = 1;
@@ -746,6 +749,12 @@ static int setup(struct sim *S, const char *paramfile)
     domain_migrate(&S->D, &S->P);
     if (check_ic_geometry(S)) return 1;
     S->ident.ntot = S->ntot;
+    if (S->dry_run) { /* nothing is written: no OutputDir, lock or logs */
+        S->t = S->rp.TimeBegin;
+        const double hmax = global_max_H(S);
+        S->width = S->rp.DesNumNgb > 0.0 ? GHOST_MARGIN_ADAPTIVE * hmax : hmax * (1.0 + 1e-9);
+        return 0;
+    }
     if (outdir_start_fresh(S->rp.OutputDir, S->comm, S->set_aside, S->ident.run_id, err, sizeof err)) {
         if (S->rank == 0) fprintf(stderr, "error: %s\n", err);
         return 1;
@@ -874,6 +883,61 @@ static int run(struct sim *S, int *interrupted)
     return 0;
 }
 
+/* --dry-run: one force computation on the IC, then print as JSON on stdout the first step's dt
+ * and the limit that sets it, neighbour-count statistics, the memory in use, and the cost to
+ * TimeMax estimated from the timed force computation (steps x its wall time x ranks). */
+static int dry_run(struct sim *S)
+{
+    const double w0 = MPI_Wtime();
+    const int status = compute_forces(S);
+    double wall = MPI_Wtime() - w0, wall_max;
+    MPI_Allreduce(&wall, &wall_max, 1, MPI_DOUBLE, MPI_MAX, S->comm);
+    if (status) return status;
+    /* per limit: the smallest over all particles; neighbour number: min, sum, max */
+    double loc[TIMESTEP_NLIMITS + 1], glob[TIMESTEP_NLIMITS + 1];
+    for (int k = 0; k <= TIMESTEP_NLIMITS; k++) loc[k] = INFINITY;
+    double nmin = INFINITY, nmax = 0.0, nsum = 0.0;
+    for (size_t i = 0; i < S->P.n_local; i++) {
+        double lim[TIMESTEP_NLIMITS];
+        timestep_limits(&S->P, &S->rp, i, lim);
+        for (int k = 0; k < TIMESTEP_NLIMITS; k++) loc[k] = fmin(loc[k], lim[k]);
+        loc[TIMESTEP_NLIMITS] = fmin(loc[TIMESTEP_NLIMITS], surften_timestep(&S->P, &S->rp, &S->st, i));
+        const double N = neighbour_number(&S->P, i);
+        nmin = fmin(nmin, N);
+        nmax = fmax(nmax, N);
+        nsum += N;
+    }
+    MPI_Allreduce(loc, glob, TIMESTEP_NLIMITS + 1, MPI_DOUBLE, MPI_MIN, S->comm);
+    double nst[2] = {nmin, -nmax}, nst_g[2], nsum_g;
+    MPI_Allreduce(nst, nst_g, 2, MPI_DOUBLE, MPI_MIN, S->comm);
+    MPI_Allreduce(&nsum, &nsum_g, 1, MPI_DOUBLE, MPI_SUM, S->comm);
+    double cpu, rss;
+    resource_totals(S, &cpu, &rss);
+    if (S->rank != 0) return 0;
+    static const char *const names[] = {"acoustic", "viscous", "acceleration", "capillary"};
+    double dt = S->rp.MaxSizeTimestep;
+    const char *limit = "MaxSizeTimestep";
+    for (int k = 0; k <= TIMESTEP_NLIMITS; k++)
+        if (glob[k] < dt) {
+            dt = glob[k];
+            limit = names[k];
+        }
+    const double span = S->rp.TimeMax - S->rp.TimeBegin, steps = ceil(span / dt);
+    printf("{\n  \"dry_run\": true,\n  \"particles\": %lld,\n  \"ranks\": %d,\n  \"dt\": %.17g,\n"
+           "  \"dt_limit\": \"%s\",\n  \"dt_limits\": {", S->ntot, S->nranks, dt, limit);
+    for (int k = 0; k <= TIMESTEP_NLIMITS; k++)
+        printf("%s\"%s\": %s%.17g%s", k ? ", " : "", names[k], isfinite(glob[k]) ? "" : "\"", glob[k],
+               isfinite(glob[k]) ? "" : "\"");
+    printf("},\n  \"neighbours\": {\"min\": %.4g, \"mean\": %.4g, \"max\": %.4g},\n", nst_g[0],
+           nsum_g / (double)S->ntot, -nst_g[1]);
+    printf("  \"memory_bytes\": %.6g,\n  \"memory_bytes_per_particle\": %.4g,\n", rss, rss / (double)S->ntot);
+    printf("  \"steps_estimate\": %.6g,\n  \"particle_updates_estimate\": %.6g,\n", steps, steps * (double)S->ntot);
+    printf("  \"force_computation_wall_seconds\": %.6g,\n  \"cpu_seconds_estimate\": %.6g,\n", wall_max,
+           steps * wall_max * S->nranks);
+    printf("  \"wall_seconds_estimate\": %.6g\n}\n", steps * wall_max);
+    return 0;
+}
+
 int driver_run(const char *paramfile, int flags, MPI_Comm comm)
 {
     struct sim *S = calloc(1, sizeof *S);
@@ -882,6 +946,13 @@ int driver_run(const char *paramfile, int flags, MPI_Comm comm)
     MPI_Comm_size(comm, &S->nranks);
     S->resumed = (flags & DRIVER_RESUME) != 0;
     S->set_aside = (flags & DRIVER_SET_ASIDE) != 0;
+    S->dry_run = (flags & DRIVER_DRY_RUN) != 0;
+    int json_fd = -1; /* a dry run's stdout is its JSON alone: the start-up text goes to stderr */
+    if (S->dry_run) {
+        fflush(stdout);
+        json_fd = dup(STDOUT_FILENO);
+        dup2(STDERR_FILENO, STDOUT_FILENO);
+    }
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_stop_signal;
@@ -889,8 +960,25 @@ int driver_run(const char *paramfile, int flags, MPI_Comm comm)
     sigaction(SIGINT, &sa, NULL);
     signal(SIGXFSZ, SIG_IGN); /* a file-size limit is a failed write (reported), not a kill */
     int status = setup(S, paramfile);
+    if (status && json_fd >= 0) {
+        fflush(stdout);
+        dup2(json_fd, STDOUT_FILENO);
+        close(json_fd);
+    }
     if (status) {
         if (S->locked) outdir_close(S->rp.OutputDir, S->comm);
+        free(S);
+        return status;
+    }
+    if (S->dry_run) {
+        fflush(stdout);
+        dup2(json_fd, STDOUT_FILENO);
+        close(json_fd);
+        status = dry_run(S);
+        domain_free(&S->D);
+        cells_free(&S->G);
+        particles_free(&S->P);
+        free(S->H_inv);
         free(S);
         return status;
     }

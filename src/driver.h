@@ -8,6 +8,7 @@
 /* Flags of driver_run. */
 #define DRIVER_RESUME 1    /* resume from the restart files in OutputDir */
 #define DRIVER_SET_ASIDE 2 /* a fresh run moves an earlier run's output in OutputDir aside */
+#define DRIVER_DRY_RUN 4   /* read the parameters and the IC, compute the forces once, report as JSON, write nothing */
 
 /* Run the simulation described by parameter file `paramfile`, from its IC or, with
  * DRIVER_RESUME in flags, from the restart files in its OutputDir. Returns the process exit

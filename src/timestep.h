@@ -25,17 +25,27 @@ static inline double timestep_spacing(const struct particles *P, size_t i)
     return DIM == 2 ? sqrt(V) : cbrt(V);
 }
 
-/* Largest step particle i allows (acoustic, viscous, acceleration). */
-static inline double timestep_particle(const struct particles *P, const struct run_params *rp, size_t i)
+/* The limits of the criterion, in the order of timestep_limits' array. */
+enum timestep_limit { TIMESTEP_ACOUSTIC, TIMESTEP_VISCOUS, TIMESTEP_ACCELERATION, TIMESTEP_NLIMITS };
+
+/* Each limit particle i sets (INFINITY where a limit does not apply) in lim[TIMESTEP_NLIMITS]. */
+static inline void timestep_limits(const struct particles *P, const struct run_params *rp, size_t i, double *lim)
 {
     const double h = TIMESTEP_H_OVER_DX * timestep_spacing(P, i);
     const double u = sqrt(vec_dot(P->vel[i], P->vel[i]));
-    double dt = rp->CourantFac * h / (P->csound[i] + u);
+    lim[TIMESTEP_ACOUSTIC] = rp->CourantFac * h / (P->csound[i] + u);
     const double nu = rp->nu[P->phase[i]];
-    if (nu > 0.0) dt = fmin(dt, 0.125 * h * h / nu);
+    lim[TIMESTEP_VISCOUS] = nu > 0.0 ? 0.125 * h * h / nu : INFINITY;
     const double a = sqrt(vec_dot(P->acc[i], P->acc[i]));
-    if (a > 0.0) dt = fmin(dt, 0.25 * sqrt(h / a));
-    return dt;
+    lim[TIMESTEP_ACCELERATION] = a > 0.0 ? 0.25 * sqrt(h / a) : INFINITY;
+}
+
+/* Largest step particle i allows (acoustic, viscous, acceleration). */
+static inline double timestep_particle(const struct particles *P, const struct run_params *rp, size_t i)
+{
+    double lim[TIMESTEP_NLIMITS];
+    timestep_limits(P, rp, i, lim);
+    return fmin(lim[TIMESTEP_ACOUSTIC], fmin(lim[TIMESTEP_VISCOUS], lim[TIMESTEP_ACCELERATION]));
 }
 
 #endif
