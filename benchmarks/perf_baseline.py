@@ -1,7 +1,7 @@
 """`python -m benchmarks perf --baseline REV [--out DIR] [--quick] [--pairs k]`: CPU seconds
 to the same simulated time of the working tree against git revision REV, measured in one
 run of this command, written as DIR/perf_vs_baseline.json and .md (default DIR:
-benchmarks/results/perf_vs_<REV>).
+benchmarks/results/perf_vs_<REV>, or perf_vs_<REV>_quick with --quick).
 
 REV is checked out in a git worktree under build/perf_baseline/<REV> and built there with
 the same Config.sh text as the working tree (benchmarks/build.py, one binary per text and
@@ -188,8 +188,10 @@ def markdown(result):
 
 
 def out_folder(args):
-    """The --out folder, by default benchmarks/results/perf_vs_<rev>."""
-    return args.out or os.path.join(REPO_ROOT, "benchmarks", "results", f"perf_vs_{args.baseline}")
+    """The --out folder, by default benchmarks/results/perf_vs_<rev> (perf_vs_<rev>_quick with
+    --quick, so that a smoke run does not overwrite the full result)."""
+    name = f"perf_vs_{args.baseline}" + ("_quick" if args.quick else "")
+    return args.out or os.path.join(REPO_ROOT, "benchmarks", "results", name)
 
 
 def command(args):

@@ -68,3 +68,13 @@ def test_every_case_has_a_target_and_a_quick_size():
     assert set(pb.CASES) == set(pb.TARGETS)
     for full, quick in pb.CASES.values():
         assert len(full) == 5 and len(quick) == 2 and quick[0] < full[3]
+
+
+def test_default_folder_keeps_quick_runs_apart():
+    """Without --out the result goes to benchmarks/results/perf_vs_<REV>, a --quick one beside it."""
+    from types import SimpleNamespace
+
+    full = pb.out_folder(SimpleNamespace(out=None, baseline="89718e3", quick=False))
+    quick = pb.out_folder(SimpleNamespace(out=None, baseline="89718e3", quick=True))
+    assert full.endswith("benchmarks/results/perf_vs_89718e3") and quick == full + "_quick"
+    assert pb.out_folder(SimpleNamespace(out="/x", baseline="r", quick=True)) == "/x"
