@@ -196,9 +196,9 @@ def out_folder(args):
 
 def command(args):
     """Build both trees, run every case alternately, write the JSON and Markdown."""
+    revs = revisions(args.baseline)  # a bad REV fails here, before anything is written
     outdir = out_folder(args)
     os.makedirs(outdir, exist_ok=True)
-    revs = revisions(args.baseline)
     roots = {"baseline": baseline_tree(revs["baseline"]), "new": REPO_ROOT}
     pairs = max(args.pairs, 1 if args.quick else 3)
     names = args.cases.split(",") if args.cases else list(CASES)
