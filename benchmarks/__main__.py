@@ -7,6 +7,7 @@
               python -m benchmarks sweep oscillating_droplet --methods mfm,sph --sigma s1,s2 (benchmarks/sweep.py)
               python -m benchmarks tradeoff [--scenes ...] [--methods ...] [--out DIR] [--quick] (benchmarks/tradeoff.py)
               python -m benchmarks stability [--out DIR] [--quick]                  (benchmarks/stability.py)
+              python -m benchmarks results-doc [--out docs/results.md]            (benchmarks/results_doc.py)
 
 `run` shows the run's progress and prints where its metrics.json is (--verbose: the metrics
 too); exits 1 with the log's tail if the build or run fails. `python -m benchmarks COMMAND
@@ -21,7 +22,7 @@ import sys
 
 from ics.kernels import DEFAULT_KERNEL, SUPPORT_OVER_H
 
-from . import cli, compare, perf, stability, sweep, tradeoff
+from . import cli, compare, perf, results_doc, stability, sweep, tradeoff
 from .runner import make_setup, run_scene
 from .scenes import SCENES, scene_module
 
@@ -95,6 +96,7 @@ def build_parser():
     sweep.add_parser(subparsers)
     tradeoff.add_parser(subparsers)
     stability.add_parser(subparsers)
+    results_doc.add_parser(subparsers)
     return parser
 
 
@@ -104,7 +106,7 @@ def main(argv=None):
     try:
         return {"run": command_run, "compare": compare.command, "perf": perf.command,
                 "sweep": sweep.command, "tradeoff": tradeoff.command,
-                "stability": stability.command}[args.command](args)
+                "stability": stability.command, "results-doc": results_doc.command}[args.command](args)
     except (RuntimeError, ValueError) as err:
         print(f"benchmarks {args.command}: {err}", file=sys.stderr)
         return 1

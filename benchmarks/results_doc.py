@@ -1,0 +1,171 @@
+"""`python -m benchmarks results-doc [--out docs/results.md]`: the measured results page, generated
+from the committed results under benchmarks/results/ so that its numbers cannot drift from them.
+
+Sections: speed against a baseline revision (perf_vs_*/perf_vs_baseline.json), every sweep
+(sweep_*/sweep.json: the drop's period and damping errors against the exact normal mode, the
+square drop's Laplace jump), the comparisons (*/comparison.json: the KH jet's metrics at each run's
+end and the scene's verdict on the paper's claims), and the stability map (stability/stability.json).
+Each table names the file it came from; a result file this page does not know is listed by name.
+"""
+
+import argparse
+import glob
+import json
+import os
+import sys
+
+from .report import markdown_table
+from .run_setup import PACKAGE_DIR, REPO_ROOT
+
+RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
+"""The committed results."""
+DEFAULT_OUT = os.path.join(REPO_ROOT, "docs", "results.md")
+"""Where the page is written."""
+
+SWEEP_COLUMNS = {
+    "oscillating_droplet": (("sigma", "σ"), ("density_ratio", "ρ_d/ρ_o"), ("n_particles", "particles"),
+                            ("period_rel_error", "period vs exact"), ("damping_rel_error", "damping vs exact"),
+                            ("period_lamb_rel_error", "period vs Lamb"), ("periods_fitted", "periods fitted")),
+    "square_droplet": (("n_particles", "particles"), ("pressure_jump_rel_error", "Laplace jump error"),
+                       ("max_spurious_speed", "max spurious speed")),
+}
+"""Scene -> (sweep.json key, column title) of its sweep tables."""
+PERCENT_KEYS = ("period_rel_error", "damping_rel_error", "period_lamb_rel_error", "pressure_jump_rel_error")
+"""Keys shown in per cent."""
+KH_KEYS = (("time_final", "t end (ms)", 1e3), ("uy_noise_gas_final", "gas u_y noise (m/s)", 1.0),
+           ("energy_dissipated_fraction_final", "kinetic energy dissipated", 100.0),
+           ("numerical_dissipation_fraction_final", "numerical remainder (% of K0)", 100.0),
+           ("interface_growth_final", "interface / initial", 1.0), ("fragments_final", "liquid clusters", 1.0))
+"""KH comparison columns: metrics key, title, factor (100: per cent)."""
+
+
+def rel(path):
+    """Path relative to the repository (what the page prints)."""
+    return os.path.relpath(path, REPO_ROOT)
+
+
+def cell(key, value):
+    """One table cell."""
+    if value is None:
+        return "–"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{100 * value:+.2f} %" if key in PERCENT_KEYS else f"{value:.4g}"
+    return str(value)
+
+
+def perf_section(paths):
+    """Markdown lines of the speed comparisons."""
+    lines = []
+    for path in paths:
+        with open(path) as f:
+            d = json.load(f)
+        rev = d.get("revisions", {})
+        machine = d.get("machine") or {}
+        lines += [f"### Speed of {str(rev.get('new', '?'))[:7]} against {str(rev.get('baseline', '?'))[:7]} (`{rel(path)}`)",
+                  "", f"Command: `{d.get('command', '')}`; machine: {machine.get('cpu', '?')}, "
+                  f"{machine.get('cores', '?')} cores; CPU seconds to the same simulated time, medians of "
+                  f"{d.get('pairs', '?')} alternating pairs.", ""]
+        rows = [[c.get("scene"), c.get("method"), c.get("dims"), c.get("N"), c.get("n_particles"),
+                 cell("", c.get("cpu_seconds_baseline_median")), cell("", c.get("cpu_seconds_new_median")),
+                 f"{c.get('ratio_median', float('nan')):.2f} ({c.get('ratio_min', float('nan')):.2f}–"
+                 f"{c.get('ratio_max', float('nan')):.2f})", f"{c.get('load_min', 0):.1f}–{c.get('load_max', 0):.1f}"]
+                for c in d.get("cases", {}).values()]
+        lines += [markdown_table(["scene", "method", "D", "N", "particles", "CPU s baseline", "CPU s new",
+                                  "speed-up (range)", "load average"], rows), ""]
+    return lines
+
+
+def sweep_section(paths):
+    """Markdown lines of every sweep."""
+    lines = []
+    for path in paths:
+        with open(path) as f:
+            d = json.load(f)
+        columns = SWEEP_COLUMNS.get(d.get("scene"))
+        if not columns:
+            continue
+        rows = []
+        for run in d.get("runs", []):
+            status = "unstable" if run.get("unstable") else ("failed" if run.get("error") else "")
+            rows.append([run.get("method", "").upper()] + [cell(k, run.get(k)) for k, _ in columns] + [status])
+        lines += [f"### {d.get('scene')}, {d.get('dims')}D (`{rel(path)}`)", "",
+                  f"Command: `{d.get('command', '')}`", "",
+                  markdown_table(["method"] + [t for _, t in columns] + ["status"], rows), ""]
+    return lines
+
+
+def comparison_section(paths):
+    """Markdown lines of the KH comparisons (final metrics and the scene's verdict)."""
+    lines = []
+    for path in paths:
+        with open(path) as f:
+            d = json.load(f)
+        for block in d.get("blocks", []):
+            if block.get("scene") != "kh_jet":
+                continue
+            rows = [[run["label"]] + [cell("", (run.get("metrics") or {}).get(k) * f
+                                           if isinstance((run.get("metrics") or {}).get(k), (int, float)) else None)
+                                      for k, _, f in KH_KEYS] for run in block.get("runs", [])]
+            lines += [f"### KH jet, {block.get('dims')}D (`{rel(path)}`)", "",
+                      markdown_table(["run"] + [t for _, t, _ in KH_KEYS], rows), ""]
+            for title, header, trows in block.get("tables", []):
+                if title.startswith("Verdict"):
+                    lines += [f"{title}:", "", markdown_table(header, trows), ""]
+    return lines
+
+
+def stability_section(path):
+    """Markdown lines of the stability map's counts per method."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        d = json.load(f)
+    counts = {}
+    for run in d.get("runs", []):
+        ok = run.get("status") == "ok"
+        c = counts.setdefault(run.get("method"), [0, 0])
+        c[0] += ok
+        c[1] += 1
+    rows = [[m.upper(), f"{ok} of {n}"] for m, (ok, n) in sorted(counts.items())]
+    return [f"### Stability map (`{rel(path)}`)", "", f"Command: `{d.get('command', '')}`", "",
+            markdown_table(["method", "stable cases"], rows), ""]
+
+
+def render(results_dir=RESULTS_DIR):
+    """Return the page's Markdown."""
+    perf = sorted(glob.glob(os.path.join(results_dir, "perf_vs_*", "perf_vs_baseline.json")))
+    perf = [p for p in perf if not os.path.dirname(p).endswith("_quick")]
+    sweeps = sorted(glob.glob(os.path.join(results_dir, "sweep_*", "sweep.json")))
+    comparisons = sorted(glob.glob(os.path.join(results_dir, "*", "comparison.json")))
+    lines = ["# Measured results", "",
+             "Generated by `python -m benchmarks results-doc` from the committed files under "
+             "`benchmarks/results/`; do not edit by hand. Each result folder's README says how it was made "
+             "and on which machine.", ""]
+    lines += ["## Speed", ""] + perf_section(perf)
+    lines += ["## Sweeps", ""] + sweep_section(sweeps)
+    lines += ["## Comparisons", ""] + comparison_section(comparisons)
+    lines += ["## Stability", ""] + stability_section(os.path.join(results_dir, "stability", "stability.json"))
+    return "\n".join(lines) + "\n"
+
+
+def add_parser(subparsers):
+    """Add the `results-doc` command."""
+    p = subparsers.add_parser("results-doc", help="write docs/results.md from the committed results")
+    p.add_argument("--out", default=DEFAULT_OUT, help="the page (default docs/results.md)")
+
+
+def command(args):
+    """Write the results page."""
+    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+    with open(args.out, "w") as f:
+        f.write(render())
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    _parser = argparse.ArgumentParser(prog="python -m benchmarks.results_doc")
+    add_parser(_parser.add_subparsers(dest="command", required=True))
+    sys.exit(command(_parser.parse_args(["results-doc"] + sys.argv[1:])))

@@ -1,0 +1,33 @@
+"""docs/results.md is what `python -m benchmarks results-doc` makes of the committed results, so its
+numbers cannot drift from them; every run of every committed sweep has its row."""
+
+import glob
+import json
+import os
+
+from benchmarks import results_doc
+
+
+def test_results_page_is_up_to_date():
+    """The committed page equals a fresh rendering (rerun `python -m benchmarks results-doc` after
+    committing results)."""
+    with open(results_doc.DEFAULT_OUT) as f:
+        assert f.read() == results_doc.render()
+
+
+def test_every_sweep_run_has_a_row(tmp_path):
+    """A synthetic sweep: one row per run, errors in per cent, an unstable run marked so."""
+    folder = tmp_path / "sweep_x"
+    folder.mkdir()
+    runs = [{"method": "mfm", "sigma": 10.0, "density_ratio": 1000.0, "period_rel_error": -0.0123},
+            {"method": "sph", "sigma": 10.0, "density_ratio": 1.0, "period_rel_error": 0.5, "unstable": True}]
+    (folder / "sweep.json").write_text(json.dumps({"scene": "oscillating_droplet", "dims": 2, "command": "c",
+                                                   "runs": runs}))
+    page = results_doc.render(str(tmp_path))
+    assert "| MFM | 10 | 1000 | – | -1.23 % |" in page
+    assert page.count("| SPH |") == 1 and "unstable |" in page
+    committed = glob.glob(os.path.join(results_doc.RESULTS_DIR, "sweep_*", "sweep.json"))
+    total = sum(len(json.load(open(p))["runs"]) for p in committed
+                if json.load(open(p)).get("scene") in results_doc.SWEEP_COLUMNS)
+    fresh = results_doc.render()
+    assert sum(fresh.count(f"| {m} |") for m in ("MFM", "SPH")) >= total
