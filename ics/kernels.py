@@ -3,7 +3,7 @@
 The code's kernel support radius H and the Dehnen & Aly (2012) smoothing scale h
 (h = twice the kernel's standard deviation) are related by H = gamma_K * h.
 The table below holds gamma_K for each KERNEL_FUNCTION number of Config.sh
-(see /work/shared/physics.md).
+(docs/physics.md, section 1).
 """
 
 import numpy as np

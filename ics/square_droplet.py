@@ -46,7 +46,7 @@ _KERNEL_NORM = {
     7: {2: 9.0 / np.pi, 3: 495.0 / (32.0 * np.pi)},
     9: {2: 78.0 / (7.0 * np.pi), 3: 1365.0 / (64.0 * np.pi)},
 }
-"""Normalisation C_d of W = C_d / H**d w(r/H), per kernel and dimension (physics.md)."""
+"""Normalisation C_d of W = C_d / H**d w(r/H), per kernel and dimension (docs/physics.md)."""
 
 
 def kernel_shape(kernel, q):

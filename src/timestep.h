@@ -1,4 +1,4 @@
-/* The time-step criterion, the same for every method (physics.md):
+/* The time-step criterion, the same for every method (docs/physics.md, section 6):
  *   acoustic      dt <= C h / (c + |u|)
  *   viscous       dt <= 0.125 h^2 / nu
  *   acceleration  dt <= 0.25 sqrt(h / |a|)

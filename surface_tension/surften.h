@@ -1,5 +1,5 @@
 /* Surface tension of Adami, Hu & Adams (2010), as in Wicker et al. eqs. (9)-(14)
- * with the two fixes of physics.md, for either hydro method.
+ * with the fixes of docs/physics.md (section 5), for either hydro method.
  *
  * Gradient loop (after the density loop, so every rho is known):
  *   colour gradient  grad c_i = (1/V_i) sum_j (V_i^2 + V_j^2) c~_ij grad_i W_ij      (11)
@@ -11,12 +11,12 @@
  *                      G_i = sum_j (n_i - phi_ij n_j) (x) grad_i W_ij V_j
  *                      M_i = sum_j (x_j - x_i) (x) grad_i W_ij V_j    (symmetric, = I for a full support)
  *                      kappa_i = -tr(M_i^-1 G_i)
- *                    and where M_i is ill-conditioned Adami's eq. 20 in physics.md's form,
+ *                    and where M_i is ill-conditioned Adami's eq. 20 with its |r_ij| (docs/physics.md),
  *                      kappa_i = -d tr(G_i) / tr(M_i)
  *                              = -d sum_j (n_i - phi n_j).grad_i W_ij V_j / sum_j |r_ij| |grad_i W_ij| V_j
  *   force/volume     F_i = -sigma kappa_i grad c_i,  acceleration F_i / rho_i          (9)
  *
- * Two departures from the letter of physics.md, both measured on static particle
+ * Two departures from the letter of Adami's formulas, both measured on static particle
  * sets (rings of particles around a circle, R/dx = 24, WC4, h/dx = 1.5; see
  * tests/unit/st_curvature.c):
  *   - Eq. 20's scalar normalisation tr(M)/d is exact only where the neighbours with a

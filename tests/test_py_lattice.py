@@ -23,7 +23,7 @@ def test_lattice_density(dims, n):
 @pytest.mark.parametrize("kernel, dims, gamma", [(7, 2, 2.171), (7, 3, 2.208), (3, 2, 1.778),
                                                  (6, 3, 1.936), (9, 2, 2.415)])
 def test_support_radius(kernel, dims, gamma):
-    """H = gamma_K * (h/dx) * dx from the physics.md table."""
+    """H = gamma_K * (h/dx) * dx from the table of docs/physics.md, section 1."""
     assert support_over_h(kernel, dims) == gamma
     p = lattice(10, dims, 1.0, 1.0, 2.0, kernel)
     assert p.H[0] == pytest.approx(gamma * 2.0 * 0.1, rel=1e-14)
