@@ -1,4 +1,5 @@
-"""Readers and analyses of mfmsph output (snapshots and logs)."""
+"""Readers and analyses of mfmsph output (snapshots and logs).
 
-ANALYSES = ("shear_wave", "sound_wave", "kh_jet", "square_droplet", "oscillating_droplet")
-"""Scenes `python -m analysis SCENE RUN_DIR` analyses (analysis/__main__.py maps them to modules)."""
+The scenes are those of the one registry, ics.SCENES; `python -m analysis SCENE RUN_DIR` maps each
+to its analysis module (analysis/__main__.py).
+"""

@@ -1,13 +1,16 @@
 """Initial conditions for mfmsph (GIZMO HDF5).
 
 Each scene is a module `ics/<scene>.py` with `make(N, dims, hdx, kernel)`
-returning `ics.particles.Particles` and a `DEFAULT_N`; list it in SCENES.
+returning `ics.particles.Particles` and a `DEFAULT_N`; list it in SCENES (the scene registry
+of every command line).
 """
 
 import importlib
 
-SCENES = ("shear_wave", "sound_wave", "kh_jet")
-"""Names of the scene modules in this package."""
+SCENES = ("shear_wave", "sound_wave", "square_droplet", "oscillating_droplet", "kh_jet")
+"""The scenes: the one registry. Each has its IC module here (make, DEFAULT_N), its analysis in
+analysis/ and its benchmark definition in benchmarks/scenes/; `python -m ics`, `python -m analysis`
+and `python -m benchmarks` all take their scene list from this tuple (tests/test_scene_registry.py)."""
 
 
 def scene_module(name):

@@ -9,8 +9,7 @@ Each module defines DEFAULT_N, DEFAULT_TMAX, and
 
 import importlib
 
-SCENES = ("shear_wave", "sound_wave", "square_droplet", "oscillating_droplet", "kh_jet")
-"""Names of the scene modules in this package."""
+from ics import SCENES  # noqa: F401 - the one scene registry (ics/__init__.py)
 
 
 def scene_module(name):
