@@ -69,7 +69,8 @@ exceeds EXP_SCALE_FROM at the starting guess and kept fixed through the root sea
 column's factor may not switch between iterations). The root is found from Lamb's inviscid
 frequency by a complex secant iteration (scipy.optimize.newton), then by a real 2D
 Powell hybrid on (Re, Im) (scipy.optimize.root), then by continuation from near-inviscid,
-near-incompressible fluids to the given ones; if all fail, the error lists what each tried.
+near-incompressible fluids to the given ones (steps shortened where the root is lost); if all
+fail, the error lists what each tried.
 """
 
 import argparse
@@ -314,10 +315,13 @@ class Dispersion:
 # ---------------------------------------------------------------- root search
 
 def _lamb_guess(D):
-    """Starting point: Lamb's frequency with the free drop's (and outer fluid's) small-nu damping."""
+    """Starting point: Lamb's frequency with the free drop's small-nu damping times the drop's share
+    of the mode's inertia (rho_i / (rho_i + rho_o) in 2D; the outer fluid carries the rest)."""
     rho_o = D.outer.rho if D.outer is not None else 0.0
     w = lamb_omega(D.n, D.dims, D.R, D.sigma, D.inner.rho, rho_o)
-    lam = free_drop_damping(D.n, D.dims, D.R, D.inner.nu) if D.viscous else 0.0
+    share = D.inner.rho / (D.inner.rho + rho_o) if D.dims == 2 else \
+        (D.n + 1) * D.inner.rho / ((D.n + 1) * D.inner.rho + D.n * rho_o)
+    lam = share * free_drop_damping(D.n, D.dims, D.R, D.inner.nu) if D.viscous else 0.0
     return complex(-min(lam, 0.5 * w), w)
 
 
@@ -358,14 +362,28 @@ def _hybrid(D, s0):
     return complex(sol.x[0], sol.x[1]) * w
 
 
-def _continuation(D, s0, steps=24):
-    """Secant along viscosities and 1/c^2 scaled by t from 1e-6 to 1, each from the last root."""
-    s = s0
-    for t in np.geomspace(1e-6, 1.0, steps):
-        Dt = D.with_scale(float(t))
-        s = _secant(Dt, s)
-        if _accept(Dt, s, s0) is not None:
-            raise RuntimeError(f"lost the root at scale t = {t:.3g}: {_accept(Dt, s, s0)}")
+def _continuation(D, s0, t0=1e-6, factor=10.0 ** 0.25, halvings=8):
+    """Secant along viscosities and 1/c^2 scaled by t from t0 to 1, each step from the last root;
+    a step whose root is lost is retried shorter (its log-factor halved, up to `halvings` times)."""
+    s, t = s0, t0
+    Dt = D.with_scale(t)
+    s = _secant(Dt, s)
+    while t < 1.0:
+        f = factor
+        for _ in range(halvings + 1):
+            t_next = min(1.0, t * f)
+            Dn = D.with_scale(t_next)
+            try:
+                s_next = _secant(Dn, s)
+                why = _accept(Dn, s_next, s)
+            except (RuntimeError, ArithmeticError) as err:
+                why = str(err)
+            if why is None:
+                break
+            f = math.sqrt(f)
+        else:
+            raise RuntimeError(f"lost the root at scale t = {t:.3g} (s = {s:.6g}): {why}")
+        s, t = s_next, t_next
     return s
 
 

@@ -145,3 +145,15 @@ def test_command_line_prints_the_mode(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["period"] == pytest.approx(out["period_lamb"], rel=1e-10)
     assert out["period_lamb"] == pytest.approx(2 * math.pi / nm.lamb_omega(2, 2, R, SIGMA, 1.0, 0.5), rel=1e-12)
+
+
+def test_equal_densities_low_sigma_is_found():
+    """Density ratio 1, sigma = 1, viscosity ratio 100 (the density-ratio sweep's lowest corner):
+    the secant from Lamb's guess runs off, continuation finds the root; it is the same as the
+    root reached by hand along fine steps of the viscosity (-2.1968 + 18.4334i, incompressible)."""
+    R1 = 0.20046601490203664
+    mode = nm.normal_mode(2, 2, R1, 1.0, nm.Fluid(1.0054651319259107, 0.05), nm.Fluid(1.0, 0.0005))
+    assert mode.s == pytest.approx(complex(-2.196766189356, 18.433370885141), rel=1e-9)
+    comp = nm.normal_mode(2, 2, R1, 1.0, nm.Fluid(1.0054651319259107, 0.05, 30.4945548603),
+                          nm.Fluid(1.0, 0.0005, 11.3389341903))
+    assert comp.omega < mode.omega  # compressibility lengthens the period here too
