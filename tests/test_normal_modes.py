@@ -149,7 +149,7 @@ def test_command_line_prints_the_mode(capsys):
 
 def test_equal_densities_low_sigma_is_found():
     """Density ratio 1, sigma = 1, viscosity ratio 100 (the density-ratio sweep's lowest corner):
-    the secant from Lamb's guess runs off, continuation finds the root; it is the same as the
+    the root search holds (the first of its methods may run off); the root is the one
     root reached by hand along fine steps of the viscosity (-2.1968 + 18.4334i, incompressible)."""
     R1 = 0.20046601490203664
     mode = nm.normal_mode(2, 2, R1, 1.0, nm.Fluid(1.0054651319259107, 0.05), nm.Fluid(1.0, 0.0005))
