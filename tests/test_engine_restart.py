@@ -125,18 +125,23 @@ def test_kill_after_periodic_restart_then_resume_is_bitwise(tmp_path, reference)
     assert np.array_equal(cons[:, 0], np.arange(len(cons)))
 
 
-def test_restart_needs_same_rank_count(tmp_path, time_limit):
-    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=time_limit)
-    assert proc.returncode == 0
+EARLY_STOP = 1e-6
+"""TimeLimitCPU that stops a run after its first step whatever the machine's speed (tests that
+need restart files but not a resume part-way, so they cannot miss them on a loaded machine)."""
+
+
+def test_restart_needs_same_rank_count(tmp_path):
+    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=EARLY_STOP)
+    assert proc.returncode == 0 and (out / "restartfiles" / "restart.1").exists()
     proc = mpirun(3, binary("sph2d"), tmp_path / "params.txt", 1, timeout=600)
     assert proc.returncode == 1
     assert "restart" in proc.stderr
 
 
-def test_restart_of_another_format_is_refused(tmp_path, time_limit):
+def test_restart_of_another_format_is_refused(tmp_path):
     """A restart file of an older layout (its magic's format digit differs) is refused
     naming both formats, instead of being read into the wrong fields."""
-    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=time_limit)
+    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=EARLY_STOP)
     assert proc.returncode == 0
     for rank in (0, 1):
         path = out / "restartfiles" / f"restart.{rank}"
