@@ -42,6 +42,13 @@ CORE_SHARE_MIN = 0.8
 """A run whose CPU seconds are below this share of wall seconds x ranks did not get its cores."""
 LOAD_PER_CORE_MAX = 1.0
 """Load average per core above which the report warns that timings were taken on a loaded machine."""
+KE_NOTES = {
+    "oscillating_droplet": "The drop's early peak above E_kin(0) is the IC relaxing, not the n = 2 mode: the lattice "
+                           "drop's staircase interface turns surface energy into particle motion within a few hundredths "
+                           "of a period (below about 3600 particles more than the mode holds, README 'What the "
+                           "methods do'); the period fit starts after it.",
+}
+"""Scene -> what its kinetic-energy curve shows besides dissipation (added to the figure's caption)."""
 TIME_UNITS = {"kh_jet": ("ms", 1e3)}
 """Scene -> (time unit, factor from code time) of its figures; other scenes use code time."""
 
@@ -122,6 +129,7 @@ def fig_kinetic_energy(runs, path):
     scenes = {(m or {}).get("scene") for _, _, m in runs}
     unit, factor = next((TIME_UNITS[s] for s in scenes if s in TIME_UNITS), ("code units", 1.0))
     fig, ax = plt.subplots(figsize=(6.0, 3.6))
+    peaks = []
     for label, outdir, _ in runs:
         try:
             table = read_conservation(outdir)
@@ -130,6 +138,9 @@ def fig_kinetic_energy(runs, path):
         e = table["kinetic_energy"]
         if len(e) and e[0] > 0:
             ax.plot(table["time"] * factor, e / e[0], label=label, lw=1.2)
+            k = int(e.argmax())
+            if e[k] > 1.05 * e[0]:
+                peaks.append(f"{label}: {e[k] / e[0]:.2g} E_kin(0) at t = {table['time'][k] * factor:.3g}")
     ax.set_xlabel(f"t ({unit})")
     ax.set_ylabel(r"$E_{kin}(t) / E_{kin}(0)$")
     ax.grid(alpha=0.3)
@@ -138,8 +149,12 @@ def fig_kinetic_energy(runs, path):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
-    return ("Total kinetic energy against time (conservation.txt, every step): what falls is "
-            "dissipated by viscosity and the scheme.", path)
+    caption = (f"Total kinetic energy against time in {unit} (conservation.txt, every step): what falls is "
+               "dissipated by viscosity and the scheme.")
+    if peaks:
+        caption += " Peak above the start: " + "; ".join(peaks) + "."
+    notes = [KE_NOTES[s] for s in sorted(s for s in scenes if s in KE_NOTES)]
+    return (" ".join([caption] + notes), path)
 
 
 # ---------------------------------------------------------------- tables

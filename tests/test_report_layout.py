@@ -82,3 +82,18 @@ def test_no_absolute_paths_of_the_repository(tmp_path):
         assert REPO_ROOT not in text and "/somewhere/else/checkout" not in text
         assert "benchmarks/results/runs/compare/x/ics/ic.hdf5" in text and "make -C . CONFIG=" in text
     assert "data:image/png;base64," in report.render_html(rec, str(tmp_path))
+
+
+def test_kinetic_energy_caption_names_the_peak_and_its_cause(tmp_path):
+    """A drop whose kinetic energy rises above its start gets the peak and the explanation in the
+    caption; the KH jet's figure is in ms."""
+    out = tmp_path / "out"
+    out.mkdir()
+    rows = "".join(f"{k} {t} 0.001 1 0 0 0 {e} 0\n" for k, (t, e) in enumerate([(0.0, 1.0), (0.004, 2.5), (0.05, 0.1)]))
+    (out / "conservation.txt").write_text("# step time dt mass momentum_x momentum_y momentum_z kinetic_energy "
+                                          "sum_m_abs_u\n" + rows)
+    caption, _ = report.fig_kinetic_energy([("MFM", str(out), {"scene": "oscillating_droplet"})],
+                                           str(tmp_path / "ke.png"))
+    assert "MFM: 2.5 E_kin(0) at t = 0.004" in caption and "staircase interface" in caption
+    caption, _ = report.fig_kinetic_energy([("MFM", str(out), {"scene": "kh_jet"})], str(tmp_path / "ke2.png"))
+    assert "in ms" in caption and "staircase" not in caption and "at t = 4" in caption
