@@ -286,12 +286,12 @@ def verdict_rows(record):
             elif len(scored) == 1:
                 sentence = "the only run with this metric"
             elif run is best[1]:
-                sentence = f"smallest {'|error|' if relative else 'value'} of the {scene} runs"
+                sentence = f"smallest {'error' if relative else 'value'} of the {scene} runs"
             else:
                 ratio = abs(value) / best[0] if best[0] > 0 else float("inf")
                 best_cpu = (best[1]["metrics"] or {}).get("cpu_seconds")
                 cost = f", at {cpu / best_cpu:.2g}x its CPU seconds" if cpu and best_cpu else ""
-                sentence = f"{ratio:.2g}x the {'|error|' if relative else 'value'} of {best[1]['label']}{cost}"
+                sentence = f"{ratio:.2g}x the {'error' if relative else 'value'} of {best[1]['label']}{cost}"
             first = run is runs[0]
             rows.append([(f"{scene}: {what}" if key else scene) if first else "", run["label"], _value_text(value, relative), cpu,
                          m.get("updates_per_cpu_second"), sentence, "; ".join(run_flags(scene, m)) or None])

@@ -60,8 +60,8 @@ def test_order_verdict_figures_tables_provenance(tmp_path):
 def test_verdict_compares_runs_and_flags_them(tmp_path):
     header, rows = report.verdict_rows(record(tmp_path, [0.1, 0.2, 0.3]))
     by_run = {row[1]: dict(zip(header, row)) for row in rows}
-    assert by_run["MFM"]["value"] == "+2.00 %" and by_run["MFM"]["verdict"].startswith("smallest |error|")
-    assert by_run["SPH"]["verdict"] == "5x the |error| of MFM, at 0.5x its CPU seconds"
+    assert by_run["MFM"]["value"] == "+2.00 %" and by_run["MFM"]["verdict"].startswith("smallest error")
+    assert by_run["SPH"]["verdict"] == "5x the error of MFM, at 0.5x its CPU seconds"
     assert by_run["MFM"]["flags"] is None  # 100 CPU s in 51 s on 2 ranks: 98 % of its cores
     assert "50 % of its cores" in by_run["SPH"]["flags"]
     assert "2304 particles" in by_run["SPH small"]["flags"] and "no period measurement" in by_run["SPH small"]["flags"]
