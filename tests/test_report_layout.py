@@ -60,8 +60,8 @@ def test_order_verdict_figures_tables_provenance(tmp_path):
 def test_verdict_compares_runs_and_flags_them(tmp_path):
     header, rows = report.verdict_rows(record(tmp_path, [0.1, 0.2, 0.3]))
     by_run = {row[1]: dict(zip(header, row)) for row in rows}
-    assert by_run["MFM"]["value"] == "+2.00 %" and by_run["MFM"]["verdict"].startswith("smallest |error|")
-    assert by_run["SPH"]["verdict"] == "5x the |error| of MFM, at 0.5x its CPU seconds"
+    assert by_run["MFM"]["value"] == "+2.00 %" and by_run["MFM"]["verdict"].startswith("smallest error")
+    assert by_run["SPH"]["verdict"] == "5x the error of MFM, at 0.5x its CPU seconds"
     assert by_run["MFM"]["flags"] is None  # 100 CPU s in 51 s on 2 ranks: 98 % of its cores
     assert "50 % of its cores" in by_run["SPH"]["flags"]
     assert "2304 particles" in by_run["SPH small"]["flags"] and "no period measurement" in by_run["SPH small"]["flags"]
@@ -82,3 +82,18 @@ def test_no_absolute_paths_of_the_repository(tmp_path):
         assert REPO_ROOT not in text and "/somewhere/else/checkout" not in text
         assert "benchmarks/results/runs/compare/x/ics/ic.hdf5" in text and "make -C . CONFIG=" in text
     assert "data:image/png;base64," in report.render_html(rec, str(tmp_path))
+
+
+def test_kinetic_energy_caption_names_the_peak_and_its_cause(tmp_path):
+    """A drop whose kinetic energy rises above its start gets the peak and the explanation in the
+    caption; the KH jet's figure is in ms."""
+    out = tmp_path / "out"
+    out.mkdir()
+    rows = "".join(f"{k} {t} 0.001 1 0 0 0 {e} 0\n" for k, (t, e) in enumerate([(0.0, 1.0), (0.004, 2.5), (0.05, 0.1)]))
+    (out / "conservation.txt").write_text("# step time dt mass momentum_x momentum_y momentum_z kinetic_energy "
+                                          "sum_m_abs_u\n" + rows)
+    caption, _ = report.fig_kinetic_energy([("MFM", str(out), {"scene": "oscillating_droplet"})],
+                                           str(tmp_path / "ke.png"))
+    assert "MFM: 2.5 E_kin(0) at t = 0.004" in caption and "staircase interface" in caption
+    caption, _ = report.fig_kinetic_energy([("MFM", str(out), {"scene": "kh_jet"})], str(tmp_path / "ke2.png"))
+    assert "in ms" in caption and "staircase" not in caption and "at t = 4" in caption
