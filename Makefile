@@ -109,7 +109,8 @@ test: venv
 	$(PY) -m pytest -q tests
 
 # Small MFM-vs-SPH comparison (2D kh_jet and the oscillating droplet; benchmarks/presets.py
-# 'small'), about 10 minutes on 2 cores; prints where report.html and report.md are.
+# 'small'; estimated 0.21 CPU hours, README.md says what it took); prints where report.html and
+# report.md are.
 compare: venv
 	$(PY) -m benchmarks compare --preset small --force --out benchmarks/results/compare_small
 
