@@ -55,12 +55,17 @@ def cell(key, value):
     return str(value)
 
 
+def loaded(paths):
+    """Yield (path, parsed JSON) of each result file."""
+    for path in paths:
+        with open(path) as f:
+            yield path, json.load(f)
+
+
 def perf_section(paths):
     """Markdown lines of the speed comparisons."""
     lines = []
-    for path in paths:
-        with open(path) as f:
-            d = json.load(f)
+    for path, d in loaded(paths):
         rev = d.get("revisions", {})
         machine = d.get("machine") or {}
         lines += [f"### Speed of {str(rev.get('new', '?'))[:7]} against {str(rev.get('baseline', '?'))[:7]} (`{rel(path)}`)",
@@ -80,9 +85,7 @@ def perf_section(paths):
 def sweep_section(paths):
     """Markdown lines of every sweep."""
     lines = []
-    for path in paths:
-        with open(path) as f:
-            d = json.load(f)
+    for path, d in loaded(paths):
         columns = SWEEP_COLUMNS.get(d.get("scene"))
         if not columns:
             continue
@@ -99,9 +102,7 @@ def sweep_section(paths):
 def comparison_section(paths):
     """Markdown lines of the KH comparisons (final metrics and the scene's verdict)."""
     lines = []
-    for path in paths:
-        with open(path) as f:
-            d = json.load(f)
+    for path, d in loaded(paths):
         for block in d.get("blocks", []):
             if block.get("scene") != "kh_jet":
                 continue
