@@ -18,7 +18,7 @@ zero or they are within 1e-9 of each other). An interval whose end rates differ 
 RATE_RESOLVED_RATIO is "unresolved": its rate changes on a time scale shorter than the snapshot
 spacing (the KH jet's initial liquid shear layer relaxes in alpha^2 / nu_l ~ 15 us) and its
 viscous integral is not to be trusted; the totals are given over all intervals and over the
-resolved tail (from the end of the last unresolved interval). Everything is per metre of depth
+resolved intervals alone. Everything is per metre of depth
 in 2D (J/m).
 
 Viscous dissipation rate Phi_visc = sum_i V_i 2 mu_i S_i : S_i, S = (grad u + grad u^T)/2 at
@@ -36,6 +36,10 @@ Elastic energy: with p = p0 + B [(rho/rho0)^gamma - 1], a parcel's work against 
 does no net work in a periodic box of fixed volume) is e(rho) = integral_rho0^rho (p - p0)/r^2 dr
         = B [ (rho^(gamma-1) - rho0^(gamma-1)) / ((gamma - 1) rho0^gamma) + 1/rho - 1/rho0 ],
 and B [ln(rho/rho0)/rho0 + 1/rho - 1/rho0] for gamma = 1.
+
+A particle whose same-phase neighbours do not span the space (a solitary particle of a fragment,
+a one-particle-wide ligament) has no gradient estimate: its strain counts as zero, and the number
+of such particles is given per snapshot (`particles_without_gradient`).
 
 Regions: each particle is "liquid" or "gas" (its CompositionType: phase 0 or 1) or in the
 "interface" band (a particle with a particle of another phase within the kernel support of the
@@ -63,6 +67,8 @@ KERNEL = 7
 """Wendland C4, the kernel of the gradient estimate."""
 GRADIENT_HDX = 1.5
 """h/dx of the gradient estimate (dx from the particle count: dx = L / n**(1/d))."""
+SINGULAR_DET = 1e-6
+"""A particle's geometric matrix with |det| below this times (trace/d)^d has no gradient estimate."""
 RATE_RESOLVED_RATIO = 1.5
 """An interval whose end-point dissipation rates differ by more than this factor is unresolved."""
 REGIONS = ("liquid", "gas", "interface")
@@ -100,7 +106,8 @@ def elastic_energy_density(rho, rho0, B, gamma):
 
 
 def velocity_gradients(pos, vel, volume, box_size, H, dims, phase=None):
-    """Return (grad u (n, dims, dims) with [i, a, b] = d u_a / d x_b, all pairs (i, j)).
+    """Return (grad u (n, dims, dims) with [i, a, b] = d u_a / d x_b, all pairs (i, j), the number
+    of particles without an estimate (their grad u is zero)).
 
     The corrected kernel gradient of the module docstring with support radius H; with
     `phase`, each particle's sums run over the particles of its own phase only (one-sided at
@@ -124,7 +131,14 @@ def velocity_gradients(pos, vel, volume, box_size, H, dims, phase=None):
             geo[:, a, b] = np.bincount(i, volume[j] * g, n) + np.bincount(j, volume[i] * g, n)
             f = du[:, a] * gw[:, b]
             num[:, a, b] = np.bincount(i, volume[j] * f, n) + np.bincount(j, volume[i] * f, n)
-    return num @ np.linalg.inv(geo), (i_all, j_all)
+    # a particle whose same-phase neighbours do not span the space (a solitary droplet particle,
+    # a one-particle-wide ligament) has no gradient estimate: its strain is left zero and counted
+    scale = np.trace(geo, axis1=1, axis2=2) / dims
+    det = np.linalg.det(geo)
+    good = np.abs(det) > SINGULAR_DET * np.abs(scale) ** dims
+    grad = np.zeros_like(num)
+    grad[good] = num[good] @ np.linalg.inv(geo[good])
+    return grad, (i_all, j_all), int(np.count_nonzero(~good))
 
 
 def interface_band(phase, pairs, n):
@@ -156,7 +170,7 @@ def snapshot_energies(snap, dims, params, interface=None):
     volume = m / rho
     dx = snap["box_size"] / len(m) ** (1.0 / dims)
     H = support_over_h(KERNEL, dims) * GRADIENT_HDX * dx
-    grad, pairs = velocity_gradients(pos, vel, volume, snap["box_size"], H, dims, phase)
+    grad, pairs, without = velocity_gradients(pos, vel, volume, snap["box_size"], H, dims, phase)
     S = 0.5 * (grad + np.transpose(grad, (0, 2, 1)))
     phi = 2.0 * mu[phase] * np.einsum("iab,iab->i", S, S) * volume
     ke = 0.5 * m * np.sum(vel * vel, axis=1)
@@ -171,6 +185,7 @@ def snapshot_energies(snap, dims, params, interface=None):
         "viscous_rate": float(np.sum(phi)),
         "viscous_rate_by_region": {k: float(np.sum(phi[v])) for k, v in masks.items()},
         "div_u_rms": float(np.sqrt(np.mean(div * div))),
+        "particles_without_gradient": without,
         "gradient_h": GRADIENT_HDX * dx,
     }
 
@@ -215,7 +230,7 @@ def budget(rows):
             "resolved": resolved(a["viscous_rate"], b["viscous_rate"]),
         })
     unresolved = [k for k, iv in enumerate(intervals) if not iv["resolved"]]
-    tail = intervals[unresolved[-1] + 1:] if unresolved else intervals
+    tail = [iv for iv in intervals if iv["resolved"]]
     keys = ("kinetic_lost", "elastic_change", "surface_change", "viscous", "numerical")
     total = {key: float(sum(iv[key] for iv in intervals)) for key in keys}
     total_region = {r: float(sum(iv["viscous_by_region"][r] for iv in intervals)) for r in REGIONS}
@@ -225,7 +240,7 @@ def budget(rows):
         "totals": total,
         "viscous_by_region": total_region,
         "unresolved_intervals": len(unresolved),
-        "resolved_from": tail[0]["t_start"] if tail else None,
+        "first_resolved": tail[0]["t_start"] if tail else None,
         "totals_resolved": {key: float(sum(iv[key] for iv in tail)) for key in keys},
     }
     scale = k0 if k0 > 0 else 1.0

@@ -52,12 +52,28 @@ def test_gradient_exact_for_linear_field_and_zero_for_translation():
     vel = pos @ A.T + np.array([2.0, -1.0])
     volume = np.full(len(pos), dx * dx)
     H = support_over_h(7, 2) * 1.5 * dx
-    grad, _ = eb.velocity_gradients(pos, vel, volume, 10.0, H, 2)  # big box: no periodic images
+    grad, _, without = eb.velocity_gradients(pos, vel, volume, 10.0, H, 2)  # big box: no periodic images
+    assert without == 0
     interior = np.all((pos > H + dx) & (pos < 1.0 - H - dx), axis=1)
     assert interior.sum() > 100
     assert np.max(np.abs(grad[interior] - A)) < 1e-12
     snap = snapshot(pos, np.tile([3.0, -4.0], (len(pos), 1)), 1.0)
     assert eb.snapshot_energies(snap, 2, PARAMS)["viscous_rate"] < 1e-20
+
+
+def test_particle_without_same_phase_neighbours_has_no_strain():
+    """A solitary particle of phase 1 in a lattice of phase 0: no gradient estimate (counted), zero
+    strain, and the others' gradients are still exact."""
+    pos, dx = lattice(16)
+    phase = np.zeros(len(pos), int)
+    phase[100] = 1
+    A = np.array([[0.0, 1.0], [0.0, 0.0]])
+    vel = pos @ A.T
+    H = support_over_h(7, 2) * 1.5 * dx
+    grad, _, without = eb.velocity_gradients(pos, vel, np.full(len(pos), dx * dx), 10.0, H, 2, phase)
+    assert without == 1 and np.all(grad[100] == 0.0)
+    interior = np.all((pos > H + dx) & (pos < 1.0 - H - dx), axis=1) & (phase == 0)
+    assert np.max(np.abs(grad[interior] - A)) < 1e-12
 
 
 def test_shear_wave_dissipation_rate():
@@ -103,7 +119,7 @@ def test_budget_bookkeeping_and_exponential_rule():
     assert abs(out["viscous_by_region"]["liquid"] - exact) < 1e-12
     assert abs(out["totals"]["numerical"] - (2.0 - 0.02 - 0.2 - exact)) < 1e-12
     assert abs(out["numerical_dissipation_fraction_final"] - out["totals"]["numerical"] / 10.0) < 1e-15
-    assert out["unresolved_intervals"] == 0 and out["resolved_from"] == 0.0
+    assert out["unresolved_intervals"] == 0 and out["first_resolved"] == 0.0
     rows[1]["viscous_rate"] = 50.0  # a spike the snapshots cannot resolve
     assert eb.budget(rows)["unresolved_intervals"] == 2
 
