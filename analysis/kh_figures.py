@@ -34,14 +34,16 @@ FIGURE_TIMES = tuple(t for t in OUTPUT_TIMES if t != 1.0e-3)
 
 
 def figure_times(runs, count=3):
-    """Return the snapshot times to show: the paper's figure times every run reached, else
-    `count` times evenly spread to the shortest run's end (nearest snapshots are drawn)."""
+    """Return the snapshot times to show: the paper's figure times every run reached, else the
+    shortest run's snapshots nearest to `count` times evenly spread to its end."""
     ends = [metrics["series"]["time"] for _, _, metrics in runs]
     shared = [t for t in FIGURE_TIMES if all(np.min(np.abs(np.asarray(s) - t)) < 1e-3 * t + 1e-9 for s in ends)]
     if shared:
         return shared
-    t_end = min(s[-1] for s in ends)
-    return [t_end * (k + 1) / count for k in range(count)]
+    shortest = np.asarray(min(ends, key=lambda s: s[-1]))
+    targets = [shortest[-1] * (k + 1) / count for k in range(count)]
+    # the snapshot times themselves, so that captions say what the panels show
+    return [float(shortest[int(np.argmin(np.abs(shortest - t)))]) for t in targets]
 
 
 def snapshot_at(outdir, metrics, t):

@@ -47,3 +47,13 @@ def test_verdict_judges_each_claim_by_its_number():
     # without the second N the convergence claim is undecided and says what is missing
     _, _, rows = kh_jet.verdict(runs[:2])
     assert rows[-1][2] == "undecided" and "two N" in rows[-1][3]
+
+
+def test_figure_times_are_snapshot_times():
+    """A run short of the paper's times: the panels' times are snapshots of the run, so the captions
+    (which print these times) say what the panels show."""
+    from analysis.kh_figures import figure_times
+
+    times = [k * 0.0125e-3 for k in range(9)]  # 0.1 ms in 8 intervals, as make compare writes them
+    chosen = figure_times([("run", None, {"series": {"time": times}})])
+    assert chosen == [times[3], times[5], times[8]]
