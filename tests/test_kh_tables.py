@@ -57,3 +57,14 @@ def test_figure_times_are_snapshot_times():
     times = [k * 0.0125e-3 for k in range(9)]  # 0.1 ms in 8 intervals, as make compare writes them
     chosen = figure_times([("run", None, {"series": {"time": times}})])
     assert chosen == [times[3], times[5], times[8]]
+
+
+def test_verdict_calls_a_near_equality_a_tie():
+    """5.71 % against 5.72 % dissipated decides nothing: 'tie', not 'holds'."""
+    runs = [(m["method"], None, m) for m in (jet_metrics("mfm", 100, 1.5, 0.03, 0.0571, 2.05, 2.71e4),
+                                             jet_metrics("sph", 100, 1.5, 0.49, 0.0572, 2.33, 2.75e4))]
+    _, _, rows = kh_jet.verdict(runs)
+    verdicts = {row[0].split(" (")[0]: row[2] for row in rows}
+    assert verdicts["MFM is less dissipative"] == "tie"
+    assert verdicts["SPH's early growth is faster"] == "tie"
+    assert verdicts["MFM is less noisy"] == "holds"

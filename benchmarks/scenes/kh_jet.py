@@ -196,9 +196,21 @@ def _fastest_mode(m):
     return max(rates, key=lambda kr: kr[1]) if rates else (None, None)
 
 
+TIE_FRACTION = 0.05
+"""Two numbers within this fraction of the larger decide no claim: the verdict says 'tie'."""
+
+
+def _judge(better, a, b):
+    """'holds' if a < b (better=True means a smaller a supports the claim), 'fails' if not, 'tie'
+    within TIE_FRACTION of the larger magnitude."""
+    if abs(a - b) <= TIE_FRACTION * max(abs(a), abs(b)):
+        return "tie"
+    return "holds" if (a < b) == better else "fails"
+
+
 def verdict(runs):
     """Return (title, header, rows): each claim of the paper (section IV) judged on the runs, with
-    the number that decides it. Pairs MFM and SPH runs of the same N at h/dx 1.5; a claim without
+    the number that decides it ('tie' where the two numbers are within TIE_FRACTION). Pairs MFM and SPH runs of the same N at h/dx 1.5; a claim without
     the runs it needs says which are missing. runs: list of (label, outdir, metrics)."""
     by = {}
     for _, _, m in runs:
@@ -214,7 +226,7 @@ def verdict(runs):
         tag = f"N = {N}, t = {when}"
         nm, ns = _at(mfm, when, "uy_noise_gas"), _at(sph, when, "uy_noise_gas")
         if nm and ns:
-            rows.append(["MFM is less noisy (gas u_y about its smoothed field)", tag, "holds" if nm < ns else "fails",
+            rows.append(["MFM is less noisy (gas u_y about its smoothed field)", tag, _judge(True, nm, ns),
                          f"MFM {nm:.3g} m/s, SPH {ns:.3g} m/s: SPH/MFM = {ns / nm:.3g}"])
         dm, ds = _at(mfm, when, "energy_dissipated_fraction"), _at(sph, when, "energy_dissipated_fraction")
         if dm is not None and ds is not None:
@@ -224,17 +236,17 @@ def verdict(runs):
                 extra = (f"; numerical remainder over the run MFM {mfm['numerical_dissipation_fraction_final']:+.2%}, "
                          f"SPH {sph['numerical_dissipation_fraction_final']:+.2%}, physical viscous MFM "
                          f"{mfm['viscous_dissipation_fraction_final']:.2%}, SPH {sph['viscous_dissipation_fraction_final']:.2%}")
-            rows.append(["MFM is less dissipative", tag, "holds" if dm < ds else "fails",
+            rows.append(["MFM is less dissipative", tag, _judge(True, dm, ds),
                          f"kinetic energy dissipated MFM {dm:.2%}, SPH {ds:.2%}{extra}"])
         im, is_ = _at(mfm, when, "interface"), _at(sph, when, "interface")
         if im and is_ and mfm.get("interface_initial") and sph.get("interface_initial"):
             gm, gs = im / mfm["interface_initial"], is_ / sph["interface_initial"]
             rows.append(["MFM forms longer, more delicate ligaments (interface growth)", tag,
-                         "holds" if gm > gs else "fails", f"interface / initial MFM {gm:.3g}, SPH {gs:.3g}"])
+                         _judge(False, gm, gs), f"interface / initial MFM {gm:.3g}, SPH {gs:.3g}"])
         km, rm = _fastest_mode(mfm)
         ks, rs = _fastest_mode(sph)
         if rm is not None and rs is not None:
-            rows.append(["SPH's early growth is faster", f"N = {N}, linear phase", "holds" if rs > rm else "fails",
+            rows.append(["SPH's early growth is faster", f"N = {N}, linear phase", _judge(True, rm, rs),
                          f"fastest seeded mode: MFM lambda_{km} {rm:.3g} /s, SPH lambda_{ks} {rs:.3g} /s"])
         else:
             rows.append(["SPH's early growth is faster", f"N = {N}", "undecided",
@@ -251,7 +263,7 @@ def verdict(runs):
             change_n = abs(_at(b, when, key) / _at(a, when, key) - 1)
             change_h = abs(_at(d, when, key) / _at(c, when, key) - 1)
             rows.append(["MFM converges with N where SPH depends on h/dx", f"t = {when}",
-                         "holds" if change_n < change_h else "fails",
+                         _judge(True, change_n, change_h),
                          f"interface length: MFM N = {Ns[0]} -> {Ns[-1]} changes {change_n:.1%}; SPH at N = {Ns[0]}, "
                          f"h/dx {sph_hdx[0]} -> {sph_hdx[-1]} changes {change_h:.1%}"])
     else:
