@@ -97,12 +97,13 @@ def phase_constants(params):
 
 def elastic_energy_density(rho, rho0, B, gamma):
     """e(rho) (energy per mass) of the module docstring, elementwise."""
-    rho, rho0, B, gamma = (np.asarray(x, float) for x in (rho, rho0, B, gamma))
-    tail = 1.0 / rho - 1.0 / rho0
-    iso = np.isclose(gamma, 1.0)
-    g = np.where(iso, 2.0, gamma)  # placeholder exponent where gamma = 1 (other branch used)
-    poly = (rho ** (g - 1.0) - rho0 ** (g - 1.0)) / ((g - 1.0) * rho0**g)
-    return B * (np.where(iso, np.log(rho / rho0) / rho0, poly) + tail)
+    shape = np.broadcast(rho, rho0, B, gamma).shape
+    rho, rho0, B, gamma = (np.broadcast_to(np.asarray(x, float), shape).ravel() for x in (rho, rho0, B, gamma))
+    e = np.log(rho / rho0) / rho0  # gamma = 1
+    poly = ~np.isclose(gamma, 1.0)
+    r, r0, g = rho[poly], rho0[poly], gamma[poly]
+    e[poly] = (r ** (g - 1.0) - r0 ** (g - 1.0)) / ((g - 1.0) * r0**g)
+    return (B * (e + 1.0 / rho - 1.0 / rho0)).reshape(shape)
 
 
 def velocity_gradients(pos, vel, volume, box_size, H, dims, phase=None):

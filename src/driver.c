@@ -938,6 +938,16 @@ static int dry_run(struct sim *S)
     return 0;
 }
 
+/* Free the simulation's particles, cells, domain and buffers, and the simulation itself. */
+static void sim_free(struct sim *S)
+{
+    domain_free(&S->D);
+    cells_free(&S->G);
+    particles_free(&S->P);
+    free(S->H_inv);
+    free(S);
+}
+
 int driver_run(const char *paramfile, int flags, MPI_Comm comm)
 {
     struct sim *S = calloc(1, sizeof *S);
@@ -960,7 +970,7 @@ int driver_run(const char *paramfile, int flags, MPI_Comm comm)
     sigaction(SIGINT, &sa, NULL);
     signal(SIGXFSZ, SIG_IGN); /* a file-size limit is a failed write (reported), not a kill */
     int status = setup(S, paramfile);
-    if (status && json_fd >= 0) {
+    if (json_fd >= 0) { /* the start-up text is done: stdout is the JSON's again */
         fflush(stdout);
         dup2(json_fd, STDOUT_FILENO);
         close(json_fd);
@@ -971,15 +981,8 @@ int driver_run(const char *paramfile, int flags, MPI_Comm comm)
         return status;
     }
     if (S->dry_run) {
-        fflush(stdout);
-        dup2(json_fd, STDOUT_FILENO);
-        close(json_fd);
         status = dry_run(S);
-        domain_free(&S->D);
-        cells_free(&S->G);
-        particles_free(&S->P);
-        free(S->H_inv);
-        free(S);
+        sim_free(S);
         return status;
     }
     int interrupted = 0;
@@ -1002,11 +1005,7 @@ int driver_run(const char *paramfile, int flags, MPI_Comm comm)
         printf("done: %ld steps, %lld particle updates, %.2f CPU s, %.3g updates per CPU second\n", S->step,
                S->ntot * (long long)S->step, whole, whole > 0 ? S->ntot * (double)S->step / whole : 0.0);
     }
-    domain_free(&S->D);
-    cells_free(&S->G);
-    particles_free(&S->P);
-    free(S->H_inv);
-    free(S);
+    sim_free(S);
     int broken = io_library_broken(), any_broken = 0;
     MPI_Allreduce(&broken, &any_broken, 1, MPI_INT, MPI_MAX, comm);
     if (any_broken) MPI_Abort(comm, status ? status : 1); /* MPI_Finalize would crash in HDF5 (io.h) */
