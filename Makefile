@@ -56,7 +56,7 @@ UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 VENV := .venv
 PY   := $(VENV)/bin/python
 
-.PHONY: all check-config print-build unit-tests deps venv test compare fuzz fuzz-build fuzz-replay clean
+.PHONY: all check-config print-build unit-tests deps venv test compare fuzz fuzz-build fuzz-merge fuzz-replay clean
 all: $(EXEC)
 
 check-config:
@@ -116,7 +116,7 @@ compare: venv
 
 # Fuzzing (libFuzzer, clang): the parameter parser, the IC reader and the restart reader, FUZZ_SECONDS each,
 # corpora in tests/fuzz/corpus_*; findings would be written to build/fuzz/. fuzz-build only
-# builds the two harnesses (the test suite builds them and replays the corpora).
+# builds the three harnesses (the test suite builds them and replays the corpora).
 FUZZ_SECONDS ?= 600
 FUZZ_BUILD := build/fuzz
 FUZZ_SRC := src/params.c src/runparams.c src/io.c src/particles.c src/mpiutil.c src/timeline.c src/restart.c src/domain.c
@@ -147,6 +147,15 @@ fuzz: fuzz-build
 	  $(CURDIR)/tests/fuzz/corpus_ic
 	cd $(FUZZ_BUILD) && ASAN_OPTIONS=detect_leaks=0 ./fuzz_restart -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=./ \
 	  $(CURDIR)/tests/fuzz/corpus_restart
+
+# Minimise the committed corpora (libFuzzer -merge=1): keep the smallest set of inputs that
+# covers every edge the whole corpus covers; the replay test then runs only those.
+fuzz-merge: fuzz-build
+	for h in params ic restart; do \
+	  rm -rf $(FUZZ_BUILD)/merged_$$h && mkdir -p $(FUZZ_BUILD)/merged_$$h && \
+	  (cd $(FUZZ_BUILD) && ASAN_OPTIONS=detect_leaks=0 ./fuzz_$$h -merge=1 merged_$$h $(CURDIR)/tests/fuzz/corpus_$$h) && \
+	  rm -rf tests/fuzz/corpus_$$h && cp -r $(FUZZ_BUILD)/merged_$$h tests/fuzz/corpus_$$h || exit 1; \
+	done
 
 clean:
 	rm -rf build

@@ -78,7 +78,7 @@ static int parse_value(const struct param_def *d, char *val, char *err, size_t e
         strcpy((char *)d->dest, val);
         return 0;
     case PARAM_DOUBLE:
-    case PARAM_INT:
+    case PARAM_INT: {
         const int code = parse_number(val, &v);
         if (code) {
             number_error(err, errlen, d->tag, "", val, code);
@@ -97,6 +97,7 @@ static int parse_value(const struct param_def *d, char *val, char *err, size_t e
         else
             *(double *)d->dest = v;
         return 0;
+    }
     case PARAM_LIST: {
         struct param_list *l = d->dest;
         l->n = 0;

@@ -23,7 +23,7 @@ def replay_build():
 def test_corpus_replays_clean(replay_build, harness):
     corpus = REPO / "tests" / "fuzz" / f"corpus_{harness}"
     n_inputs = len([p for p in corpus.iterdir() if not p.name.startswith(".")])
-    assert n_inputs > 50  # the corpora are committed
+    assert n_inputs > 10  # the corpora are committed (merged to a minimal set: `make fuzz-merge`)
     proc = subprocess.run([str(replay_build / f"replay_{harness}"), str(corpus)], env=ENV, capture_output=True,
                           text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr[-3000:]
