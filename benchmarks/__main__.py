@@ -58,7 +58,7 @@ SCENE_OPTIONS = {
     "sph_transport_velocity": "oscillating_droplet: 1 / 0 forces SPH_TRANSPORT_VELOCITY on / off (default: on at "
                               "density ratio >= 1000 only)",
 }
-"""Scene options of the run command (passed to the scene as SceneSetup options when given)."""
+"""Scene options of the run command (passed to the scene as RunSpec options when given)."""
 
 
 def command_run(args):
@@ -70,9 +70,7 @@ def command_run(args):
         tmax = module.default_tmax(options, args.dims)
     setup = make_setup(args.scene, args.method, N=args.N, dims=args.dims, hdx=args.hdx,
                        kernel=args.kernel, nranks=args.nranks, run_dir=args.out,
-                       tmax=tmax, restart_every=args.restart_every)
-    if options:
-        setup = compare.SceneSetup(**setup.as_dict(), options=options)
+                       tmax=tmax, restart_every=args.restart_every, options=options)
     print(f"{args.scene} {args.method.upper()} N = {setup.N} ({setup.dims}D) to t = {setup.tmax:g} "
           f"on {setup.nranks} rank(s): {setup.run_dir}", flush=True)
     metrics = run_scene(setup, resume=args.reuse, force=args.force)

@@ -7,10 +7,12 @@ flags share it, and make alone decides whether it is out of date.
 import fcntl
 import hashlib
 import os
+import shutil
 import subprocess
+import time
 
 from .launch import log_tail
-from .run_setup import REPO_ROOT
+from .paths import REPO_ROOT
 
 
 def config_text(flags):
@@ -53,3 +55,31 @@ def build(text, root=REPO_ROOT):
         raise RuntimeError(f"build failed (exit {rc}): {' '.join(cmd)}\n"
                            f"--- tail of {log} ---\n{log_tail(log)}")
     return exe
+
+
+def sha256_file(path):
+    """Return the hex SHA-256 of a file."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            digest.update(chunk)
+    return digest.hexdigest()
+
+
+def build_pinned(text, exe, keep=False):
+    """Build the binary of a Config.sh text and copy it to `exe`, so that every run of a command
+    uses this very binary even if the shared build is redone meanwhile (keep: use the copy
+    already at `exe`). Returns the build record: config text, make command (paths relative to
+    the repository), binary, its sha256, seconds, reused."""
+    folder = build_dir(text)
+    started = time.time()
+    built = os.path.join(folder, "mfmsph")
+    reused = keep and os.access(exe, os.X_OK)
+    if not reused:
+        built = build(text)
+        os.makedirs(os.path.dirname(exe), exist_ok=True)
+        shutil.copy2(built, exe + ".tmp")
+        os.replace(exe + ".tmp", exe)
+    return {"config_text": text, "executable": exe, "built": built, "sha256": sha256_file(exe),
+            "command": f"make -C {REPO_ROOT} CONFIG={folder}/Config.sh EXEC={built}",
+            "seconds": time.time() - started, "reused": reused}

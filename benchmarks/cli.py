@@ -11,7 +11,7 @@ option, before anything is built or run.
 
 import argparse
 
-from .run_setup import METHOD_FLAGS
+from .spec import METHOD_FLAGS
 
 
 def methods_text(text):

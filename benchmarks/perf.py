@@ -16,13 +16,12 @@ Timings on a shared machine are noisy: compare ratios within one run of this com
 
 import json
 import os
-import platform
 import statistics
-import subprocess
 
 from analysis.snapshot import read_summary
 
 from . import scaling
+from .provenance import git_revision, machine
 from .runner import cost_metrics, execute, make_setup, prepare
 
 # name: (scene, method, dims, N, tmax, extra flags) at full and at --quick size
@@ -40,26 +39,6 @@ QUICK = {"sph_2d": 32, "mfm_2d": 32, "sph_st_visc_2d": 32, "mfm_st_visc_2d": 32,
 LOOP_GROUPS = {"neighbour search": ("cells",), "density": ("density",), "gradients (incl. colour)": ("gradient",),
                "force/flux (incl. curvature)": ("force",), "communication and domain": ("ghosts", "domain"),
                "time step and integration": ("timestep", "integrate"), "I/O": ("io",)}
-
-
-def machine():
-    """A line about the machine the figures come from."""
-    cpu = "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as f:
-            cpu = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    return {"cpu": cpu, "cores": os.cpu_count(), "platform": platform.platform()}
-
-
-def git_revision():
-    """The repository's HEAD revision, or 'unknown'."""
-    try:
-        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True,
-                              cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__)))).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def timed_run(outdir, name, scene, method, dims, N, tmax, extra=(), nranks=1, threads=1):

@@ -27,8 +27,8 @@ from ics.gizmo_hdf5 import write_particles
 from .build import build, config_text
 from .launch import mpirun_command, run_logged
 from .params import write_params
-from .perf import machine
-from .run_setup import REPO_ROOT
+from .paths import REPO_ROOT
+from .provenance import load_average, machine
 from .runner import make_setup, run_flags, run_params
 from .scenes import scene_module
 
@@ -77,10 +77,8 @@ def plan(cases, pairs):
 
 def loadavg():
     """The 1-minute load average, or None where the system does not say."""
-    try:
-        return os.getloadavg()[0]
-    except OSError:
-        return None
+    load = load_average()
+    return load[0] if load else None
 
 
 def prepare_case(outdir, name, spec, roots):

@@ -29,10 +29,11 @@ import tempfile
 
 import numpy as np
 
-from .run_setup import PACKAGE_DIR
+from .compare_plan import Block, make_setup
+from .paths import RESULTS_DIR
+from .runner import run_flags, run_scene
+from .scenes import scene_module
 
-RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
-"""Where earlier runs' metrics.json are searched for measured rates."""
 CALIBRATE_ABOVE = 1e8
 """Particle updates above which a missing rate is measured by a calibration run."""
 CALIBRATION_STEPS = 300
@@ -44,9 +45,7 @@ ESTIMATE_IC_N = 64
 
 
 def _blocks(**spec):
-    """Return a fresh list of benchmarks.compare.Block (imported late: compare imports this module)."""
-    from .compare import Block
-
+    """Return a fresh list of benchmarks.compare_plan.Block."""
     return [Block(**b) for b in spec["blocks"]]
 
 
@@ -117,14 +116,9 @@ def time_step(setup):
     """Return (dt, limiting criterion, particles) of the engine's step on the setup's IC (time units).
 
     The IC's speeds and phases come from the scene at min(N, ESTIMATE_IC_N); dx = L/N."""
-    from dataclasses import replace
-
-    from .runner import run_flags
-    from .scenes import scene_module
-
     module = scene_module(setup.scene)
     params = module.params(setup)
-    small = replace(setup, N=min(setup.N, ESTIMATE_IC_N))
+    small = setup.replace(N=min(setup.N, ESTIMATE_IC_N))
     particles = module.make_ic(small)
     n_particles = int(round(particles.n * (setup.N / small.N) ** setup.dims))
     dx = particles.box_size / setup.N
@@ -179,18 +173,13 @@ def measured_rate(scene, method, dims, hdx, root=RESULTS_DIR):
 
 def calibration_rate(setup):
     """Run CALIBRATION_STEPS steps of the scene at small N on one rank; return (rate, source)."""
-    from dataclasses import replace
-
-    from .runner import run_scene
-
     n = CALIBRATION_N[setup.dims]
-    probe = replace(setup, N=n, nranks=1, hdx=setup.hdx,
-                    run_dir=os.path.join(RESULTS_DIR, "runs", "calibration",
-                                         f"{setup.scene}_{setup.method}_{setup.dims}d_N{n}_hdx{setup.hdx:g}"))
+    probe = setup.replace(N=n, nranks=1, ic_file=None,
+                          run_dir=os.path.join(RESULTS_DIR, "runs", "calibration",
+                                               f"{setup.scene}_{setup.method}_{setup.dims}d_N{n}_hdx{setup.hdx:g}"))
     dt, _, _ = time_step(probe)
-    probe = replace(probe, tmax=CALIBRATION_STEPS * dt)
-    if hasattr(probe, "options"):
-        probe.options = dict(probe.options, snapshot_interval=probe.tmax)
+    probe = probe.replace(tmax=CALIBRATION_STEPS * dt)
+    probe = probe.replace(options_update={"snapshot_interval": probe.tmax})
     metrics = run_scene(probe)
     rate = metrics.get("updates_per_cpu_second")
     return rate, f"calibration run N {n}, {metrics.get('steps')} steps: {rate:.3g}/s"
@@ -229,8 +218,6 @@ def format_estimate(est):
 
 def preset_estimate(name, nranks=None, calibrate=True):
     """Print the estimate of every run of preset `name`; return the total CPU seconds (None if unknown)."""
-    from .compare import make_setup
-
     total, known = 0.0, True
     print(f"{name}: {PRESETS[name]['doc']}")
     for block in preset_blocks(name):
@@ -246,6 +233,23 @@ def preset_estimate(name, nranks=None, calibrate=True):
                 total += est["cpu_seconds"]
     print(f"  total: {total / 3600.0:.3g} CPU hours" + ("" if known else " (some runs unknown)"))
     return total if known else None
+
+
+def print_estimate(scene, setups):
+    """Print each run's estimated steps, particle updates and CPU time, and the total."""
+    total, unknown = 0.0, 0
+    for setup in setups:
+        est = estimate_run(setup)
+        if est.get("cpu_seconds") is None:
+            unknown += 1
+        else:
+            total += est["cpu_seconds"]
+        print(f"  {setup.label}: {format_estimate(est)}", flush=True)
+    if unknown == len(setups):
+        print(f"  {scene}: CPU time unknown (nothing measured these runs yet)", flush=True)
+    else:
+        print(f"  {scene}: estimated {total / 3600.0:.2f} CPU hours in all"
+              + (f" ({unknown} run(s) unknown)" if unknown else ""), flush=True)
 
 
 def main(argv=None):

@@ -14,8 +14,8 @@ import json
 import os
 import sys
 
-from .report import markdown_table
-from .run_setup import PACKAGE_DIR, REPO_ROOT
+from .report_tables import markdown_table
+from .paths import PACKAGE_DIR, REPO_ROOT
 
 RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
 """The committed results."""

@@ -35,13 +35,12 @@ import shlex
 import sys
 
 from . import cli
-from .compare import SceneSetup
-from .run_setup import METHOD_FLAGS, PACKAGE_DIR
+from .paths import RESULTS_DIR, portable, portable_json, strip_roots, sweep_work_dir
+from .records import load_cached
 from .runner import make_setup, run_scene, write_metrics
 from .scenes import scene_module
-
-RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
-"""benchmarks/results: the sweep's figure and tables; snapshots under its git-ignored runs/."""
+from .spec import METHOD_FLAGS
+from .sweep_report import figure, table
 SWEEP_SCENES = ("oscillating_droplet", "square_droplet")
 """Scenes the sweep knows how to summarise."""
 SERIES_KEYS = ("times", "pressure_jumps", "radius_spreads", "max_speeds", "quarter_signal",
@@ -102,7 +101,7 @@ def _methods(text):
 
 
 def plan(args):
-    """Return (out_dir, [SceneSetup, ...]) of the sweep the arguments ask for."""
+    """Return (out_dir, [RunSpec, ...]) of the sweep the arguments ask for."""
     module = scene_module(args.scene)
     N = module.DEFAULT_N if args.N is None else args.N
     st_tag = "_nost" if args.no_surface_tension else ""
@@ -113,7 +112,7 @@ def plan(args):
     if getattr(args, "shape_amplitude", None):
         name += f"_shape{args.shape_amplitude:g}"
     out_dir = os.path.abspath(args.out or os.path.join(RESULTS_DIR, name))
-    work = os.path.join(RESULTS_DIR, "runs", name) if args.out is None else os.path.join(out_dir, "runs")
+    work = sweep_work_dir(name, args.out)
     setups = []
     if args.scene == "oscillating_droplet":
         sigmas = _numbers(args.sigma) if args.sigma else [module.SIGMA]
@@ -135,21 +134,20 @@ def plan(args):
                     opts = dict(options, sigma=sigma)
                     tmax = module.default_tmax(opts, args.dims) * periods / module.PERIODS
                     slug = f"{method}_sigma{sigma:g}{tag}"
-                    base = make_setup(args.scene, method, N=N, dims=args.dims, hdx=args.hdx, nranks=args.nranks,
-                                      tmax=tmax, run_dir=os.path.join(work, slug), restart_every=args.restart_every)
                     label = (f"{method.upper()} sigma={sigma:g}" + ("" if ratio is None else f" ratio={ratio:g}")
                              + (f" shape={args.shape_amplitude:g}" if args.shape_amplitude else ""))
-                    setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
-                                             options=opts, label=label, slug=slug))
+                    setups.append(make_setup(args.scene, method, N=N, dims=args.dims, hdx=args.hdx,
+                                             nranks=args.nranks, tmax=tmax, run_dir=os.path.join(work, slug),
+                                             restart_every=args.restart_every,
+                                             surface_tension=not args.no_surface_tension, options=opts,
+                                             label=label, slug=slug))
     else:
         for method in _methods(args.method):
-            base = make_setup(args.scene, method, N=N, dims=args.dims, hdx=args.hdx, nranks=args.nranks,
-                              tmax=args.tmax,
-                              run_dir=os.path.join(work, method), restart_every=args.restart_every)
             options = {"sigma": _numbers(args.sigma)[0]} if args.sigma else {}
-            setups.append(SceneSetup(**base.as_dict(), surface_tension=not args.no_surface_tension,
-                                     options=options, label=method.upper() + st_tag.replace("_", " "),
-                                     slug=method))
+            setups.append(make_setup(args.scene, method, N=N, dims=args.dims, hdx=args.hdx, nranks=args.nranks,
+                                     tmax=args.tmax, run_dir=os.path.join(work, method),
+                                     restart_every=args.restart_every, surface_tension=not args.no_surface_tension,
+                                     options=options, label=method.upper() + st_tag.replace("_", " "), slug=method))
     return out_dir, setups
 
 
@@ -197,11 +195,9 @@ def run_all(setups, reuse=False, collect_only=False, reanalyse=False, previous=N
     results = []
     previous = previous or {}
     for k, setup in enumerate(setups, 1):
-        path = os.path.join(setup.run_dir, "metrics.json")
         print(f"== [{k}/{len(setups)}] {setup.label}: {setup.run_dir}", flush=True)
-        if (reuse or collect_only) and os.path.exists(path):
-            with open(path) as f:
-                metrics = json.load(f)
+        metrics = load_cached(os.path.join(setup.run_dir, "metrics.json"), reuse or collect_only)
+        if metrics is not None:
             results.append((setup, reanalysed(setup, metrics) if reanalyse else metrics, None))
             print("   reanalysed" if reanalyse else "   reused", flush=True)
             continue
@@ -236,86 +232,6 @@ def _summary(setup, metrics, error):
     return entry
 
 
-TABLE_COLUMNS = {
-    "oscillating_droplet": ("method", "sph_transport_velocity", "density_ratio", "sigma", "period", "period_theory", "period_rel_error",
-                            "period_lamb_rel_error", "damping", "damping_theory", "damping_rel_error",
-                            "fit_residual", "periods_fitted", "steps", "cpu_seconds"),
-    "square_droplet": ("method", "pressure_jump", "pressure_jump_laplace", "pressure_jump_rel_error",
-                       "pressure_jump_block_std", "max_spurious_speed", "radius_spread", "steps",
-                       "cpu_seconds"),
-}
-"""Columns of sweep.md per scene."""
-
-
-def _table(scene, entries):
-    """Return sweep.md: a Markdown table of the runs."""
-    cols = TABLE_COLUMNS[scene]
-
-    def cell(v):
-        if isinstance(v, float):
-            return f"{v:.4g}"
-        return "" if v is None else str(v)
-
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    for e in entries:
-        row = [cell(e.get(c)) for c in cols]
-        if e.get("error"):
-            text = e["error"] if e["error"] == "not run" else "failed: " + e["error"].splitlines()[0][:80]
-            row[cols.index("period") if "period" in cols else min(2, len(row) - 1)] = text
-        elif e.get("unstable"):  # a run that blew up has no period, damping or error
-            growth = e.get("ke_growth")
-            text = "**unstable**" + (f" (KE x{growth:.3g})" if growth else f" ({e.get('instability')})")
-            for c in cols:
-                if c.startswith(("period", "damping", "fit_")):
-                    row[cols.index(c)] = ""
-            row[cols.index("period")] = text
-        lines.append("| " + " | ".join(row) + " |")
-    return "\n".join(lines) + "\n"
-
-
-def figure(scene, entries, out_dir, dims):
-    """Draw the sweep's figure (Fig. 2 or Fig. 1) into out_dir; return its path (None if no run)."""
-    from analysis import droplet_figures
-
-    done = [e for e in entries if not e.get("error")]
-    if not done:
-        return None
-    if scene == "oscillating_droplet":
-        return _drop_figures(done, out_dir, dims)
-    panels = [(e["label"], e["output_dir"]) for e in done]
-    return droplet_figures.fig1_square_droplet(panels, os.path.join(out_dir, "fig1_square_droplet.png"), dims=dims)
-
-
-def _drop_figures(done, out_dir, dims):
-    """Fig. 2 per density ratio of the oscillating-drop entries; return the (last) figure's path."""
-    from analysis import droplet_figures
-
-    module = scene_module("oscillating_droplet")
-    if any("density_ratio" in e.get("options", {}) for e in done) or len({e.get("sigma") for e in done}) == 1:
-        # a density-ratio sweep (or one sigma): the errors over the ratio, not a period-sigma curve
-        return droplet_figures.fig_density_ratio(done, os.path.join(out_dir, "fig_density_ratio.png"))
-    path = None
-    ratios = sorted({e.get("density_ratio") for e in done}, key=lambda r: (r is not None, r or 0))
-    for ratio in ratios:
-        group = [e for e in done if e.get("density_ratio") == ratio]
-        results, unstable = droplet_figures.sweep_fig2_inputs(group)
-        first = next(e for e in group)
-        setup = SceneSetup(**make_setup("oscillating_droplet", first["method"], N=first["N"], dims=dims,
-                                        hdx=first.get("hdx", 1.5), run_dir=first["run_dir"]).as_dict(),
-                           options={k: first[k] for k in ("density_ratio", "outer_sound_speed", "viscosity_ratio")
-                                    if first.get(k) is not None})
-        c = module.constants_of(setup)
-
-        def exact(sigma, setup=setup):
-            return module.theory(setup, sigma)["period_theory"]
-
-        name = "fig2_period_vs_sigma.png" if len(ratios) == 1 else f"fig2_period_vs_sigma_ratio{ratio:g}.png"
-        path = droplet_figures.fig2_period_vs_sigma(results, os.path.join(out_dir, name), radius=module.ic.RADIUS,
-                                                    rho_drop=c.density[0], rho_outer=c.density[1], dims=dims,
-                                                    theory=exact, unstable=unstable)
-    return path
-
-
 def command(args):
     """Run the sweep, write sweep.json, sweep.md, command.txt and the figure; print the table."""
     out_dir, setups = plan(args)
@@ -330,11 +246,11 @@ def command(args):
     fig = figure(args.scene, entries, out_dir, args.dims)
     record = {"scene": args.scene, "dims": args.dims, "command": cmdline, "figure": fig, "runs": entries}
     with open(os.path.join(out_dir, "sweep.json"), "w") as f:
-        json.dump(record, f, indent=2)
+        json.dump(portable_json(record), f, indent=2)
         f.write("\n")
-    table = _table(args.scene, entries)
-    with open(os.path.join(out_dir, "sweep.md"), "w") as f:
-        f.write(f"`{cmdline}`\n\n{table}\nFigure: {fig}\n")
-    print(table)
+    text = table(args.scene, entries)
+    with open(os.path.join(out_dir, "sweep.md"), "w") as f:  # paths relative to the repository root
+        f.write(strip_roots(f"`{cmdline}`\n\n{text}\nFigure: {portable(fig) if fig else None}\n"))
+    print(text)
     print(f"figure: {fig}")
     return 1 if any(e.get("error") not in (None, "not run") for e in entries) else 0

@@ -2,7 +2,8 @@
 
 import pytest
 
-from benchmarks.compare import Block, blocks_from_args, make_setup, parse_hdx, parse_options
+from benchmarks.compare import blocks_from_args
+from benchmarks.compare_plan import Block, make_setup, parse_hdx, parse_options
 from benchmarks.presets import PRESETS, estimate_run, preset_blocks
 
 

@@ -88,41 +88,36 @@ def test_tiny_kh_jet_comparison(tmp_path):
 
 
 def test_cut_short_comparison_run_resumes_bitwise(tmp_path):
-    """With reuse, execute_run resumes a run of the same parameters from its restart files
+    """With reuse, the runner resumes a run of the same parameters from its restart files
     (here cut short again and again by TimeLimitCPU) and ends where an uninterrupted run ends."""
     import json
-    import re
 
     import numpy as np
 
     from analysis.snapshot import read_snapshot
     from benchmarks.build import build, config_text
-    from benchmarks.compare import Block, execute_run, make_setup, write_run_files
-    from benchmarks.runner import run_flags
-    from benchmarks.scenes import scene_module
+    from benchmarks.compare_plan import Block, make_setup
+    from benchmarks.runner import make_ic, run, run_flags
     from ics.gizmo_hdf5 import write_particles
 
     block = Block(scene="shear_wave", dims=2, tmax=0.05, runs=[("sph", 24, 1.5)])
     finals = {}
+    ic = str(tmp_path / "ic.hdf5")
     for name in ("whole", "cut"):
-        setup = make_setup(block, "sph", 24, 1.5, tmp_path / name)
-        setup.restart_every = 1e-6 if name == "cut" else 0.0
-        ic = str(tmp_path / "ic.hdf5")
-        if not (tmp_path / "ic.hdf5").exists():
-            write_particles(ic, scene_module("shear_wave").make_ic(setup))
-        exe = build(config_text(run_flags(setup)))
-        params = write_run_files(setup, ic)
+        setup = make_setup(block, "sph", 24, 1.5, tmp_path / name, ic_file=ic)
         if name == "cut":
             wall = json.loads((tmp_path / "whole" / "output" / "run_summary.json").read_text())["wall_seconds"]
-            params, n = re.subn(r"(?m)^TimeLimitCPU\s+0$", f"TimeLimitCPU {max(0.01, wall / 4)}", params)
-            assert n == 1
-            (tmp_path / name / "params.txt").write_text(params)
-        status, err, _, cmd, _ = execute_run(setup, exe, params)
+            setup = setup.replace(restart_every=1e-6, set_params={"TimeLimitCPU": max(0.01, wall / 4)})
+        else:
+            setup = setup.replace(restart_every=0.0)
+            write_particles(ic, make_ic(setup))
+        exe = build(config_text(run_flags(setup)))
+        outcome = run(setup, executable=exe, reuse=True, analyse=False)
         parts = 1
-        while status != "ok":  # a part stopped by the time limit reports its status
-            assert "interrupted" in err, err
-            status, err, _, cmd, _ = execute_run(setup, exe, params, reuse=True)
-            assert cmd[-1] == "1"
+        while outcome.status != "ok":  # a part stopped by the time limit is cut short, restart written
+            assert outcome.status == "timeout" and outcome.failure["kind"] == "stopped", outcome
+            outcome = run(setup, executable=exe, reuse=True, analyse=False)
+            assert outcome.resumed and outcome.command[-1] == "1"
             parts += 1
             assert parts < 100
         if name == "cut":

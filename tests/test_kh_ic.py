@@ -85,7 +85,7 @@ def test_masses_do_not_depend_on_hdx():
 
 def test_scene_tags_and_flags(tmp_path):
     """The benchmark scene: SI constants, surface tension by default, and an option to drop it."""
-    from benchmarks.compare import Block, make_setup
+    from benchmarks.compare_plan import Block, make_setup
     from benchmarks.runner import run_flags, run_params
 
     setup = make_setup(Block(scene="kh_jet", dims=2, tmax=6e-4, runs=[]), "sph", 48, 1.5, str(tmp_path))

@@ -71,8 +71,7 @@ def test_cut_short_run_resumes_to_the_same_state(tmp_path):
 
     whole = make_setup("shear_wave", "sph", N=24, dims=2, tmax=0.05, run_dir=tmp_path / "whole")
     run_scene(whole)
-    cut = make_setup("shear_wave", "sph", N=24, dims=2, tmax=0.05, run_dir=tmp_path / "cut")
-    cut.restart_every = 1e-6
+    cut = make_setup("shear_wave", "sph", N=24, dims=2, tmax=0.05, run_dir=tmp_path / "cut", restart_every=1e-6)
     exe, params = prepare(cut)
     wall = json.loads((tmp_path / "whole" / "output" / "run_summary.json").read_text())["wall_seconds"]
     text = open(params).read()

@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from benchmarks import report  # noqa: E402
-from benchmarks.run_setup import REPO_ROOT  # noqa: E402
+from benchmarks.paths import REPO_ROOT  # noqa: E402
 
 WORK = "/somewhere/else/checkout/benchmarks/results/runs/compare/x"
 """Where the runs ran: another checkout of the repository than this one."""

@@ -22,7 +22,6 @@ import pytest
 
 import benchmarks.scenes as scenes
 from analysis.snapshot import list_snapshots, read_snapshot
-from benchmarks.compare import SceneSetup
 from benchmarks.runner import execute, make_setup, prepare, run_scene
 from tests.cbuild import REPO
 
@@ -43,9 +42,9 @@ def registered_scenes(monkeypatch):
 
 
 def droplet_setup(tmp, scene, method, N, tmax=None, nranks=1, surface_tension=True, **options):
-    """A SceneSetup of `scene` in folder tmp with the given options (sigma, ...)."""
-    base = make_setup(scene, method, N=N, dims=2, nranks=nranks, tmax=tmax, run_dir=str(tmp))
-    return SceneSetup(**base.as_dict(), surface_tension=surface_tension, options=options)
+    """A RunSpec of `scene` in folder tmp with the given options (sigma, ...)."""
+    return make_setup(scene, method, N=N, dims=2, nranks=nranks, tmax=tmax, run_dir=str(tmp),
+                      surface_tension=surface_tension, options=options)
 
 
 @pytest.fixture(scope="module", params=METHODS)

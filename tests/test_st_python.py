@@ -8,7 +8,6 @@ import pytest
 
 import benchmarks.scenes as scenes
 from analysis import droplet
-from benchmarks.compare import SceneSetup
 from benchmarks.runner import make_setup
 from ics import oscillating_droplet, square_droplet
 from ics.kernels import support_radius
@@ -166,14 +165,14 @@ def test_scene_parameters():
     from benchmarks.scenes import square_droplet as sq
 
     base = make_setup("square_droplet", "sph", N=40, run_dir="/tmp/unused")
-    on = SceneSetup(**base.as_dict(), options={"sigma": 2.0})
-    off = SceneSetup(**base.as_dict(), surface_tension=False)
+    on = base.replace(options={"sigma": 2.0})
+    off = base.replace(surface_tension=False)
     assert sq.params(on)["SurfaceTensionCoeff"] == 2.0 and "SURFACE_TENSION" in sq.flags(on)
     assert "SurfaceTensionCoeff" not in sq.params(off) and "SURFACE_TENSION" not in sq.flags(off)
     assert sq.params(base)["SurfaceTensionCoeff"] == 1.0
     assert sq.params(on)["PhaseReferenceDensity"] == [1.0, 1.0]
     obase = make_setup("oscillating_droplet", "mfm", N=40, run_dir="/tmp/unused")
-    o = SceneSetup(**obase.as_dict(), options={"sigma": 4.0})
+    o = obase.replace(options={"sigma": 4.0})
     assert osc.params(o)["TimeBetSnapshot"] == pytest.approx(osc.theory_period(4.0, 2) / 40)
     assert osc.params(o)["PhaseSoundSpeed"] == [30.0, 359.0]
     assert obase.tmax == pytest.approx(2.5 * droplet.lamb_period(1.0, 0.2, 1.0, 0.001, 2))
@@ -227,7 +226,7 @@ def test_density_ratio_constants_and_params():
     with pytest.raises(ValueError, match="density ratio"):
         oscillating_droplet.constants_for_ratio(0.0)
     base = make_setup("oscillating_droplet", "sph", N=40, run_dir="/tmp/unused")
-    s = SceneSetup(**base.as_dict(), options={"sigma": 10.0, "density_ratio": 10.0})
+    s = base.replace(options={"sigma": 10.0, "density_ratio": 10.0})
     tags = osc.params(s)
     assert tags["PhaseReferenceDensity"] == [1.0, 0.1]
     assert tags["PhaseSoundSpeed"][1] == pytest.approx(np.sqrt(128.5714285714 / 0.1), rel=1e-9)
@@ -241,7 +240,7 @@ def test_density_ratio_constants_and_params():
     assert c.stiffness(0) * (rho_d**7 - 1.0) == pytest.approx(10.0 / 0.2, rel=1e-9)
     # the transport velocity only where it is stable; the paper's constants keep it
     assert "SPH_TRANSPORT_VELOCITY" not in osc.flags(s)
-    assert "SPH_TRANSPORT_VELOCITY" in osc.flags(SceneSetup(**base.as_dict(), options={"sigma": 10.0}))
+    assert "SPH_TRANSPORT_VELOCITY" in osc.flags(base.replace(options={"sigma": 10.0}))
     assert osc.default_tmax({"sigma": 10.0, "density_ratio": 10.0}, 2) == pytest.approx(
         2.5 * droplet.lamb_period(10.0, 0.2, 1.0, 0.1, 2))
 
@@ -254,7 +253,7 @@ def test_drop_theory_from_params(tmp_path):
     from benchmarks.scenes import oscillating_droplet as osc
 
     base = make_setup("oscillating_droplet", "mfm", N=40, run_dir=str(tmp_path))
-    s = SceneSetup(**base.as_dict(), options={"sigma": 10.0})
+    s = base.replace(options={"sigma": 10.0})
     write_params(tmp_path / "params.txt", osc.params(s))
     params = droplet.read_params(tmp_path / "params.txt")
     th = droplet.drop_theory(params, 10.0, 2, 0.2, oscillating_droplet.tait_density(150.0, 0))
@@ -269,9 +268,9 @@ def test_blown_up_run_is_marked_unstable_everywhere(tmp_path):
     shared classifier (analysis.blowup, the stability benchmark's) calls it unstable, the sweep's
     table shows it as unstable without a period, and the figure leaves it out of the curves."""
     from analysis import blowup, droplet_figures
-    from benchmarks import stability, sweep
+    from benchmarks import stability_checks, sweep_report
 
-    assert stability.kinetic_energy_growth is blowup.kinetic_energy_growth  # one classifier
+    assert stability_checks.kinetic_energy_growth is blowup.kinetic_energy_growth  # one classifier
     t = np.linspace(0.0, 0.2, 200)
     calm = 1e-3 * (1.0 + 0.5 * np.cos(80 * t)) * np.exp(-5 * t)
     blown = calm + 7.2 * (t / 0.2) ** 6
@@ -291,7 +290,7 @@ def test_blown_up_run_is_marked_unstable_everywhere(tmp_path):
                 "period_rel_error": 5.2, "unstable": True, "ke_growth": verdict["ke_growth"], "error": None},
                {"method": "mfm", "sigma": 10.0, "density_ratio": 10.0, "period": 0.081, "period_theory": 0.08,
                 "period_rel_error": 0.0125, "unstable": False, "error": None}]
-    table = sweep._table("oscillating_droplet", entries)
+    table = sweep_report.table("oscillating_droplet", entries)
     sph_row = table.splitlines()[2]
     assert "**unstable** (KE x" in sph_row and "0.5" not in sph_row and "5.2" not in sph_row
     assert "0.081" in table.splitlines()[3]

@@ -6,7 +6,7 @@ conservation.txt), the interface length (2D) or area (3D), the amplitude and wav
 of the dominant surface wave, and the liquid fragments (friends-of-friends); scalars at
 each of the paper's output times that the run reaches, and the final time.
 
-Options read from the setup when present (benchmarks.compare.SceneSetup carries them):
+Options read from the setup when present (benchmarks.spec.RunSpec carries them):
   surface_tension (default True; False builds without SURFACE_TENSION, for developing
   while the module does not build), perturbation_3d ("printed" (default) or "arc", see
   ics.kh_jet), snapshot_interval (s; default SNAPSHOT_INTERVAL, or tmax/8 when shorter).

@@ -22,7 +22,7 @@ kinetic energy x18 at ratio 1 and +23 % period error at ratio 100 on the stabili
 issue #16), so the scene builds the paper's SPH there and says so. The square drop (density
 ratio 1) and the KH jet keep the paper's SPH.
 
-Options read from the setup when present (benchmarks.sweep.SceneSetup carries them):
+Options read from the setup when present (benchmarks.spec.RunSpec carries them):
   sigma (default SIGMA), surface_tension (default True), density_ratio (rho_d / rho_o; default
   the paper's 1000 with its constants), outer_sound_speed (default: equal B), viscosity_ratio
   (default 100); see ics.oscillating_droplet.constants_for_ratio; shape_amplitude (default 0:

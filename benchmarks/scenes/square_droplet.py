@@ -6,7 +6,7 @@ drop's equal-area radius), pressure_jump_rel_error, pressure_jump_block_std,
 max_spurious_speed (max |u| at the end), radius_spread (std/mean of the interface radius),
 and their time series. Draws the run's half of Fig. 1 into run_dir/fig1_square_droplet.png.
 
-Options read from the setup when present (benchmarks.sweep.SceneSetup carries them):
+Options read from the setup when present (benchmarks.spec.RunSpec carries them):
   sigma (default SIGMA) and surface_tension (default True; False builds without
   SURFACE_TENSION and leaves SurfaceTensionCoeff out of the parameter file).
 """

@@ -1,0 +1,76 @@
+"""Where a result comes from: the git revision and the machine (every command records both)."""
+
+import os
+import platform
+import subprocess
+import sys
+
+from .paths import REPO_ROOT
+
+
+def _output(cmd, cwd=None):
+    """Return the stripped stdout of cmd, or "" if it fails."""
+    try:
+        return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=30).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def git_info(root=REPO_ROOT):
+    """Return the git revision, whether the tree is dirty, and the changed paths."""
+    status = _output(["git", "status", "--porcelain"], cwd=root)
+    changed = [line[3:] for line in status.splitlines() if line.strip()]
+    return {"revision": _output(["git", "rev-parse", "HEAD"], cwd=root) or "unknown",
+            "describe": _output(["git", "describe", "--always", "--dirty"], cwd=root),
+            "dirty": bool(changed), "changed": changed}
+
+
+def git_revision(root=REPO_ROOT):
+    """The repository's HEAD revision, or 'unknown'."""
+    return _output(["git", "rev-parse", "HEAD"], cwd=root) or "unknown"
+
+
+def _cpu_model():
+    """Return the CPU model name from /proc/cpuinfo (or platform.processor())."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def _memory_gib():
+    """Return MemTotal in GiB (None if unknown)."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemTotal"):
+                    return round(int(line.split()[1]) / 2**20, 1)
+    except OSError:
+        pass
+    return None
+
+
+def load_average():
+    """The 1, 5 and 15 minute load averages, or None where the system does not say."""
+    try:
+        return list(os.getloadavg())
+    except (OSError, AttributeError):
+        return None
+
+
+def machine():
+    """A short record of the machine: CPU model, core count, platform (perf, tradeoff, stability)."""
+    return {"cpu": _cpu_model(), "cores": os.cpu_count(), "platform": platform.platform()}
+
+
+def machine_info():
+    """Return the host, OS, CPU, core count, memory, load, MPI, compiler and Python versions."""
+    return {"host": platform.node(), "os": platform.platform(), "cpu": _cpu_model(),
+            "cores": os.cpu_count(), "memory_gib": _memory_gib(), "load_average": load_average(),
+            "mpirun": (_output(["mpirun", "--version"]).splitlines() or [""])[0],
+            "mpicc": (_output(["mpicc", "--version"]).splitlines() or [""])[0],
+            "python": sys.version.split()[0]}

@@ -1,0 +1,150 @@
+"""The stability sweep's judgement of one run: the snapshot checks (interpenetration, clumping,
+compressibility) and the classification of the outcome, most severe reason first."""
+
+import math
+
+import numpy as np
+
+from analysis.blowup import KE_GROWTH_FACTOR, kinetic_energy_growth  # noqa: F401 - the one classifier
+from analysis.snapshot import list_snapshots, read_snapshot
+DT_SLOW_FACTOR = 0.1
+"""A run stopped by the wall-clock cap with its last step below this times its first: collapse."""
+INTRUDED_SHARE = 0.9
+"""A particle with at least this share of its kernel neighbours in the other phase is intruded."""
+INTRUDED_FRACTION = 0.01
+"""Interpenetration: intruded particles above this fraction of the smaller phase (at least one)."""
+MIN_NEIGHBOURS = 4
+"""Fewer kernel neighbours than this and a particle is not judged for intrusion."""
+PAIR_DISTANCE = 0.3
+"""Clumping: a neighbour closer than this times the particle's own spacing (m/rho)^(1/d)."""
+PAIRED_FRACTION = 0.01
+"""Clumping: more than this fraction of the particles so close to a neighbour."""
+VOLUME_CHANGE = 0.03
+"""Compressibility: |V(t) / V(0) - 1| of a phase's volume sum(m / rho) above this."""
+MAX_ANALYSED_SNAPSHOTS = 40
+"""Snapshots examined for interpenetration, clumping and density (evenly spaced, the last included)."""
+
+
+def pair_statistics(pos, phase, H, box, dims, chunk=512):
+    """Per particle: kernel neighbours (0 < r < H_i), those of another phase, and the nearest
+    neighbour distance, by brute force over the periodic box (minimum image)."""
+    x = pos[:, :dims]
+    n = len(x)
+    n_ngb, n_other, nearest = np.zeros(n, int), np.zeros(n, int), np.full(n, np.inf)
+    for start in range(0, n, chunk):
+        stop = min(start + chunk, n)
+        d = x[start:stop, None, :] - x[None, :, :]
+        d -= box * np.round(d / box)
+        r = np.sqrt(np.sum(d * d, axis=2))
+        r[np.arange(stop - start), np.arange(start, stop)] = np.inf  # no self pair
+        inside = r < H[start:stop, None]
+        n_ngb[start:stop] = inside.sum(axis=1)
+        n_other[start:stop] = (inside & (phase[None, :] != phase[start:stop, None])).sum(axis=1)
+        nearest[start:stop] = r.min(axis=1)
+    return n_ngb, n_other, nearest
+
+
+def intruded(n_ngb, n_other):
+    """Mask of the particles with at least INTRUDED_SHARE of their kernel neighbours of another phase."""
+    return (n_ngb >= MIN_NEIGHBOURS) & (n_other >= INTRUDED_SHARE * np.maximum(n_ngb, 1))
+
+
+def intrusion_threshold(phase):
+    """Intruded particles that make interpenetration: max(1, INTRUDED_FRACTION x smaller phase)."""
+    counts = np.bincount(phase)
+    counts = counts[counts > 0]
+    if len(counts) < 2:
+        return None  # one phase: nothing to interpenetrate
+    return max(1, int(math.ceil(INTRUDED_FRACTION * counts.min())))
+
+
+def paired_fraction(nearest, mass, rho, dims):
+    """Fraction of the particles with a neighbour closer than PAIR_DISTANCE (m/rho)^(1/d)."""
+    spacing = (mass / rho) ** (1.0 / dims)
+    return float(np.mean(nearest < PAIR_DISTANCE * spacing))
+
+
+def phase_volumes(mass, rho, phase):
+    """Volume sum(m / rho) of each phase (array indexed by phase)."""
+    return np.bincount(phase, weights=mass / rho)
+
+
+def volume_change(mass, rho, phase, volumes0):
+    """Largest over the phases of |V / V0 - 1|, V = sum(m / rho) of the phase, V0 at t = 0."""
+    volumes = phase_volumes(mass, rho, phase)
+    present = volumes0 > 0
+    return float(np.max(np.abs(volumes[present] / volumes0[present] - 1.0)))
+
+
+def density_noise(rho, rho0, phase):
+    """Largest over the phases of mean |rho / rho0 - 1| per particle (rho0: its density at t = 0)."""
+    rel = np.abs(rho / rho0 - 1.0)
+    return float(max(rel[phase == p].mean() for p in np.unique(phase)))
+
+
+def evenly_spaced(paths, most=MAX_ANALYSED_SNAPSHOTS):
+    """Return at most `most` of `paths`, evenly spaced, the first and last included."""
+    if len(paths) <= most:
+        return list(paths)
+    keep = np.unique(np.round(np.linspace(0, len(paths) - 1, most)).astype(int))
+    return [paths[k] for k in keep]
+
+
+def snapshot_checks(outdir, dims=2):
+    """Interpenetration, clumping and density measures over the run's snapshots.
+
+    Returns {"intruded_max", "intruded_threshold", "intruded_time", "paired_fraction_max",
+    "paired_time", "volume_change_max", "density_noise_max" (informative), "snapshots_checked"}."""
+    paths = evenly_spaced(list_snapshots(outdir))
+    out = {"intruded_max": 0, "intruded_threshold": None, "intruded_time": None, "paired_fraction_max": 0.0,
+           "paired_time": None, "volume_change_max": 0.0, "density_noise_max": 0.0,
+           "snapshots_checked": len(paths)}
+    rho0 = volumes0 = None
+    for path in paths:
+        snap = read_snapshot(path)
+        phase = snap["CompositionType"].astype(int)
+        if rho0 is None:
+            rho0 = snap["Density"]
+            volumes0 = phase_volumes(snap["Masses"], rho0, phase)
+            out["intruded_threshold"] = intrusion_threshold(phase)
+        n_ngb, n_other, nearest = pair_statistics(snap["Coordinates"], phase, snap["SmoothingLength"],
+                                                  snap["box_size"], dims)
+        count = int(intruded(n_ngb, n_other).sum()) if out["intruded_threshold"] else 0
+        if count > out["intruded_max"]:
+            out["intruded_max"], out["intruded_time"] = count, snap["time"]
+        paired = paired_fraction(nearest, snap["Masses"], snap["Density"], dims)
+        if paired > out["paired_fraction_max"]:
+            out["paired_fraction_max"], out["paired_time"] = paired, snap["time"]
+        if out["intruded_threshold"]:  # two phases: one phase alone fills the box whatever it does
+            out["volume_change_max"] = max(out["volume_change_max"],
+                                           volume_change(snap["Masses"], snap["Density"], phase, volumes0))
+        out["density_noise_max"] = max(out["density_noise_max"], density_noise(snap["Density"], rho0, phase))
+    return out
+
+
+def classify(outcome, checks, growth):
+    """Return the run's reasons, most severe first (empty: stable).
+
+    outcome: {"status", "failure" (a benchmarks.failure record), "dt_first", "dt_last"};
+    checks: snapshot_checks (or None); growth: kinetic_energy_growth (or None)."""
+    reasons = []
+    failure = outcome.get("failure") or {}
+    if outcome["status"] == "failed":
+        kind = failure.get("kind")
+        reasons.append({"nonfinite": "non-finite", "timestep_floor": "time-step collapse"}.get(kind, "engine error"))
+    elif outcome["status"] == "timeout":
+        slowed = outcome.get("dt_last") is not None and outcome["dt_last"] < DT_SLOW_FACTOR * outcome["dt_first"]
+        reasons.append("time-step collapse" if slowed else "timeout")
+    elif outcome["status"] != "ok":
+        reasons.append("engine error")
+    if checks:
+        threshold = checks["intruded_threshold"]
+        if threshold and checks["intruded_max"] >= threshold:
+            reasons.append("interpenetration")
+    if growth is not None and growth > KE_GROWTH_FACTOR and outcome["status"] == "ok":
+        reasons.append("kinetic-energy growth")
+    if checks and checks["paired_fraction_max"] > PAIRED_FRACTION:
+        reasons.append("clumping")
+    if checks and checks["volume_change_max"] > VOLUME_CHANGE:
+        reasons.append("compressibility")
+    return reasons

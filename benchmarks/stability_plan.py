@@ -1,0 +1,200 @@
+"""The stability sweep's plan: the base cases, the axes and one RunSpec per (method, axis, value).
+
+See benchmarks.stability for what the axes are and how a run is judged. Every run starts from an
+IC consistent with its own constants: the drop at the density of its Laplace pressure under its
+own EOS, the outer phase at its own reference density (the scene's IC masses scaled per phase).
+"""
+
+import math
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from analysis.droplet import lamb_period
+from ics import oscillating_droplet as drop_ic
+from ics import sound_wave as sound_ic
+
+from .runner import make_setup
+from .spec import RunSpec
+DT_FLOOR_FACTOR = 1e-3
+"""MinSizeTimestep = this times the estimated initial step: below it the step has collapsed."""
+WALL_CAP_FACTOR = 10.0
+"""Wall-clock cap per run: this times the estimated run time, plus WALL_CAP_MIN seconds."""
+WALL_CAP_MIN = 60.0
+"""Seconds added to every run's wall-clock cap."""
+ASSUMED_RATE = 1.5e5
+"""Particle updates per second at h/dx = 1.5 used for the run-time estimate (MFM, 2D, one core)."""
+SNAPSHOTS_PER_PERIOD = 20
+"""Snapshots per Lamb period of the drop runs (the period fit and the checks use them)."""
+DROP_BASE = {"N": 32, "hdx": 1.5, "sigma": 10.0, "density_ratio": 1e3, "viscosity_ratio": 100.0,
+             "courant": 0.25, "sound_factor": 1.0, "periods": 2.0}
+"""Base case of the drop axes."""
+SOUND_BASE = {"N": 32, "hdx": 1.5, "courant": 0.25, "periods": 4.0}
+"""Base case of the sound-wave axis (periods of L / a)."""
+QUICK_DROP_BASE = dict(DROP_BASE, N=16, periods=1.0)
+"""The drop base case of --quick."""
+QUICK_SOUND_BASE = dict(SOUND_BASE, N=16, periods=4.0)
+"""The sound-wave base case of --quick."""
+
+
+@dataclass
+class Axis:
+    """One stability axis: the scene ("drop" or "sound"), the knob it varies, its values
+    (default and --quick; None: not in --quick) and a label for tables and maps."""
+
+    scene: str
+    knob: str
+    values: tuple
+    quick_values: tuple
+    label: str
+
+
+AXES = {
+    "density_ratio": Axis("drop", "density_ratio", (1.0, 10.0, 100.0, 1e3, 1e4), (10.0, 1e4),
+                          "density ratio rho_d / rho_o"),
+    "viscosity_ratio": Axis("drop", "viscosity_ratio", (1.0, 10.0, 100.0, 1e3, 1e4), None,
+                            "viscosity ratio mu_d / mu_o"),
+    "sigma": Axis("drop", "sigma", (1.0, 10.0, 100.0, 1e3, 1e4), (1e4,), "surface tension sigma"),
+    "courant": Axis("drop", "courant", (0.1, 0.25, 0.5, 1.0), (1.0,), "CourantFac (drop)"),
+    "courant_sound": Axis("sound", "courant", (0.25, 0.4, 0.5, 0.6, 0.8, 1.0), (0.25, 1.0),
+                          "CourantFac (sound wave)"),
+    "hdx": Axis("drop", "hdx", (1.0, 1.25, 1.5, 2.0, 3.0), (1.0,), "h/dx"),
+    "mach": Axis("drop", "sound_factor", (2.0, 1.0, 0.5, 0.25, 0.125, 0.0625), (0.125,),
+                 "sound speeds x factor (Mach number)"),
+    "long": Axis("drop", "periods", (10.0,), None, "run length in Lamb periods"),
+}
+"""The axes, in the order of the tables and maps."""
+
+
+def drop_constants(knobs):
+    """Return the drop case's per-phase constants: rho0, a, gamma, mu (lists, phase 0 the drop)."""
+    rho_o = drop_ic.DENSITY[0] / knobs["density_ratio"]
+    a_d = drop_ic.SOUND_SPEED[0] * knobs["sound_factor"]
+    a_o = drop_ic.SOUND_SPEED[1] * knobs["sound_factor"] * math.sqrt(drop_ic.DENSITY[1] / rho_o)
+    mu_d = drop_ic.VISCOSITY[0]
+    return {"rho0": [drop_ic.DENSITY[0], rho_o], "a": [a_d, a_o], "gamma": list(drop_ic.POLYTROPIC_INDEX),
+            "mu": [mu_d, mu_d / knobs["viscosity_ratio"]]}
+
+
+def tait_density(p, rho0, a, gamma, p0=drop_ic.BACKGROUND_PRESSURE):
+    """Density at pressure p of the Tait EOS p = p0 + B ((rho/rho0)^gamma - 1), B = rho0 a^2 / gamma."""
+    return rho0 * (1.0 + (p - p0) * gamma / (rho0 * a**2)) ** (1.0 / gamma)
+
+
+def drop_mach(knobs):
+    """Return max|u0| / a_d of the drop's initial velocity field (eqs. 19-20) on a fine grid."""
+    x = np.linspace(-drop_ic.RADIUS, drop_ic.RADIUS, 401)
+    X, Y = np.meshgrid(x, x)
+    R = np.hypot(X, Y)
+    ux, uy = drop_ic.initial_velocity(X, Y, R)
+    speed = np.where(R < drop_ic.RADIUS, np.hypot(ux, uy), 0.0)
+    return float(speed.max() / drop_constants(knobs)["a"][0])
+
+
+def drop_timestep_estimate(knobs):
+    """Estimated initial step of the drop case (acoustic with the compressed drop's sound speed,
+    viscous, capillary; the engine's criteria of src/timestep.h and surface_tension/)."""
+    c = drop_constants(knobs)
+    dx = drop_ic.BOX_SIZE / knobs["N"]
+    h = 1.5 * dx  # the step limits use h = 1.5 dx whatever the kernel size
+    p_in = drop_ic.BACKGROUND_PRESSURE + knobs["sigma"] / drop_ic.RADIUS
+    rho_d = tait_density(p_in, c["rho0"][0], c["a"][0], c["gamma"][0])
+    c_d = c["a"][0] * (rho_d / c["rho0"][0]) ** (0.5 * (c["gamma"][0] - 1.0))
+    dt = knobs["courant"] * h / max(c_d, c["a"][1])
+    nu = max(mu / rho for mu, rho in zip(c["mu"], c["rho0"]))
+    dt = min(dt, 0.125 * h * h / nu)
+    rhobar = 0.5 * (rho_d + c["rho0"][1])
+    return min(dt, 0.25 * math.sqrt(rhobar * h**3 / (2.0 * math.pi * knobs["sigma"])))
+
+
+def drop_period(knobs):
+    """Lamb's n = 2 period of the drop case with both of its densities."""
+    rho = drop_constants(knobs)["rho0"]
+    return lamb_period(knobs["sigma"], drop_ic.RADIUS, rho[0], rho[1], 2)
+
+
+def drop_setup(method, knobs, run_dir, nranks=1):
+    """Return the RunSpec of one drop run with the knobs' values."""
+    c = drop_constants(knobs)
+    period = drop_period(knobs)
+    dt0 = drop_timestep_estimate(knobs)
+    tmax = knobs["periods"] * period
+    # the scene's IC puts the drop at rho_d(p0 + sigma/R) of the scene's EOS and the outer
+    # phase at 0.001: scale each phase's masses to this case's densities
+    p_in = drop_ic.BACKGROUND_PRESSURE + knobs["sigma"] / drop_ic.RADIUS
+    scale_d = tait_density(p_in, c["rho0"][0], c["a"][0], c["gamma"][0]) / drop_ic.tait_density(p_in, 0)
+    scale_o = c["rho0"][1] / drop_ic.DENSITY[1]
+    params = {"CourantFac": knobs["courant"], "TimeBetSnapshot": period / SNAPSHOTS_PER_PERIOD,
+              "MaxSizeTimestep": period / SNAPSHOTS_PER_PERIOD,
+              "MinSizeTimestep": DT_FLOOR_FACTOR * dt0, "PhaseReferenceDensity": c["rho0"],
+              "PhaseSoundSpeed": c["a"], "PhasePolytropicIndex": c["gamma"], "PhaseDynamicViscosity": c["mu"],
+              "TimeLimitCPU": wall_cap(tmax / dt0, knobs["N"] ** 2, knobs["hdx"])}
+    return make_setup("oscillating_droplet", method, N=knobs["N"], dims=2, hdx=knobs["hdx"], nranks=nranks,
+                      run_dir=run_dir, tmax=tmax, options={"sigma": knobs["sigma"]}, set_params=params,
+                      mass_scale={0: scale_d, 1: scale_o})
+
+
+def sound_setup(method, knobs, run_dir, nranks=1):
+    """Return the RunSpec of one sound-wave run with the knobs' values."""
+    dx = sound_ic.BOX_SIZE / knobs["N"]
+    period = sound_ic.BOX_SIZE / sound_ic.SOUND_SPEED
+    dt0 = knobs["courant"] * 1.5 * dx / sound_ic.SOUND_SPEED
+    tmax = knobs["periods"] * period
+    params = {"CourantFac": knobs["courant"], "TimeBetSnapshot": period / 8, "MaxSizeTimestep": period / 8,
+              "MinSizeTimestep": DT_FLOOR_FACTOR * dt0,
+              "TimeLimitCPU": wall_cap(tmax / dt0, knobs["N"] ** 2, knobs["hdx"])}
+    return make_setup("sound_wave", method, N=knobs["N"], dims=2, hdx=knobs["hdx"], nranks=nranks,
+                      run_dir=run_dir, tmax=tmax, set_params=params)
+
+
+def estimated_seconds(steps, particles, hdx):
+    """Return the estimated CPU seconds of `steps` steps of `particles` particles at h/dx."""
+    return steps * particles * (hdx / 1.5) ** 2 / ASSUMED_RATE
+
+
+def wall_cap(steps, particles, hdx):
+    """Return the wall-clock cap (s) of a run of `steps` steps of `particles` particles."""
+    return round(WALL_CAP_MIN + WALL_CAP_FACTOR * estimated_seconds(steps, particles, hdx), 1)
+
+
+@dataclass
+class Case:
+    """One planned run: method, axis name, the knob's value, all knob values, its setup."""
+
+    method: str
+    axis: str
+    value: float
+    knobs: dict
+    setup: RunSpec
+
+
+def value_slug(value):
+    """Return a folder-safe text of an axis value (e.g. 1e+04 -> 1e4, 0.25 -> 0.25)."""
+    return f"{value:g}".replace("+0", "").replace("+", "")
+
+
+def plan(methods, axes, quick, N=None, work=".", nranks=1):
+    """Return the Cases of the sweep: every method x axis x value."""
+    cases = []
+    for method in methods:
+        for name in axes:
+            axis = AXES[name]
+            values = axis.quick_values if quick else axis.values
+            if not values:
+                continue
+            base = dict((QUICK_DROP_BASE if quick else DROP_BASE) if axis.scene == "drop"
+                        else (QUICK_SOUND_BASE if quick else SOUND_BASE))
+            if N:
+                base["N"] = N
+            for value in values:
+                knobs = dict(base, **{axis.knob: value})
+                run_dir = os.path.join(work, method, f"{name}_{value_slug(value)}")
+                maker = drop_setup if axis.scene == "drop" else sound_setup
+                cases.append(Case(method, name, value, knobs, maker(method, knobs, run_dir, nranks)))
+    return cases
+
+
+def run_key(case):
+    """What makes two cases the same run: method, scene and every knob value."""
+    return case.method, AXES[case.axis].scene, tuple(sorted(case.knobs.items()))

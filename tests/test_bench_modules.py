@@ -1,0 +1,129 @@
+"""The benchmarks package's shape (issue #18 item 4): every module imports, none imports another
+that imports it back (directly or through others), none is much over 300 lines, and the run
+specification of the long KH comparison still maps to the work folder it was started in."""
+
+import ast
+import importlib
+import os
+import pkgutil
+
+import benchmarks
+
+PACKAGE = os.path.dirname(benchmarks.__file__)
+MAX_LINES = 310
+"""About 300 lines: a module past this holds more than one concern."""
+
+
+def module_names():
+    """Every module of the benchmarks package (scenes included), as dotted names."""
+    names = []
+    for info in pkgutil.walk_packages(benchmarks.__path__, "benchmarks."):
+        names.append(info.name)
+    return names
+
+
+def module_path(name):
+    """The source file of a dotted module name."""
+    parts = name.split(".")[1:]
+    folder = os.path.join(PACKAGE, *parts)
+    return os.path.join(folder, "__init__.py") if os.path.isdir(folder) else folder + ".py"
+
+
+def local_imports(name):
+    """The benchmarks modules `name` imports (at any depth of its code: late imports count too)."""
+    tree = ast.parse(open(module_path(name)).read())
+    package = name if module_path(name).endswith("__init__.py") else name.rsplit(".", 1)[0]
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - node.level + 1]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            if not target.startswith("benchmarks"):
+                continue
+            for alias in node.names:  # `from . import x` imports the module x
+                sub = f"{target}.{alias.name}"
+                found.add(sub if os.path.exists(module_path(sub)) or os.path.isdir(module_path(sub)[:-3])
+                          else target)
+        elif isinstance(node, ast.Import):
+            found.update(a.name for a in node.names if a.name.startswith("benchmarks"))
+    found.discard(name)
+    return {f for f in found if f != "benchmarks"}
+
+
+def test_every_module_imports():
+    """Each module of the package imports on its own."""
+    for name in module_names():
+        importlib.import_module(name)
+
+
+def test_import_graph_is_acyclic():
+    """A depth-first walk of the import graph finds no module on its own path (no cycle)."""
+    graph = {name: local_imports(name) for name in module_names()}
+    assert graph["benchmarks.compare"] and "benchmarks.presets" in graph["benchmarks.compare"]
+    state = {}
+
+    def visit(name, path):
+        if state.get(name) == "done":
+            return
+        assert state.get(name) != "open", "import cycle: " + " -> ".join(path + [name])
+        state[name] = "open"
+        for dep in sorted(graph.get(name, ())):
+            visit(dep, path + [name])
+        state[name] = "done"
+
+    for name in graph:
+        visit(name, [])
+
+
+def test_cycle_detector_finds_a_cycle():
+    """The walk of test_import_graph_is_acyclic refuses a graph with a cycle (the check can fail)."""
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}}
+    state, seen = {}, []
+
+    def visit(name, path):
+        if state.get(name) == "done":
+            return
+        if state.get(name) == "open":
+            seen.append(path + [name])
+            return
+        state[name] = "open"
+        for dep in sorted(graph[name]):
+            visit(dep, path + [name])
+        state[name] = "done"
+
+    visit("a", [])
+    assert seen == [["a", "b", "c", "a"]]
+
+
+def test_no_module_over_about_300_lines():
+    """Planning, running, tables and figures live in modules of their own."""
+    long = {name: n for name in module_names()
+            if (n := sum(1 for _ in open(module_path(name)))) > MAX_LINES}
+    assert not long, long
+
+
+def test_long_kh_run_keeps_its_work_folder():
+    """`compare kh_jet --methods mfm,sph --N 200 --hdx 1.5 --tmax 2e-3 --np 1 --out
+    benchmarks/results/kh_jet_2d_N200 --reuse` plans the run folders the N = 200 runs were
+    started in, so --reuse resumes them."""
+    import argparse
+
+    from benchmarks import compare
+    from benchmarks.compare_plan import block_specs
+    from benchmarks.paths import REPO_ROOT, compare_work_dir
+
+    parser = argparse.ArgumentParser()
+    compare.add_parser(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["compare", "kh_jet", "--methods", "mfm,sph", "--N", "200", "--hdx", "1.5",
+                              "--tmax", "2e-3", "--np", "1", "--out", "benchmarks/results/kh_jet_2d_N200", "--reuse"])
+    (block,) = compare.blocks_from_args(args)
+    out = os.path.join(REPO_ROOT, "benchmarks", "results", "kh_jet_2d_N200")
+    specs = block_specs(block, compare_work_dir(out))
+    work = os.path.join(REPO_ROOT, "benchmarks", "results", "runs", "compare", "kh_jet_2d_N200", "kh_jet_2d")
+    assert [s.run_dir for s in specs] == [os.path.join(work, "mfm_N200_hdx1.5"), os.path.join(work, "sph_N200_hdx1.5")]
+    assert {s.ic_path for s in specs} == {os.path.join(work, "ics", "ic_N200_hdx1.5.hdf5")}
+    assert all(s.nranks == 1 and s.tmax == 2e-3 and s.restart_every == 300.0 for s in specs)
