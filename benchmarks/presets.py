@@ -8,9 +8,8 @@ Presets: `small` (what `make compare` runs), `kh2d_N100` (the 2D comparison of t
 `paper_kh2d_N300` (MFM h/dx 1.5; SPH h/dx 1.5, 2, 3; to 2 ms) and `paper_kh3d_N200`
 (both methods, h/dx 1.5, to 2 ms; cluster-sized).
 
-The estimate: the number of steps from the engine's time-step criterion (src/timestep.h:
-acoustic C 1.5dx/(c + |u|), viscous 0.125 (1.5dx)^2/nu, capillary
-0.25 sqrt(rhobar (1.5dx)^3 / (2 pi sigma)), with dx = L/N and |u| the largest IC speed),
+The estimate: the number of steps from the engine's time-step criterion (benchmarks.timestep:
+acoustic, viscous and capillary limits on the IC's speeds at the reference densities, dx = L/N),
 times the particles, gives the particle updates; divided by a measured rate (updates per
 core-second: the largest earlier run of the same scene, method and dimension found under
 benchmarks/results, scaled by the neighbour ratio (h/dx_measured / h/dx)^d; or, when there
@@ -31,7 +30,8 @@ import numpy as np
 
 from .compare_plan import Block, make_setup
 from .paths import RESULTS_DIR
-from .runner import run_flags, run_scene
+from . import timestep
+from .runner import run_params, run_scene
 from .scenes import scene_module
 
 CALIBRATE_ABOVE = 1e8
@@ -113,32 +113,20 @@ def preset_blocks(name):
 # ---------------------------------------------------------------- the estimate
 
 def time_step(setup):
-    """Return (dt, limiting criterion, particles) of the engine's step on the setup's IC (time units).
-
-    The IC's speeds and phases come from the scene at min(N, ESTIMATE_IC_N); dx = L/N."""
+    """Return (dt, limiting criterion, particles) of the engine's first step on the setup's IC
+    (time units): benchmarks.timestep's criterion on the IC's speeds and phases, built at
+    min(N, ESTIMATE_IC_N) (speeds do not depend on N), at the reference densities and the spacing
+    dx = L/N of the full N; the acceleration limit needs the forces and is left out."""
     module = scene_module(setup.scene)
-    params = module.params(setup)
+    params = run_params(setup)
     small = setup.replace(N=min(setup.N, ESTIMATE_IC_N))
     particles = module.make_ic(small)
     n_particles = int(round(particles.n * (setup.N / small.N) ** setup.dims))
-    dx = particles.box_size / setup.N
-    h = 1.5 * dx
-    phases = np.unique(particles.phase)
-    speed = float(np.max(np.sqrt(np.sum(particles.vel**2, axis=1))))
-    a = np.asarray(params["PhaseSoundSpeed"], float)[phases]
-    limits = {"acoustic": params["CourantFac"] * h / float(np.max(a + speed))}
-    rho0 = np.asarray(params["PhaseReferenceDensity"], float)
-    if "PhaseDynamicViscosity" in params:
-        nu = np.asarray(params["PhaseDynamicViscosity"], float)[phases] / rho0[phases]
-        if np.max(nu) > 0:
-            limits["viscous"] = 0.125 * h * h / float(np.max(nu))
-    sigma = params.get("SurfaceTensionCoeff")
-    if "SURFACE_TENSION" in run_flags(setup) and sigma and len(phases) > 1:
-        rhobar = 0.5 * (rho0[phases].max() + rho0[phases].min())
-        limits["capillary"] = 0.25 * math.sqrt(rhobar * h**3 / (2.0 * math.pi * float(sigma)))
-    limits["MaxSizeTimestep"] = params["MaxSizeTimestep"]
-    which = min(limits, key=limits.get)
-    return limits[which], which, n_particles
+    rho = np.asarray(params["PhaseReferenceDensity"], float)[particles.phase]
+    mass = rho * (particles.box_size / setup.N) ** setup.dims
+    limits = timestep.particle_limits(params, setup.dims, mass, rho, particles.vel, particles.phase)
+    dt, which = timestep.smallest(limits, params["MaxSizeTimestep"])
+    return dt, which, n_particles
 
 
 def _metrics_files(root=RESULTS_DIR):

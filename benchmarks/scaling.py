@@ -13,7 +13,12 @@ criterion. Interconnect figures are assumptions, stated in the output.
 
 import math
 
-GAMMA_WC4_3D = 2.208
+from ics.kernels import support_over_h
+
+from . import timestep
+
+GAMMA_WC4_3D = support_over_h(7, 3)
+"""H/h of Wendland C4 in 3D (ics.kernels, checked against the engine's tables)."""
 HDX = 1.5
 N_SIDE = 200
 BOX = 4e-3                  # m
@@ -33,9 +38,8 @@ def ghosts_geometric(n, w_over_dx):
 
 
 def steps_to_end():
-    """Steps to T_END with the shared criterion dt = C 1.5 dx / (c + |u|)."""
-    dx = BOX / N_SIDE
-    dt = COURANT * 1.5 * dx / (SOUND_GAS + U_MAX)
+    """Steps to T_END with the engine's acoustic limit (benchmarks.timestep)."""
+    dt = timestep.acoustic(COURANT, BOX / N_SIDE, SOUND_GAS + U_MAX)
     return T_END / dt, dt
 
 

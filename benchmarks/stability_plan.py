@@ -15,6 +15,7 @@ from analysis.droplet import lamb_period
 from ics import oscillating_droplet as drop_ic
 from ics import sound_wave as sound_ic
 
+from . import timestep
 from .runner import make_setup
 from .spec import RunSpec
 DT_FLOOR_FACTOR = 1e-3
@@ -77,9 +78,11 @@ def drop_constants(knobs):
             "mu": [mu_d, mu_d / knobs["viscosity_ratio"]]}
 
 
-def tait_density(p, rho0, a, gamma, p0=drop_ic.BACKGROUND_PRESSURE):
-    """Density at pressure p of the Tait EOS p = p0 + B ((rho/rho0)^gamma - 1), B = rho0 a^2 / gamma."""
-    return rho0 * (1.0 + (p - p0) * gamma / (rho0 * a**2)) ** (1.0 / gamma)
+def drop_density(knobs):
+    """Density of the drop at its Laplace pressure p0 + sigma / R under the case's Tait EOS."""
+    c = drop_constants(knobs)
+    p_in = drop_ic.BACKGROUND_PRESSURE + knobs["sigma"] / drop_ic.RADIUS
+    return timestep.tait_density(p_in, c["rho0"][0], c["a"][0], c["gamma"][0], drop_ic.BACKGROUND_PRESSURE)
 
 
 def drop_mach(knobs):
@@ -93,19 +96,15 @@ def drop_mach(knobs):
 
 
 def drop_timestep_estimate(knobs):
-    """Estimated initial step of the drop case (acoustic with the compressed drop's sound speed,
-    viscous, capillary; the engine's criteria of src/timestep.h and surface_tension/)."""
+    """Estimated initial step of the drop case: benchmarks.timestep's acoustic limit with the
+    compressed drop's sound speed and the outer phase's, the viscous and the capillary limits
+    (the acceleration limit needs the forces), on the lattice spacing L/N."""
     c = drop_constants(knobs)
     dx = drop_ic.BOX_SIZE / knobs["N"]
-    h = 1.5 * dx  # the step limits use h = 1.5 dx whatever the kernel size
-    p_in = drop_ic.BACKGROUND_PRESSURE + knobs["sigma"] / drop_ic.RADIUS
-    rho_d = tait_density(p_in, c["rho0"][0], c["a"][0], c["gamma"][0])
-    c_d = c["a"][0] * (rho_d / c["rho0"][0]) ** (0.5 * (c["gamma"][0] - 1.0))
-    dt = knobs["courant"] * h / max(c_d, c["a"][1])
+    c_d = timestep.tait_sound_speed(drop_density(knobs), c["rho0"][0], c["a"][0], c["gamma"][0])
     nu = max(mu / rho for mu, rho in zip(c["mu"], c["rho0"]))
-    dt = min(dt, 0.125 * h * h / nu)
-    rhobar = 0.5 * (rho_d + c["rho0"][1])
-    return min(dt, 0.25 * math.sqrt(rhobar * h**3 / (2.0 * math.pi * knobs["sigma"])))
+    return min(timestep.acoustic(knobs["courant"], dx, max(c_d, c["a"][1])), float(timestep.viscous(dx, nu)),
+               float(timestep.capillary(dx, timestep.capillary_coefficients(c["rho0"], knobs["sigma"]).min())))
 
 
 def drop_period(knobs):
@@ -123,7 +122,7 @@ def drop_setup(method, knobs, run_dir, nranks=1):
     # the scene's IC puts the drop at rho_d(p0 + sigma/R) of the scene's EOS and the outer
     # phase at 0.001: scale each phase's masses to this case's densities
     p_in = drop_ic.BACKGROUND_PRESSURE + knobs["sigma"] / drop_ic.RADIUS
-    scale_d = tait_density(p_in, c["rho0"][0], c["a"][0], c["gamma"][0]) / drop_ic.tait_density(p_in, 0)
+    scale_d = drop_density(knobs) / drop_ic.tait_density(p_in, 0)
     scale_o = c["rho0"][1] / drop_ic.DENSITY[1]
     params = {"CourantFac": knobs["courant"], "TimeBetSnapshot": period / SNAPSHOTS_PER_PERIOD,
               "MaxSizeTimestep": period / SNAPSHOTS_PER_PERIOD,
@@ -139,7 +138,7 @@ def sound_setup(method, knobs, run_dir, nranks=1):
     """Return the RunSpec of one sound-wave run with the knobs' values."""
     dx = sound_ic.BOX_SIZE / knobs["N"]
     period = sound_ic.BOX_SIZE / sound_ic.SOUND_SPEED
-    dt0 = knobs["courant"] * 1.5 * dx / sound_ic.SOUND_SPEED
+    dt0 = timestep.acoustic(knobs["courant"], dx, sound_ic.SOUND_SPEED)  # gamma = 1: c = a, the wave is slow
     tmax = knobs["periods"] * period
     params = {"CourantFac": knobs["courant"], "TimeBetSnapshot": period / 8, "MaxSizeTimestep": period / 8,
               "MinSizeTimestep": DT_FLOOR_FACTOR * dt0,

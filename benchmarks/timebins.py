@@ -2,9 +2,8 @@
 time steps could buy, measured on the particles of finished runs.
 
 For every snapshot of each run (its params.txt gives the constants) the step each particle
-allows is computed with the engine's criterion (src/timestep.h and the capillary limit of
-surface_tension/surften.h): acoustic C h/(c + |u|), viscous 0.125 h^2/nu, acceleration
-0.25 sqrt(h/|a|), capillary a_ph h^(3/2), with h = 1.5 (m/rho)^(1/d). Particles then go to
+allows is computed with the engine's criterion (benchmarks.timestep: acoustic, viscous,
+acceleration and capillary limits with h = 1.5 (m/rho)^(1/d), checked against the engine). Particles then go to
 power-of-two bins below the largest step, dt_k = dt_max / 2^k, the smallest k whose step
 the particle allows; a particle within one kernel support H of a particle two or more bins
 faster is moved to within one bin of it (the usual neighbour limiter, so that a
@@ -21,7 +20,6 @@ bound is large.
 """
 
 import json
-import math
 import os
 import sys
 
@@ -30,42 +28,13 @@ import numpy as np
 from analysis.params import read_params
 from analysis.snapshot import list_snapshots, read_snapshot
 
-H_OVER_DX = 1.5
-"""The h/dx of the engine's step limits (src/timestep.h)."""
-SURFTEN_DT_FACTOR = 0.25
-"""The capillary limit's factor (surface_tension/surften_params.h)."""
-
+from . import timestep
 
 def particle_steps(snap, params, dims):
-    """Return the step each particle of `snap` allows under the engine's criterion."""
-    phase = snap["CompositionType"].astype(int)
-    rho0 = np.asarray(params["PhaseReferenceDensity"], float)
-    a = np.asarray(params["PhaseSoundSpeed"], float)
-    gamma = np.asarray(params["PhasePolytropicIndex"], float)
-    rho = snap["Density"]
-    c = a[phase] * np.sqrt((rho / rho0[phase]) ** (gamma[phase] - 1.0))
-    h = H_OVER_DX * (snap["Masses"] / rho) ** (1.0 / dims)
-    u = np.sqrt(np.sum(snap["Velocities"] ** 2, axis=1))
-    dt = params["CourantFac"][0] * h / (c + u)
-    if "PhaseDynamicViscosity" in params:
-        nu = np.asarray(params["PhaseDynamicViscosity"], float)[phase] / rho0[phase]
-        with np.errstate(divide="ignore"):
-            dt = np.minimum(dt, np.where(nu > 0, 0.125 * h * h / np.where(nu > 0, nu, 1.0), np.inf))
-    if "Acceleration" in snap:
-        acc = np.sqrt(np.sum(snap["Acceleration"] ** 2, axis=1))
-        with np.errstate(divide="ignore"):
-            dt = np.minimum(dt, np.where(acc > 0, 0.25 * np.sqrt(h / np.where(acc > 0, acc, 1.0)), np.inf))
-    sigma = params.get("SurfaceTensionCoeff")
-    if sigma and len(rho0) > 1 and isinstance(sigma[0], float) and sigma[0] > 0:
-        present = np.unique(phase)
-        coeff = np.full(len(rho0), np.inf)
-        for p in present:
-            for q in present:
-                if p != q:
-                    rhobar = 0.5 * (rho0[p] + rho0[q])
-                    coeff[p] = min(coeff[p], SURFTEN_DT_FACTOR * math.sqrt(rhobar / (2 * math.pi * sigma[0])))
-        dt = np.minimum(dt, coeff[phase] * h**1.5)
-    return dt
+    """Return the step each particle of `snap` allows under the engine's criterion (benchmarks.timestep)."""
+    limits = timestep.particle_limits(params, dims, snap["Masses"], snap["Density"], snap["Velocities"],
+                                      snap["CompositionType"], snap.get("Acceleration"))
+    return np.min(np.vstack(list(limits.values())), axis=0)
 
 
 def neighbour_pairs(pos, H, box, dims):

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 from ics.kernels import DEFAULT_KERNEL, KERNEL_NAMES
 
+from . import timestep
 from .runner import make_setup
 from .tradeoff_fronts import CONFIGS, config_label
 MODULE_STEPS = 150
@@ -92,15 +93,15 @@ MODULE_CASES = (
     ModuleCase("dimension", "3D", "shear_wave", 3, 16, 10),
 ) + tuple(ModuleCase("kernel", f"{k} {KERNEL_NAMES[k]}", "shear_wave", 2, 48, 24, kernel=k) for k in (3, 6, 7, 9))
 """The module-cost variants, in report order (the first of each module is its reference)."""
-SCENE_STEP = {"square_droplet": (2.0, 1.2, 20.0), "shear_wave": (1.0, 1.0, 10.0)}
-"""Per scene: box side in 2D, in 3D, and sound speed, for the acoustic step 0.375 L / (N a)."""
+SCENE_STEP = {"square_droplet": (2.0, 1.2, 20.0, 0.25), "shear_wave": (1.0, 1.0, 10.0, 0.25)}
+"""Per scene: box side in 2D, in 3D, sound speed and CourantFac, for the acoustic limit at rest."""
 
 
 def module_setups(case, method, quick, work, repeat, nranks=1):
     """Return the `repeat` RunSpecs of one module case and method."""
     N = case.quick_N if quick else case.N
-    box2, box3, a = SCENE_STEP[case.scene]
-    tmax = MODULE_STEPS * 0.375 * (box2 if case.dims == 2 else box3) / (N * a)
+    box2, box3, a, courant = SCENE_STEP[case.scene]
+    tmax = MODULE_STEPS * timestep.acoustic(courant, (box2 if case.dims == 2 else box3) / N, a)
     slug = f"{case.module}_{case.variant}".replace(" ", "_").replace(",", "").replace("=", "")
     setups = []
     for r in range(repeat):

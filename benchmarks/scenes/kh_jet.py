@@ -17,6 +17,7 @@ import numpy as np
 from analysis import kh_jet as analysis
 from ics import kh_jet as ic
 
+from .. import timestep
 from .capillary import flags, surface_tension_on  # noqa: F401 - flags is the scene interface
 
 DEFAULT_N = ic.DEFAULT_N
@@ -24,7 +25,7 @@ DEFAULT_N = ic.DEFAULT_N
 DEFAULT_TMAX = 0.6e-3
 """Default end time (s): the paper's second output time."""
 COURANT = 0.25
-"""Acoustic Courant factor C (the engine's dt <= C 1.5 dx / (c + |u|))."""
+"""Acoustic Courant factor C of the engine's criterion (benchmarks.timestep)."""
 SNAPSHOT_INTERVAL = 0.05e-3
 """Time between snapshots (s): every paper output time (0.3, 0.6, 1.0, 2.0 ms) is a multiple."""
 SNAPSHOTS_SHORT_RUN = 8
@@ -44,10 +45,10 @@ def snapshot_interval(setup):
 
 
 def acoustic_step(N, dims):
-    """Return the engine's initial acoustic step C 1.5 dx / max(c + |u|) on the IC lattice (s)."""
-    dx = ic.BOX_SIZE / N
+    """Return the engine's initial acoustic limit on the IC lattice (s), an underestimate: the
+    fastest signal a + U_gas/2 + 3 A bounds every phase's sound speed plus its IC speed."""
     speed = max(a + ic.U_GAS * 0.5 + ic.AMPLITUDE * 3 for a in ic.SOUND_SPEED)
-    return COURANT * 1.5 * dx / speed
+    return timestep.acoustic(COURANT, ic.BOX_SIZE / N, speed)
 
 
 def params(setup):
