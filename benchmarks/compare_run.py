@@ -21,7 +21,7 @@ from ics.gizmo_hdf5 import write_particles
 from . import report
 from .build import build_pinned, config_text, sha256_file
 from .failure import describe
-from .paths import compare_work_dir, portable_json
+from .paths import checkout_roots, compare_work_dir, portable_json
 from .presets import print_estimate
 from .provenance import git_info, machine_info
 from .runner import make_ic, run, run_flags, state
@@ -65,9 +65,9 @@ def write_ics(specs, keep=()):
     return list(records.values())
 
 
-def keep_run_files(spec, report_run_dir, log_lines=30):
+def keep_run_files(spec, report_run_dir, roots, log_lines=30):
     """Copy the run's small files (Config.sh, params.txt, metrics.json, run_summary.json, log
-    tail) into the report folder, paths in them relative to the repository; return their names.
+    tail) into the report folder, with `roots` stripped from their paths (benchmarks.paths); return their names.
     conservation.txt (one row per step, MBs for a long run) stays in the work folder."""
     from .launch import log_tail
     from .paths import strip_roots
@@ -81,11 +81,11 @@ def keep_run_files(spec, report_run_dir, log_lines=30):
             with open(path) as f:
                 text = f.read()
             with open(target, "w") as f:
-                f.write(strip_roots(text))
+                f.write(strip_roots(text, roots))
         if os.path.exists(target):
             kept.append(name)
     with open(os.path.join(report_run_dir, "run.log.tail"), "w") as f:
-        f.write(strip_roots(log_tail(os.path.join(spec.run_dir, "run.log"), log_lines)))
+        f.write(strip_roots(log_tail(os.path.join(spec.run_dir, "run.log"), log_lines), roots))
     return kept + ["run.log.tail"]
 
 
@@ -119,7 +119,8 @@ def compare_block(block, out_dir, work_dir, timeout=None, reuse=False, estimate=
         status = "ok" if outcome.status in ("ok", "analysis failed") else "failed"
         error = "" if status == "ok" else (describe(outcome.failure) + "\n" + outcome.log_tail).strip()
         metrics = outcome.metrics
-        kept = keep_run_files(spec, os.path.join(block_out, "runs", spec.slug))
+        kept = keep_run_files(spec, os.path.join(block_out, "runs", spec.slug),
+                              checkout_roots(work_dir, report_dir=out_dir))
         cost = ""
         if metrics and metrics.get("updates_per_cpu_second"):
             cost = (f", {metrics['steps']} steps, {metrics['cpu_seconds']:.1f} CPU s, "
@@ -189,7 +190,8 @@ def run_comparison(blocks, out_dir, work=None, timeout=None, reuse=False, comman
             continue
         record["blocks"].append(compare_block(block, out_dir, work_dir, timeout, reuse, estimate))
     record["seconds"] = time.time() - started
-    record = portable_json(json.loads(json.dumps(record, default=json_default)))
+    # paths relative to the repository root (or, for a report outside it, to its folder)
+    record = portable_json(json.loads(json.dumps(record, default=json_default)), report_dir=out_dir)
     with open(os.path.join(out_dir, "comparison.json"), "w") as f:
         json.dump(record, f, indent=1)
         f.write("\n")

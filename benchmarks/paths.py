@@ -70,15 +70,29 @@ def portable(path, base=REPO_ROOT):
     return full if rel.startswith("..") else rel
 
 
-def checkout_roots(*paths):
-    """Return the repository roots to strip from a report's text: this checkout's, and that of
-    any path given that lies under some checkout's benchmarks/results (the runs' work folder)."""
+def checkout_roots(*paths, report_dir=None):
+    """Return the folders to strip from a report's text, longest first: this checkout's root, that
+    of any path given that lies under some checkout's benchmarks/results (where the runs ran), and
+    report_dir when it lies outside the repository (its paths then read relative to it)."""
     roots = {REPO_ROOT}
     for path in paths:
         marker = os.sep + os.path.join("benchmarks", "results")
         if path and marker in path:
             roots.add(path.split(marker)[0])
+    if report_dir and portable(report_dir) == os.path.abspath(report_dir):
+        roots.add(os.path.abspath(report_dir))
     return sorted((r.rstrip(os.sep) for r in roots if r and r != os.sep), key=len, reverse=True)
+
+
+ABSOLUTE_PATH = re.compile(r"(?:^|(?<=[\s\"'`(=:\[]))/(?:[\w.+-]+/)+[\w.+-]*")
+"""An absolute path of two or more parts, after a start, space, quote, backtick, '(', '=', ':' or '['."""
+DATA_URI = re.compile(r"data:[\w/+.-]+;base64,[A-Za-z0-9+/=]+")
+"""An embedded figure (its base64 text is not a path)."""
+
+
+def absolute_paths(text):
+    """Return the absolute paths in text (a committed report must have none)."""
+    return ABSOLUTE_PATH.findall(DATA_URI.sub("", text))
 
 
 def strip_roots(text, roots=None):
@@ -90,12 +104,13 @@ def strip_roots(text, roots=None):
     return text
 
 
-def portable_json(value, roots=None):
-    """Return a JSON-ready value (dicts, lists, strings, numbers) with strip_roots applied to every string."""
+def portable_json(value, roots=None, report_dir=None):
+    """Return a JSON-ready value (dicts, lists, strings, numbers) with strip_roots applied to every
+    string (roots default: checkout_roots of the absolute paths inside it and of report_dir)."""
     if roots is None:
         found = []
         _strings(value, found)
-        roots = checkout_roots(*[s for s in found if os.path.isabs(s)])
+        roots = checkout_roots(*[s for s in found if os.path.isabs(s)], report_dir=report_dir)
     if isinstance(value, str):
         return strip_roots(value, roots)
     if isinstance(value, dict):

@@ -8,7 +8,7 @@ from .report_tables import cost_table, fmt, load_warning, markdown_table, metric
 def relative_paths(text, record):
     """Return text with the repository's absolute folder (here and where the runs ran) removed:
     paths read relative to the repository root."""
-    return strip_roots(text, checkout_roots(record.get("work_dir") or ""))
+    return strip_roots(text, checkout_roots(record.get("work_dir") or ""))  # an older comparison.json's paths
 
 
 def whole_run_command(run):

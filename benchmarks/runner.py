@@ -29,7 +29,7 @@ from .build import build, config_text
 from .failure import read_failure
 from .launch import MPI_ENV, log_tail, mpirun_command, run_watched
 from .params import params_text
-from .paths import default_run_dir
+from .paths import checkout_roots, default_run_dir, portable_json
 from .scenes import scene_module
 from .spec import METHOD_FLAGS, RunSpec
 
@@ -242,9 +242,11 @@ def collect_metrics(spec, executable):
 
 
 def write_metrics(spec, metrics):
-    """Write metrics to run_dir/metrics.json."""
+    """Write metrics to run_dir/metrics.json, its paths relative to the repository (it is committed
+    where a command keeps its runs beside its report)."""
+    record = portable_json(json.loads(json.dumps(metrics, default=float)), checkout_roots(spec.run_dir))
     with open(os.path.join(spec.run_dir, "metrics.json"), "w") as f:
-        json.dump(metrics, f, indent=2, default=float)
+        json.dump(record, f, indent=2)
         f.write("\n")
 
 

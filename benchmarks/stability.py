@@ -206,7 +206,7 @@ def command(args):
               "sound_base": QUICK_SOUND_BASE if args.quick else SOUND_BASE, "runs": runs}
     record["maps"] = [map_figure(record, m, os.path.join(out_dir, f"stability_map_{m}.png")) for m in methods]
     with open(os.path.join(out_dir, "stability.json"), "w") as f:  # paths relative to the repository root
-        json.dump(portable_json(json.loads(json.dumps(record, default=float))), f, indent=2)
+        json.dump(portable_json(json.loads(json.dumps(record, default=float)), report_dir=out_dir), f, indent=2)
         f.write("\n")
     text = markdown(record)
     with open(os.path.join(out_dir, "stability.md"), "w") as f:

@@ -35,7 +35,7 @@ import shlex
 import sys
 
 from . import cli
-from .paths import RESULTS_DIR, portable, portable_json, strip_roots, sweep_work_dir
+from .paths import RESULTS_DIR, checkout_roots, portable_json, strip_roots, sweep_work_dir
 from .records import load_cached
 from .runner import make_setup, run_scene, write_metrics
 from .scenes import scene_module
@@ -246,11 +246,11 @@ def command(args):
     fig = figure(args.scene, entries, out_dir, args.dims)
     record = {"scene": args.scene, "dims": args.dims, "command": cmdline, "figure": fig, "runs": entries}
     with open(os.path.join(out_dir, "sweep.json"), "w") as f:
-        json.dump(portable_json(record), f, indent=2)
+        json.dump(portable_json(record, report_dir=out_dir), f, indent=2)
         f.write("\n")
     text = table(args.scene, entries)
     with open(os.path.join(out_dir, "sweep.md"), "w") as f:  # paths relative to the repository root
-        f.write(strip_roots(f"`{cmdline}`\n\n{text}\nFigure: {portable(fig) if fig else None}\n"))
+        f.write(strip_roots(f"`{cmdline}`\n\n{text}\nFigure: {fig}\n", checkout_roots(*(s.run_dir for s in setups), report_dir=out_dir)))
     print(text)
     print(f"figure: {fig}")
     return 1 if any(e.get("error") not in (None, "not run") for e in entries) else 0

@@ -29,6 +29,7 @@ from analysis.params import read_params
 from analysis.snapshot import list_snapshots, read_snapshot
 
 from . import timestep
+from .paths import portable_json
 
 def particle_steps(snap, params, dims):
     """Return the step each particle of `snap` allows under the engine's criterion (benchmarks.timestep)."""
@@ -124,9 +125,9 @@ def main(argv=None):
     for r in result["runs"]:
         print(f"{r['run_dir']}: ideal speed-up of individual steps {r['ideal_speedup_mean']:.3g} "
               f"(mean over {len(r['snapshots'])} snapshots)")
-    if args.out:
+    if args.out:  # paths relative to the repository root, or to the JSON's folder
         with open(args.out, "w") as f:
-            json.dump(result, f, indent=1)
+            json.dump(portable_json(result, report_dir=os.path.dirname(os.path.abspath(args.out))), f, indent=1)
             f.write("\n")
     return 0
 

@@ -146,7 +146,7 @@ def command(args):
             modules.append(module_run(case, method, args.quick, work, repeat, reuse=args.reuse, nranks=args.nranks))
         record["module_savings"] = module_summary(modules)
         record["modules"] = modules
-    save(os.path.join(out_dir, "tradeoff.json"), portable_json(record))  # paths relative to the repository root
+    save(os.path.join(out_dir, "tradeoff.json"), portable_json(record, report_dir=out_dir))  # no machine paths
     text = markdown(record)
     with open(os.path.join(out_dir, "tradeoff.md"), "w") as f:
         f.write(text)

@@ -46,6 +46,22 @@ def test_both_methods_read_the_same_ic(shear_report):
         assert f"InitCondFile {ic}" in " ".join(run["params_text"].split())
 
 
+def test_report_names_no_machine_paths(shear_report):
+    """comparison.json, report.md, report.html and the kept run files name no absolute path: the
+    repository's paths read relative to its root, the work folder's (here DIR/runs, the report
+    lying outside the repository) relative to DIR."""
+    from benchmarks.paths import absolute_paths
+
+    _, out = shear_report
+    kept = [p for p in out.rglob("*") if p.is_file() and p.suffix != ".png" and "runs" in p.relative_to(out).parts[1:2]
+            or p.name in ("comparison.json", "report.md", "report.html")]
+    assert any(p.name == "metrics.json" for p in kept) and any(p.name == "comparison.json" for p in kept)
+    for path in kept:
+        assert not absolute_paths(path.read_text()), path
+    record = json.loads((out / "comparison.json").read_text())
+    assert record["work_dir"] == "runs" and record["blocks"][0]["ics"][0]["path"].startswith("runs/")
+
+
 def test_report_folder_holds_no_snapshots(shear_report):
     """The snapshots stay in the work folder; the report folder keeps small text files and PNGs."""
     _, out = shear_report
