@@ -26,7 +26,7 @@ from ics.gizmo_hdf5 import write_particles
 from ics.kernels import DEFAULT_KERNEL
 
 from .build import build, config_text
-from .failure import read_failure
+from .failure import failure_record, read_failure
 from .launch import MPI_ENV, log_tail, mpirun_command, run_watched
 from .params import params_text
 from .paths import checkout_roots, default_run_dir, portable_json
@@ -197,7 +197,10 @@ def launch(spec, executable, resume=False, timeout=None, params=None):
                          log_tail=log_tail(log, LOG_TAIL_LINES))
     outcome.summary = read_summary(spec.output_dir) if _status(spec) is not None else None
     ok = rc == 0 and (outcome.summary or {}).get("status") == "ok"
-    outcome.failure = read_failure(spec.output_dir, failed=not ok, log_tail=outcome.log_tail)
+    try:
+        outcome.failure = read_failure(spec.output_dir, failed=not ok, log_tail=outcome.log_tail)
+    except ValueError as err:  # a failure record outside the schema: the run failed, say why
+        ok, outcome.failure = False, failure_record("error", str(err))
     if rc is None:
         outcome.failure["message"] = f"killed after {timeout} s\n" + outcome.failure["message"]
     if ok and outcome.failure is None:
