@@ -127,3 +127,12 @@ def test_long_kh_run_keeps_its_work_folder():
     assert [s.run_dir for s in specs] == [os.path.join(work, "mfm_N200_hdx1.5"), os.path.join(work, "sph_N200_hdx1.5")]
     assert {s.ic_path for s in specs} == {os.path.join(work, "ics", "ic_N200_hdx1.5.hdf5")}
     assert all(s.nranks == 1 and s.tmax == 2e-3 and s.restart_every == 300.0 for s in specs)
+    # the parameter text --reuse compares with the run's params.started: the same tags in the same order
+    from benchmarks.params import params_text
+    from benchmarks.runner import run_params
+
+    lines = params_text(run_params(specs[0])).splitlines()
+    assert [line.split()[0] for line in lines[:4]] == ["InitCondFile", "OutputDir", "TimeLimitCPU",
+                                                       "CpuTimeBetRestartFile"]
+    assert lines[0].split()[1] == specs[0].ic_path and lines[1].split()[1] == specs[0].output_dir
+    assert lines[3].split()[1] == "300.0"
