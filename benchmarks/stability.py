@@ -27,13 +27,15 @@ IC masses scaled per phase).
 
 Classification (first reason found, in this order; all reasons are kept):
   non-finite             the engine stopped on a non-finite position, velocity, acceleration,
-                         density, pressure or smoothing length (its message names the step,
-                         particle ID and quantity; the state at failure is saved apart)
+                         density, pressure or smoothing length (run_summary.json's failure
+                         record, benchmarks.failure, names the step, particle ID and quantity;
+                         the state at failure is saved apart)
   time-step collapse     the step fell below MinSizeTimestep, set per run to DT_FLOOR_FACTOR
                          times the estimated initial step (acoustic with the compressed drop's
                          sound speed, viscous, capillary); or the wall-clock cap stopped a run
                          whose last step was below DT_SLOW_FACTOR times its first
-  engine error           any other non-zero exit (the first 'error:' line is kept)
+  engine error           any other failure (the failure record's message is kept; a run folder
+                         from before the record: the log's tail)
   timeout                the wall-clock cap (TimeLimitCPU) stopped a run whose step had not
                          collapsed: slower than WALL_CAP_FACTOR times the estimate
   interpenetration       at some snapshot at least max(1, INTRUDED_FRACTION x the smaller
