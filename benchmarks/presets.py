@@ -8,9 +8,8 @@ Presets: `small` (what `make compare` runs), `kh2d_N100` (the 2D comparison of t
 `paper_kh2d_N300` (MFM h/dx 1.5; SPH h/dx 1.5, 2, 3; to 2 ms) and `paper_kh3d_N200`
 (both methods, h/dx 1.5, to 2 ms; cluster-sized).
 
-The estimate: the number of steps from the engine's time-step criterion (src/timestep.h:
-acoustic C 1.5dx/(c + |u|), viscous 0.125 (1.5dx)^2/nu, capillary
-0.25 sqrt(rhobar (1.5dx)^3 / (2 pi sigma)), with dx = L/N and |u| the largest IC speed),
+The estimate: the number of steps from the engine's time-step criterion (benchmarks.timestep:
+acoustic, viscous and capillary limits on the IC's speeds at the reference densities, dx = L/N),
 times the particles, gives the particle updates; divided by a measured rate (updates per
 core-second: the largest earlier run of the same scene, method and dimension found under
 benchmarks/results, scaled by the neighbour ratio (h/dx_measured / h/dx)^d; or, when there
@@ -29,10 +28,12 @@ import tempfile
 
 import numpy as np
 
-from .run_setup import PACKAGE_DIR
+from .compare_plan import Block, make_setup
+from .paths import RESULTS_DIR
+from . import timestep
+from .runner import run_params, run_scene
+from .scenes import scene_module
 
-RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
-"""Where earlier runs' metrics.json are searched for measured rates."""
 CALIBRATE_ABOVE = 1e8
 """Particle updates above which a missing rate is measured by a calibration run."""
 CALIBRATION_STEPS = 300
@@ -44,9 +45,7 @@ ESTIMATE_IC_N = 64
 
 
 def _blocks(**spec):
-    """Return a fresh list of benchmarks.compare.Block (imported late: compare imports this module)."""
-    from .compare import Block
-
+    """Return a fresh list of benchmarks.compare_plan.Block."""
     return [Block(**b) for b in spec["blocks"]]
 
 
@@ -114,37 +113,20 @@ def preset_blocks(name):
 # ---------------------------------------------------------------- the estimate
 
 def time_step(setup):
-    """Return (dt, limiting criterion, particles) of the engine's step on the setup's IC (time units).
-
-    The IC's speeds and phases come from the scene at min(N, ESTIMATE_IC_N); dx = L/N."""
-    from dataclasses import replace
-
-    from .runner import run_flags
-    from .scenes import scene_module
-
+    """Return (dt, limiting criterion, particles) of the engine's first step on the setup's IC
+    (time units): benchmarks.timestep's criterion on the IC's speeds and phases, built at
+    min(N, ESTIMATE_IC_N) (speeds do not depend on N), at the reference densities and the spacing
+    dx = L/N of the full N; the acceleration limit needs the forces and is left out."""
     module = scene_module(setup.scene)
-    params = module.params(setup)
-    small = replace(setup, N=min(setup.N, ESTIMATE_IC_N))
+    params = run_params(setup)
+    small = setup.replace(N=min(setup.N, ESTIMATE_IC_N))
     particles = module.make_ic(small)
     n_particles = int(round(particles.n * (setup.N / small.N) ** setup.dims))
-    dx = particles.box_size / setup.N
-    h = 1.5 * dx
-    phases = np.unique(particles.phase)
-    speed = float(np.max(np.sqrt(np.sum(particles.vel**2, axis=1))))
-    a = np.asarray(params["PhaseSoundSpeed"], float)[phases]
-    limits = {"acoustic": params["CourantFac"] * h / float(np.max(a + speed))}
-    rho0 = np.asarray(params["PhaseReferenceDensity"], float)
-    if "PhaseDynamicViscosity" in params:
-        nu = np.asarray(params["PhaseDynamicViscosity"], float)[phases] / rho0[phases]
-        if np.max(nu) > 0:
-            limits["viscous"] = 0.125 * h * h / float(np.max(nu))
-    sigma = params.get("SurfaceTensionCoeff")
-    if "SURFACE_TENSION" in run_flags(setup) and sigma and len(phases) > 1:
-        rhobar = 0.5 * (rho0[phases].max() + rho0[phases].min())
-        limits["capillary"] = 0.25 * math.sqrt(rhobar * h**3 / (2.0 * math.pi * float(sigma)))
-    limits["MaxSizeTimestep"] = params["MaxSizeTimestep"]
-    which = min(limits, key=limits.get)
-    return limits[which], which, n_particles
+    rho = np.asarray(params["PhaseReferenceDensity"], float)[particles.phase]
+    mass = rho * (particles.box_size / setup.N) ** setup.dims
+    limits = timestep.particle_limits(params, setup.dims, mass, rho, particles.vel, particles.phase)
+    dt, which = timestep.smallest(limits, params["MaxSizeTimestep"])
+    return dt, which, n_particles
 
 
 def _metrics_files(root=RESULTS_DIR):
@@ -179,18 +161,13 @@ def measured_rate(scene, method, dims, hdx, root=RESULTS_DIR):
 
 def calibration_rate(setup):
     """Run CALIBRATION_STEPS steps of the scene at small N on one rank; return (rate, source)."""
-    from dataclasses import replace
-
-    from .runner import run_scene
-
     n = CALIBRATION_N[setup.dims]
-    probe = replace(setup, N=n, nranks=1, hdx=setup.hdx,
-                    run_dir=os.path.join(RESULTS_DIR, "runs", "calibration",
-                                         f"{setup.scene}_{setup.method}_{setup.dims}d_N{n}_hdx{setup.hdx:g}"))
+    probe = setup.replace(N=n, nranks=1, ic_file=None,
+                          run_dir=os.path.join(RESULTS_DIR, "runs", "calibration",
+                                               f"{setup.scene}_{setup.method}_{setup.dims}d_N{n}_hdx{setup.hdx:g}"))
     dt, _, _ = time_step(probe)
-    probe = replace(probe, tmax=CALIBRATION_STEPS * dt)
-    if hasattr(probe, "options"):
-        probe.options = dict(probe.options, snapshot_interval=probe.tmax)
+    probe = probe.replace(tmax=CALIBRATION_STEPS * dt)
+    probe = probe.replace(options_update={"snapshot_interval": probe.tmax})
     metrics = run_scene(probe)
     rate = metrics.get("updates_per_cpu_second")
     return rate, f"calibration run N {n}, {metrics.get('steps')} steps: {rate:.3g}/s"
@@ -229,8 +206,6 @@ def format_estimate(est):
 
 def preset_estimate(name, nranks=None, calibrate=True):
     """Print the estimate of every run of preset `name`; return the total CPU seconds (None if unknown)."""
-    from .compare import make_setup
-
     total, known = 0.0, True
     print(f"{name}: {PRESETS[name]['doc']}")
     for block in preset_blocks(name):
@@ -246,6 +221,23 @@ def preset_estimate(name, nranks=None, calibrate=True):
                 total += est["cpu_seconds"]
     print(f"  total: {total / 3600.0:.3g} CPU hours" + ("" if known else " (some runs unknown)"))
     return total if known else None
+
+
+def print_estimate(scene, setups):
+    """Print each run's estimated steps, particle updates and CPU time, and the total."""
+    total, unknown = 0.0, 0
+    for setup in setups:
+        est = estimate_run(setup)
+        if est.get("cpu_seconds") is None:
+            unknown += 1
+        else:
+            total += est["cpu_seconds"]
+        print(f"  {setup.label}: {format_estimate(est)}", flush=True)
+    if unknown == len(setups):
+        print(f"  {scene}: CPU time unknown (nothing measured these runs yet)", flush=True)
+    else:
+        print(f"  {scene}: estimated {total / 3600.0:.2f} CPU hours in all"
+              + (f" ({unknown} run(s) unknown)" if unknown else ""), flush=True)
 
 
 def main(argv=None):
