@@ -26,6 +26,7 @@
 #include "kernel.h"
 #include "log.h"
 #include "mpiutil.h"
+#include "neighbour_loop.h"
 #include "outdir.h"
 #include "pair.h"
 #include "params.h"
@@ -102,11 +103,12 @@ static void timer_add(struct sim *S, enum timer_phase p, double t0) { S->L.t_pha
 
 enum loop_kind { LOOP_DENSITY, LOOP_GRADIENT, LOOP_FORCE };
 
-/* The per-pair work of each loop; `kind` is a constant at every call, so the
- * switch folds away when the loop is inlined. */
-static inline __attribute__((always_inline)) void pair_interact(struct sim *S, enum loop_kind kind, size_t i,
-                                                                size_t j, const double dx[3], double r2, int both)
+/* The per-pair work of each loop (a neighbour_pair_fn, src/neighbour_loop.h); `kind` is a
+ * constant at every call, so the switch folds away when the loop is inlined. */
+static inline __attribute__((always_inline)) void pair_interact(void *ctx, int kind, size_t i, size_t j,
+                                                                const double dx[3], double r2, int both)
 {
+    struct sim *S = ctx;
     struct particles *P = &S->P;
     struct pair_geom g;
     pair_geom_make_inv(dx, r2, S->H_inv[i], S->H_inv[j], &g);
@@ -131,95 +133,19 @@ static inline __attribute__((always_inline)) void pair_interact(struct sim *S, e
     }
 }
 
-/* Pairs between local slots [a0, a1) and slots [b0, b1); `both` updates the second too.
- * With same = 1 the ranges are one cell's locals and each pair is met once. */
-static inline __attribute__((always_inline)) void cell_pairs(struct sim *S, enum loop_kind kind, size_t a0,
-                                                             size_t a1, size_t b0, size_t b1, int both, int same)
+/* Run the neighbour loop of `kind` with pair_interact. Each case names its kind as a
+ * constant inside its own parallel region, so that every outlined region inlines the
+ * pair work of one kind (one region taking the kind as a variable kept the per-pair
+ * switch and lost the inlining). */
+static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim *S, enum loop_kind kind)
 {
-    const struct particles *P = &S->P;
-    for (size_t i = a0; i < a1; i++) {
-        const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
-        const double Hi = P->H[i];
-        for (size_t j = same ? i + 1 : b0; j < b1; j++) {
-            const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
-            const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-            const double Hm = Hi > P->H[j] ? Hi : P->H[j];
-            if (r2 < Hm * Hm) pair_interact(S, kind, i, j, dx, r2, both);
-        }
-    }
-}
-
-/* All pairs that cell (cx, cy, cz) owns: with itself and with its half stencil.
- * Local-local pairs update both particles; local-ghost pairs only the local one.
- * The particles it touches all lie in the cell and its 3^d - 1 neighbours. */
-static inline __attribute__((always_inline)) void cell_work(struct sim *S, enum loop_kind kind, int cx, int cy,
-                                                            int cz)
-{
-    const struct cell_grid *G = &S->G;
-    const size_t c = ((size_t)cz * G->n[1] + cy) * G->n[0] + cx;
-    const size_t l0 = G->lstart[c], l1 = G->lstart[c + 1];
-    const size_t g0 = G->gstart[c], g1 = G->gstart[c + 1];
-    cell_pairs(S, kind, l0, l1, l0, l1, 1, 1);
-    cell_pairs(S, kind, l0, l1, g0, g1, 0, 0);
-    for (int s = 0; s < G->nstencil; s++) {
-        const int nx = cx + G->stencil[s][0], ny = cy + G->stencil[s][1], nz = cz + G->stencil[s][2];
-        if (nx < 0 || ny < 0 || nz < 0 || nx >= G->n[0] || ny >= G->n[1] || nz >= G->n[2]) continue;
-        const size_t d = ((size_t)nz * G->n[1] + ny) * G->n[0] + nx;
-        const size_t m0 = G->lstart[d], m1 = G->lstart[d + 1];
-        cell_pairs(S, kind, l0, l1, m0, m1, 1, 0);
-        cell_pairs(S, kind, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0);
-        cell_pairs(S, kind, m0, m1, g0, g1, 0, 0);
-    }
-}
-
-/* All pairs owned by the cells of layers [l0, l1) along the grid's last axis (y in 2D, z in 3D). */
-static inline __attribute__((always_inline)) void layer_work(struct sim *S, enum loop_kind kind, int l0, int l1)
-{
-    const struct cell_grid *G = &S->G;
-#if DIM == 3
-    for (int cz = l0; cz < l1; cz++)
-        for (int cy = 0; cy < G->n[1]; cy++)
-            for (int cx = 0; cx < G->n[0]; cx++) cell_work(S, kind, cx, cy, cz);
-#else
-    for (int cy = l0; cy < l1; cy++)
-        for (int cx = 0; cx < G->n[0]; cx++) cell_work(S, kind, cx, cy, 0);
-#endif
-}
-
-/* Visit every interacting pair once. With OPENMP the cell layers along the last axis are
- * grouped in slabs of two, taken in two colours (even slabs, then odd): a cell touches
- * particles of its own layer and the next one on either side, so slab s reaches layers
- * 2s-1 .. 2s+2 and never meets what slab s+2 reaches (from 2s+3). Threads take whole slabs,
- * which keeps each thread's particles contiguous in memory, and need no locks; every
- * particle is touched by at most one slab of each colour, in a fixed cell order, so its
- * sums are added in the same order at any thread count. */
-#ifdef OPENMP
-/* The slab loop for one loop kind, written out per kind so that each outlined parallel
- * region sees its kind as a constant (one region taking the kind as a variable kept the
- * per-pair switch and lost the inlining). */
-#define SLAB_LOOP(KIND)                                                                    \
-    for (int colour = 0; colour < 2; colour++) {                                          \
-        _Pragma("omp parallel for schedule(dynamic, 1)")                                  \
-        for (int slab = colour; slab < nslab; slab += 2)                                  \
-            layer_work(S, KIND, 2 * slab, 2 * slab + 2 < layers ? 2 * slab + 2 : layers); \
-    }
-#endif
-
-static inline __attribute__((always_inline)) void neighbour_loop(struct sim *S, enum loop_kind kind)
-{
-    const struct cell_grid *G = &S->G;
-    const int layers = G->n[DIM - 1];
     sim_fill_H_inv(S);
-#ifdef OPENMP
-    const int nslab = (layers + 1) / 2;
+    const struct neighbour_loop L = {&S->G, &S->P, S};
     switch (kind) {
-    case LOOP_DENSITY: SLAB_LOOP(LOOP_DENSITY) break;
-    case LOOP_GRADIENT: SLAB_LOOP(LOOP_GRADIENT) break;
-    case LOOP_FORCE: SLAB_LOOP(LOOP_FORCE) break;
+    case LOOP_DENSITY: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_DENSITY); break;
+    case LOOP_GRADIENT: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_GRADIENT); break;
+    case LOOP_FORCE: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_FORCE); break;
     }
-#else
-    layer_work(S, kind, 0, layers);
-#endif
 }
 
 /* ------------------------------------------------------------- the step's parts */
@@ -280,7 +206,7 @@ PARALLEL_FOR
         P->dwsum_dH[i] = kernel_dW_dH(0.0, 1.0 / P->H[i]);
         hydro_init_density(P, &S->rp, i);
     }
-    neighbour_loop(S, LOOP_DENSITY);
+    sim_neighbour_loop(S, LOOP_DENSITY);
 }
 
 /* Newton step on H_i towards DesNumNgb neighbours; returns 1 once converged. */
@@ -346,7 +272,7 @@ PARALLEL_FOR
         hydro_init_gradient(P, &S->rp, i);
         surften_init_gradient(P, &S->rp, &S->st, i);
     }
-    neighbour_loop(S, LOOP_GRADIENT);
+    sim_neighbour_loop(S, LOOP_GRADIENT);
 PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_end_gradient(P, &S->rp, i);
@@ -368,7 +294,7 @@ PARALLEL_FOR
         hydro_init_force(P, &S->rp, i);
         surften_init_force(P, &S->rp, &S->st, i);
     }
-    neighbour_loop(S, LOOP_FORCE);
+    sim_neighbour_loop(S, LOOP_FORCE);
 PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_end_force(P, &S->rp, i);
