@@ -1,0 +1,227 @@
+/* The neighbour loop (src/neighbour_loop.h) alone, against a brute-force all-pairs loop on
+ * the same particles: random positions and support radii, a few pairs placed exactly at the
+ * support radius max(H_i, H_j) (which must not interact: the test is r < H) or one ulp
+ * inside it (which must), in an open and in a periodic box (ghosts of the periodic images
+ * from domain_build_ghosts). Checked: every interacting pair is visited exactly once from
+ * each local end it has (a local-local pair once with both = 1; a pair through a periodic
+ * image once from each end with both = 0, j being the other's ghost), no other pair is
+ * visited, and the kernel sum omega_i = sum_j W(r_ij, H_i) the loop adds up matches the
+ * brute-force sum. With OPENMP the loop runs on all threads, so a slab colouring that let
+ * two threads touch one particle could also show up in the sums. */
+#include <math.h>
+#include <mpi.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cells.h"
+#include "check.h"
+#include "common.h"
+#include "domain.h"
+#include "kernel.h"
+#include "neighbour_loop.h"
+#include "particles.h"
+
+enum { N_RANDOM = DIM == 2 ? 300 : 400, N_EXACT = 6, N = N_RANDOM + 2 * N_EXACT };
+/* Smallest random support radius: some 10 (2D) to 20 (3D) neighbours each, H below half the box. */
+#define H_MIN (DIM == 2 ? 0.06 : 0.15)
+
+/* What the pair function records, indexed by particle ID. */
+struct visits {
+    const struct particles *P; /* the particles the loop runs over */
+    int *count;                /* count[a N + b]: visits with local a first and b second (IDs) */
+    int *both;                 /* both[a N + b]: how many of those had both = 1 */
+    double *wsum;              /* per local slot: sum of W(r, H_i) the loop handed out */
+};
+
+/* Record pair (i, j) and add its kernel values as the density loop does. */
+static inline __attribute__((always_inline)) void record_pair(void *ctx, int kind, size_t i, size_t j,
+                                                              const double dx[3], double r2, int both)
+{
+    struct visits *V = ctx;
+    const struct particles *P = V->P;
+    (void)kind, (void)dx;
+    const size_t k = (size_t)P->id[i] * N + (size_t)P->id[j];
+    double Wi, dWi, Wj, dWj;
+    kernel_eval(sqrt(r2), 1.0 / P->H[i], &Wi, &dWi);
+    kernel_eval(sqrt(r2), 1.0 / P->H[j], &Wj, &dWj);
+#ifdef OPENMP
+#pragma omp atomic
+#endif
+    V->count[k]++;
+#ifdef OPENMP
+#pragma omp atomic
+#endif
+    V->both[k] += both;
+    V->wsum[i] += Wi; /* unguarded, as in the engine: the colouring keeps threads apart */
+    if (both) V->wsum[j] += Wj;
+}
+
+/* Uniform random number in [0, 1). */
+static double uniform(void) { return (double)rand() / ((double)RAND_MAX + 1.0); }
+
+/* N particles in the unit box: random ones with H in [H_MIN, 2.5 H_MIN], and N_EXACT pairs (a, b)
+ * with H_a = 0.125 > H_b, on one line of x, at a separation of exactly H_a (pairs 0, 2, 4: no
+ * interaction) or one ulp of b's position closer (1, 3, 5: interaction). The positions are
+ * dyadic, so the loop's x_a - x_b is exact. Pairs 4 and 5 straddle the box edge: in the periodic
+ * box they meet through an image (x_b - 1 or x_a + 1, as the ghosts are shifted), in the open
+ * box not at all. */
+static void make_particles(struct particles *P)
+{
+    particles_init(P, 0, 0);
+    particles_reserve(P, N);
+    P->n_local = N;
+    for (size_t i = 0; i < N_RANDOM; i++) {
+        for (int k = 0; k < 3; k++) P->pos[i][k] = k < DIM ? uniform() : 0.0;
+        P->H[i] = H_MIN * (1.0 + 1.5 * uniform());
+    }
+    const double sep = 0.125;
+    for (int p = 0; p < N_EXACT; p++) {
+        const size_t a = N_RANDOM + 2 * (size_t)p, b = a + 1;
+        const double xa = p >= 4 ? 0.0625 : 0.25 + 0.125 * p, y = 0.5 + 0.0625 * (p % 4);
+        const double xb = p >= 4 ? 1.0 - (sep - xa) : xa + sep; /* 0.9375, or 0.375 ... 0.75 */
+        P->pos[a][0] = xa;
+        P->pos[b][0] = p % 2 ? nextafter(xb, p >= 4 ? 2.0 : 0.0) : xb; /* one ulp towards a */
+        P->pos[a][1] = P->pos[b][1] = y;
+        P->pos[a][2] = P->pos[b][2] = DIM == 3 ? 0.5 : 0.0;
+        P->H[a] = sep;
+        P->H[b] = 0.5 * sep;
+    }
+    for (size_t i = 0; i < N; i++) {
+        P->id[i] = i;
+        P->mass[i] = 1.0;
+    }
+}
+
+/* The brute-force answer for pair (a, b) (IDs = slots before sorting): number of periodic
+ * images of b within max(H_a, H_b) of a, and the kernel sum W(r, H_a) over them. */
+static int brute_pair(const double (*x)[3], const double *H, size_t a, size_t b, int periodic, double *Wsum)
+{
+    const int s = periodic ? 1 : 0;
+    const double Hm = H[a] > H[b] ? H[a] : H[b];
+    int n = 0;
+    *Wsum = 0.0;
+    for (int sx = -s; sx <= s; sx++)
+        for (int sy = -s; sy <= s; sy++)
+            for (int sz = DIM == 3 ? -s : 0; sz <= (DIM == 3 ? s : 0); sz++) {
+                const double y[3] = {x[b][0] + sx, x[b][1] + sy, x[b][2] + sz}; /* box side 1 */
+                const double dx[3] = {x[a][0] - y[0], x[a][1] - y[1], x[a][2] - y[2]};
+                const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                if (r2 < Hm * Hm) {
+                    double W, dW;
+                    kernel_eval(sqrt(r2), 1.0 / H[a], &W, &dW);
+                    *Wsum += W;
+                    n++;
+                }
+            }
+    return n;
+}
+
+/* Run the loop on the particles in an open or periodic unit box and compare with brute force. */
+static void check_box(int periodic)
+{
+    const char *box = periodic ? "periodic" : "open";
+    struct particles P;
+    make_particles(&P);
+    double (*x0)[3] = malloc(N * sizeof *x0), *H0 = malloc(N * sizeof *H0);
+    memcpy(x0, P.pos, N * sizeof *x0);
+    memcpy(H0, P.H, N * sizeof *H0);
+    double hmax = 0.0;
+    for (size_t i = 0; i < N; i++) hmax = fmax(hmax, P.H[i]);
+    const double width = hmax * (1.0 + 1e-9); /* as the driver lays out fixed supports */
+
+    /* cells and ghosts as the driver's prepare_neighbours makes them */
+    struct domain D;
+    struct cell_grid G;
+    memset(&G, 0, sizeof G);
+    domain_init(&D, MPI_COMM_WORLD, periodic, 1.0, &P);
+    domain_decompose(&D, &P);
+    double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {1.0, 1.0, DIM == 3 ? 1.0 : 0.0};
+    for (int k = 0; k < DIM; k++) lo[k] -= width, hi[k] += width;
+    cells_setup(&G, lo, hi, width, P.n_local);
+    cells_sort_local(&G, &P);
+    domain_build_ghosts(&D, &P, width);
+    cells_sort_ghosts(&G, &P, D.ghost_order);
+    char name[128];
+    snprintf(name, sizeof name, "%s box: ghosts only when periodic (%zu)", box, P.n_ghost);
+    check_true(name, periodic ? P.n_ghost > 0 : P.n_ghost == 0);
+
+    struct visits V = {&P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
+                       calloc(P.n_local + P.n_ghost, sizeof(double))};
+    const struct neighbour_loop L = {&G, &P, &V};
+    NEIGHBOUR_LOOP(&L, record_pair, 0);
+
+    /* every unordered pair of IDs against brute force */
+    int wrong_count = 0, wrong_both = 0, nint = 0, nimage = 0;
+    for (size_t a = 0; a < N; a++)
+        for (size_t b = a + 1; b < N; b++) {
+            double Wab, Wba;
+            const int n = brute_pair(x0, H0, a, b, periodic, &Wab);
+            brute_pair(x0, H0, b, a, periodic, &Wba);
+            const int ab = V.count[a * N + b], ba = V.count[b * N + a];
+            const int bab = V.both[a * N + b], bba = V.both[b * N + a];
+            const double dx0 = x0[a][0] - x0[b][0], dx1 = x0[a][1] - x0[b][1], dx2 = x0[a][2] - x0[b][2];
+            const double Hm = H0[a] > H0[b] ? H0[a] : H0[b];
+            const int direct = dx0 * dx0 + dx1 * dx1 + dx2 * dx2 < Hm * Hm;
+            nint += n > 0;
+            if (n > 1) wrong_count++; /* supports below half the box: one image at most */
+            if (n == 0) {
+                wrong_count += ab + ba != 0;
+            } else if (direct) { /* local-local: once, from either end, with both = 1 */
+                wrong_count += ab + ba != 1;
+                wrong_both += bab + bba != 1;
+            } else { /* through an image: once from each end, both = 0 */
+                nimage++;
+                wrong_count += ab != 1 || ba != 1;
+                wrong_both += bab + bba != 0;
+            }
+        }
+    snprintf(name, sizeof name, "%s box: %d interacting pairs (%d through images)", box, nint, nimage);
+    check_true(name, nint > 5 * N && (periodic ? nimage > 0 : nimage == 0));
+    snprintf(name, sizeof name, "%s box: pairs visited other than once per end", box);
+    check_small(name, wrong_count, 0);
+    snprintf(name, sizeof name, "%s box: pairs with the wrong both", box);
+    check_small(name, wrong_both, 0);
+
+    /* the constructed pairs: exactly at the radius no visit, one ulp inside one */
+    int exact_wrong = 0;
+    for (int p = 0; p < N_EXACT; p++) {
+        const size_t a = N_RANDOM + 2 * (size_t)p, b = a + 1;
+        const int visits = V.count[a * N + b] + V.count[b * N + a];
+        const int want = p % 2 == 0 ? 0 : (p >= 4 ? (periodic ? 2 : 0) : 1);
+        exact_wrong += visits != want;
+    }
+    snprintf(name, sizeof name, "%s box: pairs at the support radius (r = H: out, r < H: in)", box);
+    check_small(name, exact_wrong, 0);
+
+    /* kernel sums: the loop's omega_i against the brute-force sum over all j */
+    double err = 0.0;
+    for (size_t i = 0; i < P.n_local; i++) {
+        const size_t a = P.id[i];
+        double sum = 0.0;
+        for (size_t b = 0; b < N; b++) {
+            if (b == a) continue;
+            double W;
+            brute_pair(x0, H0, a, b, periodic, &W);
+            sum += W;
+        }
+        err = fmax(err, fabs(V.wsum[i] - sum) / fmax(sum, 1e-300));
+    }
+    snprintf(name, sizeof name, "%s box: kernel sum omega_i, largest relative error", box);
+    check_small(name, err, 1e-12);
+
+    free(V.count), free(V.both), free(V.wsum), free(x0), free(H0);
+    cells_free(&G);
+    domain_free(&D);
+    particles_free(&P);
+}
+
+int main(int argc, char **argv)
+{
+    MPI_Init(&argc, &argv);
+    srand(12345);
+    check_box(0);
+    srand(12345);
+    check_box(1);
+    MPI_Finalize();
+    return check_status();
+}
