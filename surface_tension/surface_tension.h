@@ -1,6 +1,8 @@
 /* The surface-tension module interface, and the one place that decides whether
  * it is compiled in (Config.sh flag SURFACE_TENSION).
  *
+ * SURFTEN_ENABLED is 1 with the flag, 0 without; the module's entry in the module table
+ * (src/modules.c) gives the driver these functions as its hooks.
  * With the flag, surface_tension/surften.h provides, as static inline functions:
  *   struct surften_part, struct surften_params
  *   SURFTEN_PART_SIZE, SURFTEN_HAS_GRADIENT_LOOP
@@ -23,8 +25,11 @@
 #include "runparams.h"
 
 #ifdef SURFACE_TENSION
+#define SURFTEN_ENABLED 1
 #include "surface_tension/surften.h"
 #else
+
+#define SURFTEN_ENABLED 0
 
 #define SURFTEN_PART_SIZE 0
 #define SURFTEN_HAS_GRADIENT_LOOP 0

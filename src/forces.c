@@ -1,0 +1,230 @@
+/* The force computation of a step: the cell grid and ghosts, the three neighbour loops
+ * (density, gradients, force) with the per-pair work of the compiled-in method and modules,
+ * the modules' per-particle hooks around each loop, and the check that every value is finite.
+ * The one place where the pair functions meet the neighbour loop (src/neighbour_loop.h). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "common.h"
+#include "hydro/hydro.h"
+#include "kernel.h"
+#include "neighbour_loop.h"
+#include "pair.h"
+#include "sim.h"
+#include "surface_tension/surface_tension.h"
+
+/* 1/H of every local and ghost slot, for the pair loops (a division per particle, not per pair). */
+static void sim_fill_H_inv(struct sim *S)
+{
+    const size_t n = S->P.n_local + S->P.n_ghost;
+    if (S->H_inv_cap < n) {
+        S->H_inv_cap = n + n / 4 + 16;
+        free(S->H_inv);
+        S->H_inv = malloc(S->H_inv_cap * sizeof *S->H_inv);
+        if (!S->H_inv) {
+            fprintf(stderr, "error: out of memory for 1/H of %zu particle slots\n", n);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+    }
+PARALLEL_FOR
+    for (size_t i = 0; i < n; i++) S->H_inv[i] = 1.0 / S->P.H[i];
+}
+
+/* The loops of a step. */
+enum loop_kind { LOOP_DENSITY, LOOP_GRADIENT, LOOP_FORCE };
+
+/* The per-pair work of each loop (a neighbour_pair_fn, src/neighbour_loop.h); `kind` is a
+ * constant at every call, so the switch folds away when the loop is inlined. */
+static inline __attribute__((always_inline)) void pair_interact(void *ctx, int kind, size_t i, size_t j,
+                                                                const double dx[3], double r2, int both)
+{
+    struct sim *S = ctx;
+    struct particles *P = &S->P;
+    struct pair_geom g;
+    pair_geom_make_inv(dx, r2, S->H_inv[i], S->H_inv[j], &g);
+    switch (kind) {
+    case LOOP_DENSITY:
+        P->wsum[i] += g.Wi;
+        if (both) P->wsum[j] += g.Wj;
+        if (S->rp.DesNumNgb > 0.0) { /* only the smoothing-length iteration needs d omega / dH */
+            P->dwsum_dH[i] += kernel_dW_dH(g.r, S->H_inv[i]);
+            if (both) P->dwsum_dH[j] += kernel_dW_dH(g.r, S->H_inv[j]);
+        }
+        hydro_density_pair(P, &S->rp, i, j, &g, both);
+        break;
+    case LOOP_GRADIENT:
+        hydro_gradient_pair(P, &S->rp, i, j, &g, both);
+        surften_gradient_pair(P, &S->rp, S->st, i, j, &g, both);
+        break;
+    case LOOP_FORCE:
+        hydro_force_pair(P, &S->rp, i, j, &g, both);
+        surften_force_pair(P, &S->rp, S->st, i, j, &g, both);
+        break;
+    }
+}
+
+/* Run the neighbour loop of `kind` with pair_interact. Each case names its kind as a
+ * constant inside its own parallel region, so that every outlined region inlines the
+ * pair work of one kind (one region taking the kind as a variable kept the per-pair
+ * switch and lost the inlining). */
+static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim *S, enum loop_kind kind)
+{
+    sim_fill_H_inv(S);
+    const struct neighbour_loop L = {&S->G, &S->P, S};
+    switch (kind) {
+    case LOOP_DENSITY: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_DENSITY); break;
+    case LOOP_GRADIENT: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_GRADIENT); break;
+    case LOOP_FORCE: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_FORCE); break;
+    }
+}
+
+/* Cell grid over this rank's particles and ghosts within S->width, locals and ghosts sorted. */
+void sim_prepare_neighbours(struct sim *S)
+{
+    struct particles *P = &S->P;
+    double t0 = MPI_Wtime();
+    P->n_ghost = 0;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < P->n_local; i++)
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fmin(lo[k], P->pos[i][k]);
+            hi[k] = fmax(hi[k], P->pos[i][k]);
+        }
+    if (P->n_local == 0)
+        for (int k = 0; k < 3; k++) lo[k] = hi[k] = 0.0;
+    for (int k = 0; k < DIM; k++) {
+        lo[k] -= S->width;
+        hi[k] += S->width;
+    }
+    cells_setup(&S->G, lo, hi, S->width, P->n_local);
+    cells_sort_local(&S->G, P);
+    timer_add(S, T_CELLS, t0);
+    t0 = MPI_Wtime();
+    domain_build_ghosts(&S->D, P, S->width);
+    timer_add(S, T_GHOSTS, t0);
+    t0 = MPI_Wtime();
+    cells_sort_ghosts(&S->G, P, S->D.ghost_order);
+    timer_add(S, T_CELLS, t0);
+}
+
+/* One density pass: kernel sums of every local particle. */
+void sim_density_pass(struct sim *S)
+{
+    struct particles *P = &S->P;
+PARALLEL_FOR
+    for (size_t i = 0; i < P->n_local; i++) {
+        double W0, dW0;
+        kernel_eval(0.0, 1.0 / P->H[i], &W0, &dW0);
+        P->wsum[i] = W0; /* self contribution */
+        P->dwsum_dH[i] = kernel_dW_dH(0.0, 1.0 / P->H[i]);
+        sim_hooks_at(S, HOOK_INIT_DENSITY, i);
+    }
+    sim_neighbour_loop(S, LOOP_DENSITY);
+}
+
+/* Gradient loop (MFM gradients, colour gradients), when a module asks for one. */
+static void gradients(struct sim *S)
+{
+    if (!sim_gradient_loop()) return;
+    struct particles *P = &S->P;
+    const double t0 = MPI_Wtime();
+PARALLEL_FOR
+    for (size_t i = 0; i < P->n_local; i++) sim_hooks_at(S, HOOK_INIT_GRADIENT, i);
+    sim_neighbour_loop(S, LOOP_GRADIENT);
+PARALLEL_FOR
+    for (size_t i = 0; i < P->n_local; i++) sim_hooks_at(S, HOOK_END_GRADIENT, i);
+    timer_add(S, T_GRADIENT, t0);
+    const double tg = MPI_Wtime();
+    domain_refresh_ghosts(&S->D, P);
+    timer_add(S, T_GHOSTS, tg);
+}
+
+/* Force loop: accelerations of every local particle. */
+static void forces(struct sim *S)
+{
+    struct particles *P = &S->P;
+    const double t0 = MPI_Wtime();
+PARALLEL_FOR
+    for (size_t i = 0; i < P->n_local; i++) sim_hooks_at(S, HOOK_INIT_FORCE, i);
+    sim_neighbour_loop(S, LOOP_FORCE);
+PARALLEL_FOR
+    for (size_t i = 0; i < P->n_local; i++) sim_hooks_at(S, HOOK_END_FORCE, i);
+    timer_add(S, T_FORCE, t0);
+}
+
+/* The quantities a step computes, in the order it computes them. */
+static const char *const STEP_QUANTITY[] = {"position", "smoothing length", "density", "pressure", "acceleration",
+                                             "velocity"};
+enum { N_STEP_QUANTITY = sizeof STEP_QUANTITY / sizeof STEP_QUANTITY[0] };
+
+/* Index into STEP_QUANTITY of particle i's first non-finite quantity, or N_STEP_QUANTITY. */
+static int nonfinite_quantity(const struct particles *P, size_t i)
+{
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(P->pos[i][k])) return 0;
+    if (!isfinite(P->H[i])) return 1;
+    if (!isfinite(P->rho[i]) || !(P->rho[i] > 0.0)) return 2;
+    if (!isfinite(P->pressure[i])) return 3;
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(P->acc[i][k])) return 4;
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(P->vel[i][k])) return 5;
+    return N_STEP_QUANTITY;
+}
+
+/* Any non-finite value among the particles stops the run, naming step, particle and
+ * quantity. The particle named is one whose failure comes earliest in the step's chain
+ * (an infinite pressure, not the NaN accelerations it gives its neighbours), on any rank. */
+static int check_finite(struct sim *S)
+{
+    const struct particles *P = &S->P;
+    int first = N_STEP_QUANTITY;
+    size_t i = 0;
+    for (size_t j = 0; j < P->n_local && first > 0; j++) {
+        const int q = nonfinite_quantity(P, j);
+        if (q < first) first = q, i = j;
+    }
+    int global_first;
+    MPI_Allreduce(&first, &global_first, 1, MPI_INT, MPI_MIN, S->comm);
+    if (global_first == N_STEP_QUANTITY) return 0;
+    const int mine = first == global_first;
+    char msg[ERRLEN] = "";
+    if (mine) {
+        /* a summary of the neighbours, by brute force: this is the failure path */
+        int nngb = 0, nother = 0;
+        double rmin = INFINITY;
+        for (size_t j = 0; j < P->n_local + P->n_ghost; j++) {
+            if (j == i) continue;
+            double r2 = 0.0;
+            for (int k = 0; k < 3; k++) r2 += (P->pos[i][k] - P->pos[j][k]) * (P->pos[i][k] - P->pos[j][k]);
+            if (r2 < P->H[i] * P->H[i]) {
+                nngb++;
+                nother += P->phase[j] != P->phase[i];
+                rmin = fmin(rmin, sqrt(r2));
+            }
+        }
+        snprintf(msg, sizeof msg,
+                 "step %ld, t = %.9g: particle ID %llu has a non-finite %s (x = %g %g %g, v = %g %g %g, a = %g %g %g, "
+                 "rho = %g, p = %g, H = %g, phase %d; %d neighbours, %d of another phase, nearest at %g)",
+                 S->step, S->t, (unsigned long long)P->id[i], STEP_QUANTITY[first], P->pos[i][0], P->pos[i][1],
+                 P->pos[i][2], P->vel[i][0], P->vel[i][1], P->vel[i][2], P->acc[i][0], P->acc[i][1], P->acc[i][2],
+                 P->rho[i], P->pressure[i], P->H[i], P->phase[i], nngb, nother, rmin);
+    }
+    return sim_fail_run(S, mine, msg);
+}
+
+/* Density, gradients and forces at the current positions; 0 or the exit status of a failure. */
+int sim_compute_forces(struct sim *S)
+{
+    sim_prepare_neighbours(S);
+    sim_density(S);
+    double tg = MPI_Wtime();
+    domain_refresh_ghosts(&S->D, &S->P);
+    timer_add(S, T_GHOSTS, tg);
+    gradients(S);
+    forces(S);
+    S->ghost_sum += (double)S->P.n_ghost;
+    S->nforce++;
+    return check_finite(S);
+}

@@ -1,0 +1,102 @@
+/* The module table; see modules.h. Each module's entry adapts its interface header's
+ * functions to the table's signatures. */
+#include "modules.h"
+
+#include "hydro/hydro.h"
+#include "surface_tension/surface_tension.h"
+
+/* ------------------------------------------------------------- the hydro method (hydro/hydro.h) */
+
+static void hydro_hook_init_density(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    (void)mp;
+    hydro_init_density(P, rp, i);
+}
+static void hydro_hook_end_density(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    (void)mp;
+    hydro_end_density(P, rp, i);
+}
+static void hydro_hook_init_gradient(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    (void)mp;
+    hydro_init_gradient(P, rp, i);
+}
+static void hydro_hook_end_gradient(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    (void)mp;
+    hydro_end_gradient(P, rp, i);
+}
+static void hydro_hook_init_force(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    (void)mp;
+    hydro_init_force(P, rp, i);
+}
+static void hydro_hook_end_force(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    (void)mp;
+    hydro_end_force(P, rp, i);
+}
+
+/* The compiled-in method; its time step is the engine's (src/timestep.h), not a hook. */
+static const struct module hydro_module = {
+    .name = HYDRO_NAME,
+    .gradient_loop = HYDRO_HAS_GRADIENT_LOOP,
+    .hook = {[HOOK_INIT_DENSITY] = hydro_hook_init_density,
+             [HOOK_END_DENSITY] = hydro_hook_end_density,
+             [HOOK_INIT_GRADIENT] = HYDRO_HAS_GRADIENT_LOOP ? hydro_hook_init_gradient : NULL,
+             [HOOK_END_GRADIENT] = HYDRO_HAS_GRADIENT_LOOP ? hydro_hook_end_gradient : NULL,
+             [HOOK_INIT_FORCE] = hydro_hook_init_force,
+             [HOOK_END_FORCE] = hydro_hook_end_force},
+};
+
+/* ------------------------------------------------------------- surface tension (surface_tension/) */
+
+static int st_param_defs(void *mp, struct param_def *defs) { return surften_param_defs(mp, defs); }
+static int st_param_finish(void *mp, const struct run_params *rp, const char *file, char *err, size_t errlen)
+{
+    return surften_finish(mp, rp, file, err, errlen);
+}
+static void st_init_gradient(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    surften_init_gradient(P, rp, mp, i);
+}
+static void st_end_gradient(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    surften_end_gradient(P, rp, mp, i);
+}
+static void st_init_force(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    surften_init_force(P, rp, mp, i);
+}
+static void st_end_force(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    surften_end_force(P, rp, mp, i);
+}
+static double st_timestep(const struct particles *P, const struct run_params *rp, const void *mp, size_t i)
+{
+    return surften_timestep(P, rp, mp, i);
+}
+
+/* Only its parameter block and the name of its limit without the flag (the dry run reports
+ * "capillary" as infinite in every build). */
+static const struct module surface_tension_module = {
+    .name = SURFTEN_ENABLED ? "surface tension" : "surface tension (not in this build)",
+    .params_size = SURFTEN_ENABLED ? sizeof(struct surften_params) : 0,
+    .param_defs = SURFTEN_ENABLED ? st_param_defs : NULL,
+    .param_finish = SURFTEN_ENABLED ? st_param_finish : NULL,
+    .gradient_loop = SURFTEN_HAS_GRADIENT_LOOP,
+    .hook = {[HOOK_INIT_GRADIENT] = SURFTEN_ENABLED ? st_init_gradient : NULL,
+             [HOOK_END_GRADIENT] = SURFTEN_ENABLED ? st_end_gradient : NULL,
+             [HOOK_INIT_FORCE] = SURFTEN_ENABLED ? st_init_force : NULL,
+             [HOOK_END_FORCE] = SURFTEN_ENABLED ? st_end_force : NULL},
+    .timestep = SURFTEN_ENABLED ? st_timestep : NULL,
+    .timestep_name = "capillary",
+};
+
+/* ------------------------------------------------------------- the table */
+
+const struct module *const modules[MODULE_COUNT] = {
+    [MODULE_HYDRO] = &hydro_module,
+    [MODULE_SURFACE_TENSION] = &surface_tension_module,
+};

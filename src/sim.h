@@ -1,0 +1,104 @@
+/* The state of one run and the functions the driver's parts share: set-up (src/setup.c),
+ * the smoothing-length iteration (src/smoothing.c), the force computation and its neighbour
+ * loops (src/forces.c), the step (src/step.c) and the run loop around them (src/driver.c).
+ * Internal to those files; callers use driver.h. */
+#ifndef MFMSPH_SIM_H
+#define MFMSPH_SIM_H
+
+#include <mpi.h>
+#include <stddef.h>
+
+#include "cells.h"
+#include "common.h"
+#include "domain.h"
+#include "io.h"
+#include "log.h"
+#include "modules.h"
+#include "particles.h"
+#include "restart.h"
+#include "runparams.h"
+
+/* Length of error messages. */
+#define ERRLEN 2048
+/* Ghost layer margin over the largest support when smoothing lengths adapt. */
+#define GHOST_MARGIN_ADAPTIVE 1.15
+
+struct surften_params;
+
+/* Everything one run holds. */
+struct sim {
+    MPI_Comm comm;              /* communicator */
+    int rank, nranks;           /* this rank, number of ranks */
+    struct run_params rp;       /* engine parameters and phase table */
+    void *mparams[MODULE_COUNT]; /* each module's parameter block (NULL for none), indexed by enum module_index */
+    const struct surften_params *st; /* the surface-tension module's block, for its pair functions */
+    struct particles P;         /* particles */
+    struct domain D;            /* decomposition and ghosts */
+    struct cell_grid G;         /* neighbour cells */
+    struct runlog L;            /* logs */
+    double width;               /* current ghost layer / cell width [length] */
+    long long ntot;             /* particles in all ranks */
+    double t;                   /* time */
+    long step;                  /* steps done */
+    double next_out;            /* time of the next snapshot */
+    int snap;                   /* number of the next snapshot */
+    int resumed;                /* 1 when the state came from restart files */
+    double ghost_sum;           /* ghosts summed over the force computations (this rank) */
+    long nforce;                /* force computations done */
+    double last_restart;        /* MPI_Wtime of the last restart file */
+    struct restart_identity ident; /* the run's identity, carried by its restart files */
+    int set_aside;              /* a fresh run may move an earlier run's output aside */
+    int dry_run;                /* set up, one force computation, report, write nothing */
+    int locked;                 /* OutputDir's lock is held */
+    struct io_units units;      /* the IC's unit system, stated in every snapshot */
+    double *H_inv;              /* 1/H of each local and ghost slot, refreshed by every pair loop [1/length] */
+    size_t H_inv_cap;           /* slots of H_inv */
+};
+
+/* Add the wall seconds since t0 to phase p of the step. */
+static inline void timer_add(struct sim *S, enum timer_phase p, double t0) { S->L.t_phase[p] += MPI_Wtime() - t0; }
+
+/* Hook h of every module that has one, in table order, on local particle i. */
+static inline void sim_hooks_at(struct sim *S, enum module_hook h, size_t i)
+{
+    for (int m = 0; m < MODULE_COUNT; m++)
+        if (modules[m]->hook[h]) modules[m]->hook[h](&S->P, &S->rp, S->mparams[m], i);
+}
+
+/* 1 when a module needs the gradient loop. */
+static inline int sim_gradient_loop(void)
+{
+    for (int m = 0; m < MODULE_COUNT; m++)
+        if (modules[m]->gradient_loop) return 1;
+    return 0;
+}
+
+/* src/setup.c: parameters, OutputDir, the IC (checked) or the restart files; 0 or exit status 1. */
+int sim_setup(struct sim *S, const char *paramfile);
+
+/* src/smoothing.c: the density loop, iterating the smoothing lengths first when DesNumNgb > 0. */
+void sim_density(struct sim *S);
+/* src/smoothing.c: largest support radius of all particles [length] (collective). */
+double sim_global_max_H(struct sim *S);
+/* src/smoothing.c: neighbour number of particle i from its kernel sum, N = c_d H^d omega. */
+double sim_neighbour_number(const struct particles *P, size_t i);
+
+/* src/forces.c: cell grid over the local particles and ghosts within S->width. */
+void sim_prepare_neighbours(struct sim *S);
+/* src/forces.c: one density pass, the kernel sums of every local particle. */
+void sim_density_pass(struct sim *S);
+/* src/forces.c: density, gradients and forces at the current positions; 0 or exit status 3. */
+int sim_compute_forces(struct sim *S);
+
+/* src/step.c: global time step, the smallest limit of all particles [time] (collective). */
+double sim_global_timestep(struct sim *S);
+/* src/step.c: advance one step of size dt, ending at t_stop when dt reaches it; 0 or exit status 3. */
+int sim_step(struct sim *S, double dt, double t_stop);
+/* src/step.c: global sums for conservation.txt (collective). */
+void sim_conserved_sums(const struct sim *S, struct conserved *c);
+
+/* src/driver.c: stop the run cleanly on a failure seen by the ranks with mine = 1 (their
+ * message msg; the lowest such rank's is reported): write the state at failure; returns 3. */
+int sim_fail_run(struct sim *S, int mine, const char *msg);
+
+#endif

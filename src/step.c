@@ -1,0 +1,96 @@
+/* One step: kick-drift-kick leapfrog with one global time step,
+ *   v += a dt/2;  x += v dt;  (v_pred = v + a dt/2)
+ *   forces at the new positions (src/forces.c);  v += a dt/2,
+ * the time step that sets dt, and the conserved sums logged after it. */
+#include <math.h>
+
+#include "common.h"
+#include "hydro/hydro.h"
+#include "sim.h"
+#include "timestep.h"
+
+/* Re-balance the domains when the largest rank holds this much more than the mean. */
+#define REBALANCE_THRESHOLD 1.10
+
+/* Global time step: the smallest limit of all particles. */
+double sim_global_timestep(struct sim *S)
+{
+    const double t0 = MPI_Wtime();
+    double dt = S->rp.MaxSizeTimestep, dtg;
+#ifdef OPENMP
+#pragma omp parallel for reduction(min : dt)
+#endif
+    for (size_t i = 0; i < S->P.n_local; i++) {
+        dt = fmin(dt, timestep_particle(&S->P, &S->rp, i));
+        for (int m = 0; m < MODULE_COUNT; m++)
+            if (modules[m]->timestep) dt = fmin(dt, modules[m]->timestep(&S->P, &S->rp, S->mparams[m], i));
+    }
+    MPI_Allreduce(&dt, &dtg, 1, MPI_DOUBLE, MPI_MIN, S->comm);
+    timer_add(S, T_TIMESTEP, t0);
+    return dtg;
+}
+
+/* Half kick v += a dt/2 of the local particles. */
+static void kick(struct particles *P, double half_dt)
+{
+PARALLEL_FOR
+    for (size_t i = 0; i < P->n_local; i++)
+        for (int k = 0; k < DIM; k++) P->vel[i][k] += P->acc[i][k] * half_dt;
+}
+
+/* Drift x += v dt (v: the method's drift velocity), and predict the velocity at the end of
+ * the step for the forces. */
+static void drift(struct particles *P, double dt)
+{
+PARALLEL_FOR
+    for (size_t i = 0; i < P->n_local; i++)
+        for (int k = 0; k < DIM; k++) {
+            P->pos[i][k] += hydro_drift_velocity(P, i, k, dt) * dt;
+            P->vel_pred[i][k] = P->vel[i][k] + 0.5 * dt * P->acc[i][k];
+        }
+}
+
+/* Global sums for conservation.txt. */
+void sim_conserved_sums(const struct sim *S, struct conserved *c)
+{
+    double loc[6] = {0}, glob[6];
+    for (size_t i = 0; i < S->P.n_local; i++) {
+        const double m = S->P.mass[i], *v = S->P.vel[i];
+        const double u2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        loc[0] += m;
+        loc[1] += m * v[0];
+        loc[2] += m * v[1];
+        loc[3] += m * v[2];
+        loc[4] += 0.5 * m * u2;
+        loc[5] += m * sqrt(u2);
+    }
+    MPI_Allreduce(loc, glob, 6, MPI_DOUBLE, MPI_SUM, S->comm);
+    c->mass = glob[0];
+    c->mom[0] = glob[1];
+    c->mom[1] = glob[2];
+    c->mom[2] = glob[3];
+    c->ekin = glob[4];
+    c->sum_m_abs_u = glob[5];
+}
+
+/* Advance one step of size dt; 0 or the exit status of a failure. */
+int sim_step(struct sim *S, double dt, double t_stop)
+{
+    double t0 = MPI_Wtime();
+    kick(&S->P, 0.5 * dt);
+    drift(&S->P, dt);
+    timer_add(S, T_INTEGRATE, t0);
+    S->t = (dt == t_stop - S->t) ? t_stop : S->t + dt;
+    S->step++;
+    t0 = MPI_Wtime();
+    domain_wrap(&S->D, &S->P);
+    if (domain_imbalance(&S->D, &S->P) > REBALANCE_THRESHOLD) domain_decompose(&S->D, &S->P);
+    domain_migrate(&S->D, &S->P);
+    timer_add(S, T_DOMAIN, t0);
+    const int status = sim_compute_forces(S);
+    if (status) return status;
+    t0 = MPI_Wtime();
+    kick(&S->P, 0.5 * dt);
+    timer_add(S, T_INTEGRATE, t0);
+    return 0;
+}
