@@ -25,14 +25,16 @@ static volatile sig_atomic_t stop_signal = 0;
 
 static void on_stop_signal(int sig) { stop_signal = sig; }
 
-/* Stop the run cleanly: report on the first rank that saw the problem, write a
- * diagnostic snapshot under its own name (earlier snapshots stay as they are). */
-int sim_fail_run(struct sim *S, int mine, const char *msg)
+int sim_fail_run(struct sim *S, int mine, struct run_failure *F)
 {
-    char buf[ERRLEN];
-    snprintf(buf, sizeof buf, "%s", mine ? msg : "");
-    mpi_agree_on_error(S->comm, mine, buf, sizeof buf);
-    if (S->rank == 0) fprintf(stderr, "error: %s\n", buf);
+    int first, me = mine ? S->rank : S->nranks;
+    MPI_Allreduce(&me, &first, 1, MPI_INT, MPI_MIN, S->comm);
+    if (first == S->nranks) first = 0; /* a caller's error: no rank saw it, report rank 0's */
+    MPI_Bcast(F, (int)sizeof *F, MPI_BYTE, first, S->comm);
+    F->step = S->step;
+    F->time = S->t;
+    S->failure = *F;
+    if (S->rank == 0) fprintf(stderr, "error: %s\n", F->message);
     if (S->dry_run) return 3; /* a dry run writes nothing, not even the failed state */
     char path[PARAM_STRLEN + 64], err[ERRLEN];
     snprintf(path, sizeof path, "%s/snapshot_failed_step%ld.hdf5", S->rp.OutputDir, S->step);
@@ -44,6 +46,16 @@ int sim_fail_run(struct sim *S, int mine, const char *msg)
     return 3;
 }
 
+/* Record a failure of `kind` without a particle (an I/O error, a stop) for run_summary.json;
+ * message is what was printed. The first failure recorded is kept, except that an error
+ * replaces a stop (a stop whose restart cannot be written is an error). */
+static void record_failure(struct sim *S, enum failure_kind kind, const char *message)
+{
+    if (S->failure.kind != FAILURE_NONE && !(S->failure.kind == FAILURE_STOPPED && kind == FAILURE_ERROR)) return;
+    S->failure = (struct run_failure){.kind = kind, .step = S->step, .time = S->t};
+    snprintf(S->failure.message, sizeof S->failure.message, "%s", message);
+}
+
 static int write_snapshot(struct sim *S, int num)
 {
     const double t0 = MPI_Wtime();
@@ -51,6 +63,7 @@ static int write_snapshot(struct sim *S, int num)
     snprintf(path, sizeof path, "%s/snapshot_%03d.hdf5", S->rp.OutputDir, num);
     const int e = io_write_snapshot(path, S->comm, &S->P, S->t, S->rp.BoxSize, &S->units, err, sizeof err);
     if (e && S->rank == 0) fprintf(stderr, "error: %s\n", err);
+    if (e) record_failure(S, FAILURE_ERROR, err);
     timer_add(S, T_IO, t0);
     return e;
 }
@@ -89,6 +102,7 @@ static int write_restart(struct sim *S)
     restart_state_of(S, &rs);
     const int e = restart_write(S->rp.OutputDir, S->comm, &S->ident, &rs, &S->D, &S->P, err, sizeof err);
     if (e && S->rank == 0) fprintf(stderr, "error: %s\n", err);
+    if (e) record_failure(S, FAILURE_ERROR, err);
     S->last_restart = MPI_Wtime();
     timer_add(S, T_IO, t0);
     return e;
@@ -129,9 +143,11 @@ static int run(struct sim *S, int *interrupted)
         const double dt_phys = sim_global_timestep(S);
         const double t_stop = fmin(S->next_out, t_end);
         dt = fmin(dt_phys, t_stop - S->t);
-        char msg[ERRLEN]; /* a step that cannot advance the run stops it, whatever MinSizeTimestep is */
-        if (timeline_check_step(&S->rp.timeline, S->step, S->t, dt_phys, dt, S->rp.MinSizeTimestep, msg, sizeof msg))
-            return sim_fail_run(S, S->rank == 0, msg);
+        /* a step that cannot advance the run stops it, whatever MinSizeTimestep is */
+        struct run_failure F = {.kind = FAILURE_TIMESTEP_FLOOR, .has_value = 1, .value = dt_phys};
+        if (timeline_check_step(&S->rp.timeline, S->step, S->t, dt_phys, dt, S->rp.MinSizeTimestep, F.message,
+                                sizeof F.message))
+            return sim_fail_run(S, S->rank == 0, &F);
         if ((status = sim_step(S, dt, t_stop))) return status;
         sim_conserved_sums(S, &c);
         /* a snapshot at every output time TimeBegin + k TimeBetSnapshot, and one at TimeMax */
@@ -145,9 +161,11 @@ static int run(struct sim *S, int *interrupted)
         if (req & 1 && write_restart(S)) return 1;
         if (req & 2) {
             *interrupted = 1;
-            if (S->rank == 0)
-                printf("stopped at step %ld, t = %.9g (%s); resume with: mfmsph PARAMS 1\n", S->step, S->t,
-                       stop_signal ? "signal" : "TimeLimitCPU");
+            char stop[256];
+            snprintf(stop, sizeof stop, "stopped at step %ld, t = %.9g (%s); resume with: mfmsph PARAMS 1", S->step,
+                     S->t, stop_signal ? "signal" : "TimeLimitCPU");
+            if (S->rank == 0) printf("%s\n", stop);
+            record_failure(S, FAILURE_STOPPED, stop);
             return 0;
         }
     }
@@ -282,7 +300,9 @@ int driver_run(const char *paramfile, int flags, MPI_Comm comm)
     S->L.bytes_per_step = cnt_all[2] * per;
     S->L.record_bytes = S->P.record_size;
     const char *word = status ? "failed (see the run's stderr)" : interrupted ? "interrupted (restart written)" : "ok";
-    log_summary(&S->L, S->rp.OutputDir, word, S->step, S->ntot, S->nranks, S->ntot * (long long)S->step, cpu, rss);
+    if (status && S->failure.kind == FAILURE_NONE) record_failure(S, FAILURE_ERROR, word);
+    log_summary(&S->L, S->rp.OutputDir, word, &S->failure, S->step, S->ntot, S->nranks, S->ntot * (long long)S->step,
+                cpu, rss);
     log_close(&S->L);
     outdir_close(S->rp.OutputDir, S->comm);
     if (S->rank == 0 && status == 0 && !interrupted) {

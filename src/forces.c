@@ -189,7 +189,7 @@ static int check_finite(struct sim *S)
     MPI_Allreduce(&first, &global_first, 1, MPI_INT, MPI_MIN, S->comm);
     if (global_first == N_STEP_QUANTITY) return 0;
     const int mine = first == global_first;
-    char msg[ERRLEN] = "";
+    struct run_failure F = {.kind = FAILURE_NONFINITE};
     if (mine) {
         /* a summary of the neighbours, by brute force: this is the failure path */
         int nngb = 0, nother = 0;
@@ -204,14 +204,17 @@ static int check_finite(struct sim *S)
                 rmin = fmin(rmin, sqrt(r2));
             }
         }
-        snprintf(msg, sizeof msg,
+        F.has_particle = 1;
+        F.particle_id = (unsigned long long)P->id[i];
+        snprintf(F.quantity, sizeof F.quantity, "%s", STEP_QUANTITY[first]);
+        snprintf(F.message, sizeof F.message,
                  "step %ld, t = %.9g: particle ID %llu has a non-finite %s (x = %g %g %g, v = %g %g %g, a = %g %g %g, "
                  "rho = %g, p = %g, H = %g, phase %d; %d neighbours, %d of another phase, nearest at %g)",
                  S->step, S->t, (unsigned long long)P->id[i], STEP_QUANTITY[first], P->pos[i][0], P->pos[i][1],
                  P->pos[i][2], P->vel[i][0], P->vel[i][1], P->vel[i][2], P->acc[i][0], P->acc[i][1], P->acc[i][2],
                  P->rho[i], P->pressure[i], P->H[i], P->phase[i], nngb, nother, rmin);
     }
-    return sim_fail_run(S, mine, msg);
+    return sim_fail_run(S, mine, &F);
 }
 
 /* Density, gradients and forces at the current positions; 0 or the exit status of a failure. */

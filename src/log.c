@@ -1,6 +1,7 @@
 /* Run logs; see log.h. */
 #include "log.h"
 
+#include <math.h>
 #include <mpi.h>
 #include <stdlib.h>
 #include <string.h>
@@ -83,21 +84,60 @@ void log_progress(struct runlog *L, long step, double t, double dt, double t0, d
     fflush(L->timing);
 }
 
-void log_summary(const struct runlog *L, const char *outdir, const char *status, long steps, long long nparts,
-                 int nranks, long long updates, double cpu_seconds, double max_rss_bytes)
+/* s as a JSON string, quotes included. */
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        const unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+        else if (c == '\n') fputs("\\n", f);
+        else if (c == '\t') fputs("\\t", f);
+        else if (c < 0x20) fprintf(f, "\\u%04x", c);
+        else fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+/* The "failure" value: null, or the cause as an object. */
+static void json_failure(FILE *f, const struct run_failure *F)
+{
+    static const char *const kind[] = {"none", "nonfinite", "timestep_floor", "stopped", "error"};
+    if (F->kind == FAILURE_NONE) {
+        fputs("null", f);
+        return;
+    }
+    fprintf(f, "{\"kind\": \"%s\", \"step\": %ld, \"time\": ", kind[F->kind], F->step);
+    if (isfinite(F->time)) fprintf(f, "%.17g", F->time);
+    else fputs("null", f);
+    fputs(", \"particle_id\": ", f);
+    if (F->has_particle) fprintf(f, "%llu", F->particle_id);
+    else fputs("null", f);
+    fputs(", \"quantity\": ", f);
+    if (F->quantity[0]) json_string(f, F->quantity);
+    else fputs("null", f);
+    fputs(", \"value\": ", f);
+    if (F->has_value && isfinite(F->value)) fprintf(f, "%.17g", F->value);
+    else fputs("null", f);
+    fputs(", \"message\": ", f);
+    json_string(f, F->message);
+    fputc('}', f);
+}
+
+void log_summary(const struct runlog *L, const char *outdir, const char *status, const struct run_failure *failure,
+                 long steps, long long nparts, int nranks, long long updates, double cpu_seconds,
+                 double max_rss_bytes)
 {
     if (!L->cons) return;
     char path[4200];
     snprintf(path, sizeof path, "%s/run_summary.json", outdir);
     FILE *f = fopen(path, "w");
     if (!f) return;
-    fprintf(f, "{\n  \"status\": \"");
-    for (const char *s = status; *s; s++) {
-        if (*s == '"' || *s == '\\') fputc('\\', f);
-        if (*s == '\n') { fputs("\\n", f); continue; }
-        fputc(*s, f);
-    }
-    fprintf(f, "\",\n  \"steps\": %ld,\n  \"n_particles\": %lld,\n  \"nranks\": %d,\n", steps, nparts, nranks);
+    fputs("{\n  \"status\": ", f);
+    json_string(f, status);
+    fputs(",\n  \"failure\": ", f);
+    json_failure(f, failure);
+    fprintf(f, ",\n  \"steps\": %ld,\n  \"n_particles\": %lld,\n  \"nranks\": %d,\n", steps, nparts, nranks);
     const double part_wall = MPI_Wtime() - L->wall_start;
     fprintf(f, "  \"particle_updates\": %lld,\n  \"wall_seconds\": %.6f,\n  \"cpu_seconds\": %.6f,\n", updates,
             L->wall_before + part_wall, L->cpu_before + cpu_seconds);

@@ -28,6 +28,31 @@ struct conserved {
     double sum_m_abs_u;  /* sum of m |u|, the scale for momentum errors */
 };
 
+/* What stopped a run before TimeMax, for run_summary.json's "failure". */
+enum failure_kind {
+    FAILURE_NONE,           /* the run did not fail: "failure": null */
+    FAILURE_NONFINITE,      /* "nonfinite": a particle's quantity became NaN or infinite */
+    FAILURE_TIMESTEP_FLOOR, /* "timestep_floor": the step fell below MinSizeTimestep or cannot advance the time */
+    FAILURE_STOPPED,        /* "stopped": a signal or TimeLimitCPU stopped it, a restart written */
+    FAILURE_ERROR           /* "error": any other fatal error (I/O) */
+};
+
+/* Length of a failure message. */
+#define FAILURE_MESSAGE_LEN 2048
+
+/* The cause of a failure. */
+struct run_failure {
+    enum failure_kind kind;         /* FAILURE_NONE when the run did not fail */
+    long step;                      /* step at which it stopped */
+    double time;                    /* simulation time then [time] */
+    int has_particle;               /* 1: particle_id names the particle at fault */
+    unsigned long long particle_id; /* its ParticleID */
+    char quantity[32];              /* the quantity at fault ("density", "acceleration", ...); "" for none */
+    int has_value;                  /* 1: value holds a number */
+    double value;                   /* the time step for FAILURE_TIMESTEP_FLOOR [time] */
+    char message[FAILURE_MESSAGE_LEN]; /* the message the engine printed (stderr after "error: "; stdout for a stop) */
+};
+
 struct runlog {
     FILE *cons;                /* conservation.txt */
     FILE *timing;              /* timings.txt */
@@ -57,11 +82,13 @@ void log_step(struct runlog *L, long step, double t, double dt, const struct con
 /* Print the progress line (throttled to a few per second; `force` prints anyway). */
 void log_progress(struct runlog *L, long step, double t, double dt, double t0, double t1, int force);
 
-/* Write run_summary.json; status is "ok" or an error message. cpu_seconds is this
- * process's part (all ranks); the summary reports the whole run's cost, earlier parts of a
- * resumed run included, and this part's beside it. */
-void log_summary(const struct runlog *L, const char *outdir, const char *status, long steps, long long nparts,
-                 int nranks, long long updates, double cpu_seconds, double max_rss_bytes);
+/* Write run_summary.json; status is "ok" or an error message, failure the cause of a run
+ * that stopped early (its kind FAILURE_NONE otherwise). cpu_seconds is this process's part
+ * (all ranks); the summary reports the whole run's cost, earlier parts of a resumed run
+ * included, and this part's beside it. */
+void log_summary(const struct runlog *L, const char *outdir, const char *status, const struct run_failure *failure,
+                 long steps, long long nparts, int nranks, long long updates, double cpu_seconds,
+                 double max_rss_bytes);
 
 /* Close the log files. */
 void log_close(struct runlog *L);

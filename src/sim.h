@@ -51,6 +51,7 @@ struct sim {
     int dry_run;                /* set up, one force computation, report, write nothing */
     int locked;                 /* OutputDir's lock is held */
     struct io_units units;      /* the IC's unit system, stated in every snapshot */
+    struct run_failure failure; /* why the run stopped early (kind FAILURE_NONE while it has not) */
     double *H_inv;              /* 1/H of each local and ghost slot, refreshed by every pair loop [1/length] */
     size_t H_inv_cap;           /* slots of H_inv */
 };
@@ -97,8 +98,10 @@ int sim_step(struct sim *S, double dt, double t_stop);
 /* src/step.c: global sums for conservation.txt (collective). */
 void sim_conserved_sums(const struct sim *S, struct conserved *c);
 
-/* src/driver.c: stop the run cleanly on a failure seen by the ranks with mine = 1 (their
- * message msg; the lowest such rank's is reported): write the state at failure; returns 3. */
-int sim_fail_run(struct sim *S, int mine, const char *msg);
+/* src/driver.c: stop the run cleanly on a failure seen by the ranks with mine = 1, each with
+ * its cause in F (kind, particle, quantity, value, message; step and time are filled in here):
+ * the lowest such rank's cause is recorded on every rank for run_summary.json and its message
+ * printed; the state at failure is written. Collective; returns 3. */
+int sim_fail_run(struct sim *S, int mine, struct run_failure *F);
 
 #endif

@@ -3,6 +3,7 @@ wrong state. Every run here is bounded by a timeout; each case is one of a class
 time arithmetic that cannot advance, restart files that are damaged, foreign or inconsistent,
 OutputDir hygiene (lock, earlier output, path length), sizes taken on trust, failure paths."""
 
+import json
 import os
 import shutil
 import socket
@@ -366,7 +367,11 @@ def test_file_size_limit_is_a_clean_io_failure(tmp_path):
     assert proc.returncode == 1, proc.stdout[-2000:] + proc.stderr[-2000:]
     assert "file-size limit" in proc.stderr
     assert not list(out.glob("*.tmp")) and not list(out.glob("snapshot_*"))
-    assert '"status": "failed' in (out / "run_summary.json").read_text()
+    summary = json.loads((out / "run_summary.json").read_text())
+    assert summary["status"].startswith("failed")
+    failure = summary["failure"]  # the cause: an I/O error at step 0, its message as printed
+    assert failure["kind"] == "error" and failure["step"] == 0 and failure["particle_id"] is None
+    assert "file-size limit" in failure["message"] and "error: " + failure["message"] in proc.stderr
 
 
 def test_full_disk_is_a_clean_io_failure(tmp_path):
