@@ -20,7 +20,10 @@
  * Pair functions add i's share and, when `both` is 1, j's share too (when j is a
  * ghost, `both` is 0 and j's owner computes j's share itself). The engine has
  * already summed wsum = sum_j W(r, H_i) (self included) before hydro_end_density.
- * The time step is the engine's (src/timestep.c), the same for every method. */
+ * The per-particle functions reach the driver as the method's hooks in the module table
+ * (src/modules.c); the pair functions are called by name from pair_interact (src/forces.c),
+ * so that they inline into the neighbour loop. The time step is the engine's
+ * (src/timestep.h), the same for every method. */
 #ifndef MFMSPH_HYDRO_H
 #define MFMSPH_HYDRO_H
 

@@ -1,5 +1,6 @@
-/* The simulation driver: set-up, the time step and its neighbour loops. The one
- * place where the compiled-in hydro method and modules meet the engine. */
+/* The simulation driver: set-up, the time step and its neighbour loops (src/driver.c and
+ * its parts, see src/sim.h). The one place where the compiled-in hydro method and modules
+ * (src/modules.c) meet the engine. */
 #ifndef MFMSPH_DRIVER_H
 #define MFMSPH_DRIVER_H
 
@@ -14,7 +15,8 @@
  * DRIVER_RESUME in flags, from the restart files in its OutputDir. Returns the process exit
  * status: 0 success (also after a stop by signal or TimeLimitCPU, with a restart
  * written), 1 bad input or I/O failure, 3 the run failed (non-finite values, step
- * below the floor). */
+ * below the floor). Once past its set-up, a run states in OutputDir/run_summary.json
+ * how it ended, a failure's cause included (docs/architecture.md). */
 int driver_run(const char *paramfile, int flags, MPI_Comm comm);
 
 #endif
