@@ -14,7 +14,6 @@
 #include <sys/resource.h>
 
 #include "common.h"
-#include "mpiutil.h"
 #include "outdir.h"
 #include "params.h"
 #include "sim.h"
