@@ -118,8 +118,8 @@ PARALLEL_FOR
         kernel_eval(0.0, 1.0 / P->H[i], &W0, &dW0);
         P->wsum[i] = W0; /* self contribution */
         P->dwsum_dH[i] = kernel_dW_dH(0.0, 1.0 / P->H[i]);
-        sim_hooks_at(S, HOOK_INIT_DENSITY, i);
     }
+    sim_run_hook(S, HOOK_INIT_DENSITY);
     sim_neighbour_loop(S, LOOP_DENSITY);
 }
 
@@ -129,11 +129,9 @@ static void gradients(struct sim *S)
     if (!sim_gradient_loop()) return;
     struct particles *P = &S->P;
     const double t0 = MPI_Wtime();
-PARALLEL_FOR
-    for (size_t i = 0; i < P->n_local; i++) sim_hooks_at(S, HOOK_INIT_GRADIENT, i);
+    sim_run_hook(S, HOOK_INIT_GRADIENT);
     sim_neighbour_loop(S, LOOP_GRADIENT);
-PARALLEL_FOR
-    for (size_t i = 0; i < P->n_local; i++) sim_hooks_at(S, HOOK_END_GRADIENT, i);
+    sim_run_hook(S, HOOK_END_GRADIENT);
     timer_add(S, T_GRADIENT, t0);
     const double tg = MPI_Wtime();
     domain_refresh_ghosts(&S->D, P);
@@ -143,13 +141,10 @@ PARALLEL_FOR
 /* Force loop: accelerations of every local particle. */
 static void forces(struct sim *S)
 {
-    struct particles *P = &S->P;
     const double t0 = MPI_Wtime();
-PARALLEL_FOR
-    for (size_t i = 0; i < P->n_local; i++) sim_hooks_at(S, HOOK_INIT_FORCE, i);
+    sim_run_hook(S, HOOK_INIT_FORCE);
     sim_neighbour_loop(S, LOOP_FORCE);
-PARALLEL_FOR
-    for (size_t i = 0; i < P->n_local; i++) sim_hooks_at(S, HOOK_END_FORCE, i);
+    sim_run_hook(S, HOOK_END_FORCE);
     timer_add(S, T_FORCE, t0);
 }
 

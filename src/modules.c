@@ -5,38 +5,24 @@
 #include "hydro/hydro.h"
 #include "surface_tension/surface_tension.h"
 
+/* Define hook `name`, which runs the statement `call` (of P, rp, mp and i) on every local
+ * particle i in [0, n), on all threads of an OPENMP build. */
+#define MODULE_EACH_PARTICLE(name, call)                                                                              \
+    static void name(struct particles *P, const struct run_params *rp, const void *mp, size_t n)                      \
+    {                                                                                                                  \
+        (void)P, (void)rp, (void)mp;                                                                                   \
+        PARALLEL_FOR                                                                                                   \
+        for (size_t i = 0; i < n; i++) call;                                                                           \
+    }
+
 /* ------------------------------------------------------------- the hydro method (hydro/hydro.h) */
 
-static void hydro_hook_init_density(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
-{
-    (void)mp;
-    hydro_init_density(P, rp, i);
-}
-static void hydro_hook_end_density(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
-{
-    (void)mp;
-    hydro_end_density(P, rp, i);
-}
-static void hydro_hook_init_gradient(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
-{
-    (void)mp;
-    hydro_init_gradient(P, rp, i);
-}
-static void hydro_hook_end_gradient(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
-{
-    (void)mp;
-    hydro_end_gradient(P, rp, i);
-}
-static void hydro_hook_init_force(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
-{
-    (void)mp;
-    hydro_init_force(P, rp, i);
-}
-static void hydro_hook_end_force(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
-{
-    (void)mp;
-    hydro_end_force(P, rp, i);
-}
+MODULE_EACH_PARTICLE(hydro_hook_init_density, hydro_init_density(P, rp, i))
+MODULE_EACH_PARTICLE(hydro_hook_end_density, hydro_end_density(P, rp, i))
+MODULE_EACH_PARTICLE(hydro_hook_init_gradient, hydro_init_gradient(P, rp, i))
+MODULE_EACH_PARTICLE(hydro_hook_end_gradient, hydro_end_gradient(P, rp, i))
+MODULE_EACH_PARTICLE(hydro_hook_init_force, hydro_init_force(P, rp, i))
+MODULE_EACH_PARTICLE(hydro_hook_end_force, hydro_end_force(P, rp, i))
 
 /* The compiled-in method; its time step is the engine's (src/timestep.h), not a hook. */
 static const struct module hydro_module = {
@@ -57,22 +43,10 @@ static int st_param_finish(void *mp, const struct run_params *rp, const char *fi
 {
     return surften_finish(mp, rp, file, err, errlen);
 }
-static void st_init_gradient(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
-{
-    surften_init_gradient(P, rp, mp, i);
-}
-static void st_end_gradient(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
-{
-    surften_end_gradient(P, rp, mp, i);
-}
-static void st_init_force(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
-{
-    surften_init_force(P, rp, mp, i);
-}
-static void st_end_force(struct particles *P, const struct run_params *rp, const void *mp, size_t i)
-{
-    surften_end_force(P, rp, mp, i);
-}
+MODULE_EACH_PARTICLE(st_init_gradient, surften_init_gradient(P, rp, mp, i))
+MODULE_EACH_PARTICLE(st_end_gradient, surften_end_gradient(P, rp, mp, i))
+MODULE_EACH_PARTICLE(st_init_force, surften_init_force(P, rp, mp, i))
+MODULE_EACH_PARTICLE(st_end_force, surften_end_force(P, rp, mp, i))
 static double st_timestep(const struct particles *P, const struct run_params *rp, const void *mp, size_t i)
 {
     return surften_timestep(P, rp, mp, i);

@@ -26,8 +26,11 @@ enum module_hook {
     MODULE_NHOOKS
 };
 
-/* A per-particle hook on local slot i, with the engine's parameters rp and the module's mp. */
-typedef void (*module_particle_fn)(struct particles *P, const struct run_params *rp, const void *mp, size_t i);
+/* A per-particle hook: the module's step at that point on every local slot i in [0, n), with
+ * the engine's parameters rp and the module's own mp. The loop over the particles is the
+ * module's (MODULE_EACH_PARTICLE in src/modules.c), so that its per-particle function inlines
+ * into it instead of being called through the table once per particle. */
+typedef void (*module_particles_fn)(struct particles *P, const struct run_params *rp, const void *mp, size_t n);
 
 /* One module. Any function may be NULL: the module has nothing to do there. */
 struct module {
@@ -40,7 +43,7 @@ struct module {
     /* once per rank when the particles are in place (fresh or resumed run); 0, or -1 with err set */
     int (*init)(void *mp, struct particles *P, const struct run_params *rp, char *err, size_t errlen);
     int gradient_loop;                  /* 1: its pair functions need the gradient loop */
-    module_particle_fn hook[MODULE_NHOOKS]; /* per-particle hooks, indexed by enum module_hook */
+    module_particles_fn hook[MODULE_NHOOKS]; /* per-particle hooks, indexed by enum module_hook */
     /* largest step particle i allows [time] */
     double (*timestep)(const struct particles *P, const struct run_params *rp, const void *mp, size_t i);
     const char *timestep_name; /* name of that limit in the dry run's JSON (NULL: no limit of its own) */

@@ -59,11 +59,11 @@ struct sim {
 /* Add the wall seconds since t0 to phase p of the step. */
 static inline void timer_add(struct sim *S, enum timer_phase p, double t0) { S->L.t_phase[p] += MPI_Wtime() - t0; }
 
-/* Hook h of every module that has one, in table order, on local particle i. */
-static inline void sim_hooks_at(struct sim *S, enum module_hook h, size_t i)
+/* Hook h of every module that has one, in table order, over the local particles. */
+static inline void sim_run_hook(struct sim *S, enum module_hook h)
 {
     for (int m = 0; m < MODULE_COUNT; m++)
-        if (modules[m]->hook[h]) modules[m]->hook[h](&S->P, &S->rp, S->mparams[m], i);
+        if (modules[m]->hook[h]) modules[m]->hook[h](&S->P, &S->rp, S->mparams[m], S->P.n_local);
 }
 
 /* 1 when a module needs the gradient loop. */

@@ -74,7 +74,6 @@ void sim_density(struct sim *S)
             sim_density_pass(S);
         }
     }
-PARALLEL_FOR
-    for (size_t i = 0; i < P->n_local; i++) sim_hooks_at(S, HOOK_END_DENSITY, i);
+    sim_run_hook(S, HOOK_END_DENSITY);
     timer_add(S, T_DENSITY, t0);
 }
