@@ -10,7 +10,7 @@ from benchmarks.progress import (ProgressDisplay, ProgressTracker, format_durati
                                  parse_progress)
 
 STARTUP = "read 4096 particles from ic.hdf5 (IC time 0); run from t = 0 to 0.0001\n"
-"""The engine's start-up line (src/driver.c) with the end time."""
+"""The engine's start-up line (src/setup.c) with the end time."""
 
 
 def engine_line(step, t, dt, percent, eta):
