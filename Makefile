@@ -109,7 +109,7 @@ test: venv
 	$(PY) -m pytest -q tests
 
 # Small MFM-vs-SPH comparison (2D kh_jet and the oscillating droplet; benchmarks/presets.py
-# 'small'; estimated 0.21 CPU hours, README.md says what it took); prints where report.html and
+# 'small'; estimated 0.20 CPU hours, README.md says what it took); prints where report.html and
 # report.md are.
 compare: venv
 	$(PY) -m benchmarks compare --preset small --force --out benchmarks/results/compare_small
