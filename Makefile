@@ -12,7 +12,7 @@ SANITIZE ?=
 
 CC      := mpicc
 PKGS    := hdf5-openmpi gsl
-OPT     ?= -O3 -march=x86-64-v2
+OPT     ?= -O3 -march=x86-64-v2 -fno-math-errno -fno-trapping-math
 CFLAGS  := -std=c11 -D_DEFAULT_SOURCE $(OPT) -g -Wall -Wextra -Werror=implicit-function-declaration \
            -I$(BUILD) -Isrc -I. $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm

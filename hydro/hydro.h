@@ -13,6 +13,12 @@
  *   hydro_init_gradient / hydro_gradient_pair / hydro_end_gradient   (empty without the loop)
  *   hydro_init_force(P, rp, i)             zero the force sums
  *   hydro_force_pair(P, rp, i, j, g, both) accelerations from pair (i, j)
+ *   HYDRO_FORCE_BATCHED                    1 if the force loop hands the method batches of
+ *                                          pairs (the two below), 0 for hydro_force_pair
+ *   hydro_force_batch(P, rp, b)            the force terms of every pair of batch b
+ *                                          (src/pair_batch.h) at once, kept in the batch
+ *   hydro_force_apply(P, rp, b, k, g, both) add pair k of b (geometry g) to the
+ *                                          accelerations: the same sums as hydro_force_pair
  *   hydro_end_force(P, rp, i)              finish i's acceleration
  *   hydro_drift_velocity(P, i, k, dt)      velocity component k that i drifts with (u for a
  *                                          Lagrangian method)

@@ -28,6 +28,7 @@
 #include "mpiutil.h"
 #include "outdir.h"
 #include "pair.h"
+#include "pair_batch.h"
 #include "params.h"
 #include "particles.h"
 #include "restart.h"
@@ -131,12 +132,33 @@ static inline __attribute__((always_inline)) void pair_interact(struct sim *S, e
     }
 }
 
+/* The force loop's work on a batch of pairs (src/pair_batch.h), for a method whose force
+ * runs batched: its fluxes all at once, then each pair's sums in the order the pairs were
+ * met, as pair_interact adds them. */
+static inline __attribute__((always_inline)) void pair_interact_batch(struct sim *S, struct pair_batch *b, int both)
+{
+    struct particles *P = &S->P;
+    pair_batch_geom(b, S->H_inv);
+    hydro_force_batch(P, &S->rp, b);
+    for (int k = 0; k < b->n; k++) {
+        struct pair_geom g;
+        pair_batch_get(b, k, &g);
+        hydro_force_apply(P, &S->rp, b, k, &g, both);
+        surften_force_pair(P, &S->rp, &S->st, b->i[k], b->j[k], &g, both);
+    }
+    b->n = 0;
+}
+
 /* Pairs between local slots [a0, a1) and slots [b0, b1); `both` updates the second too.
- * With same = 1 the ranges are one cell's locals and each pair is met once. */
+ * With same = 1 the ranges are one cell's locals and each pair is met once. A batched
+ * force collects the pairs within reach into a batch, handed on whenever it fills. */
 static inline __attribute__((always_inline)) void cell_pairs(struct sim *S, enum loop_kind kind, size_t a0,
                                                              size_t a1, size_t b0, size_t b1, int both, int same)
 {
     const struct particles *P = &S->P;
+    const int batched = kind == LOOP_FORCE && HYDRO_FORCE_BATCHED;
+    struct pair_batch b;
+    b.n = 0;
     for (size_t i = a0; i < a1; i++) {
         const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
         const double Hi = P->H[i];
@@ -144,9 +166,16 @@ static inline __attribute__((always_inline)) void cell_pairs(struct sim *S, enum
             const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
             const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
             const double Hm = Hi > P->H[j] ? Hi : P->H[j];
-            if (r2 < Hm * Hm) pair_interact(S, kind, i, j, dx, r2, both);
+            if (!(r2 < Hm * Hm)) continue;
+            if (!batched) {
+                pair_interact(S, kind, i, j, dx, r2, both);
+                continue;
+            }
+            pair_batch_add(&b, i, j, dx, r2);
+            if (b.n == PAIR_BATCH_MAX) pair_interact_batch(S, &b, both);
         }
     }
+    if (batched && b.n > 0) pair_interact_batch(S, &b, both);
 }
 
 /* All pairs that cell (cx, cy, cz) owns: with itself and with its half stencil.

@@ -65,11 +65,13 @@
 #include "hydro/mfm/mfm_riemann.h"
 #include "kernel.h"
 #include "pair.h"
+#include "pair_batch.h"
 #include "particles.h"
 #include "runparams.h"
 
 #define HYDRO_NAME "MFM (Meshless Finite Mass, Hopkins 2015; HLLC for the Tait EOS)"
 #define HYDRO_HAS_GRADIENT_LOOP 1
+#define HYDRO_FORCE_BATCHED 1
 
 /* cond(E) above which a particle's faces use the SPH half (1 for an isotropic E; a
  * random 2D neighbourhood of ~30 particles gives ~1.1-2). */
@@ -233,19 +235,64 @@ static inline void hydro_end_gradient(struct particles *P, const struct run_para
 
 /* ------------------------------------------------------------- force loop */
 
-/* Effective face A_ij of pair (i, j) (pointing from i to j), with the SPH half of any
- * guarded side; dx = g->dx = x_i - x_j. */
-static inline void mfm_face_area(const struct particles *P, size_t i, size_t j, const struct pair_geom *g,
-                                 double A[DIM])
+/* One particle as its faces see it: the fields of particles and hydro_part that the force
+ * reads, gathered in one place (MFM's batched flux pass keeps them one array per field). */
+struct mfm_side {
+    double B[MFM_NSYM];      /* B = E^-1 [1/length^2] (0 under the guard) */
+    double V;                /* volume [length^d] */
+    double sph;              /* 1 under the condition-number guard, else 0 */
+    double H;                /* kernel support radius [length] */
+    double p;                /* pressure [pressure] */
+    double grad_p[DIM];      /* pressure gradient [pressure/length] */
+    double alpha_p;          /* its limiter factor [-] */
+    double grad_v[DIM][DIM]; /* velocity gradient [1/time] */
+    double alpha_v[DIM];     /* its limiter factors [-] */
+    double v[DIM];           /* predicted velocity [length/time] */
+    double Z, zeta, zeta2;   /* impedance and its series coefficients (hydro_part) */
+};
+
+/* Side of particle i of P. */
+static inline void mfm_side_load(const struct particles *P, size_t i, struct mfm_side *s)
 {
-    const struct hydro_part *hp = P->hydro;
-    const struct hydro_part *a = &hp[i], *b = &hp[j];
+    const struct hydro_part *h = (const struct hydro_part *)P->hydro + i;
+    for (int k = 0; k < MFM_NSYM; k++) s->B[k] = h->B[k];
+    s->V = h->V;
+    s->sph = h->sph;
+    s->H = P->H[i];
+    s->p = P->pressure[i];
+    for (int k = 0; k < DIM; k++) {
+        s->grad_p[k] = h->grad_p[k];
+        for (int c = 0; c < DIM; c++) s->grad_v[k][c] = h->grad_v[k][c];
+        s->alpha_v[k] = h->alpha_v[k];
+        s->v[k] = P->vel_pred[i][k];
+    }
+    s->alpha_p = h->alpha_p;
+    s->Z = h->Z;
+    s->zeta = h->zeta;
+    s->zeta2 = h->zeta2;
+}
+
+/* Effective face A_ij between sides a = i and b = j (pointing from i to j), with the SPH
+ * half of any guarded side; dx = g->dx = x_i - x_j. */
+static inline void mfm_side_face_area(const struct mfm_side *a, const struct mfm_side *b, const struct pair_geom *g,
+                                      double A[DIM])
+{
     double Bi[DIM], Bj[DIM];
     mfm_sym_mult(a->B, g->dx, Bi);
     mfm_sym_mult(b->B, g->dx, Bj);
     const double ci = a->V * a->V * g->Wi, cj = b->V * b->V * g->Wj;
     const double cs = a->V * b->V * g->r_inv * (a->sph * g->dWi + b->sph * g->dWj);
     for (int k = 0; k < DIM; k++) A[k] = cs * g->dx[k] - (ci * Bi[k] + cj * Bj[k]);
+}
+
+/* Effective face A_ij of pair (i, j) of P. */
+static inline void mfm_face_area(const struct particles *P, size_t i, size_t j, const struct pair_geom *g,
+                                 double A[DIM])
+{
+    struct mfm_side a, b;
+    mfm_side_load(P, i, &a);
+    mfm_side_load(P, j, &b);
+    mfm_side_face_area(&a, &b, g, A);
 }
 
 static inline void hydro_init_force(struct particles *P, const struct run_params *rp, size_t i)
@@ -257,69 +304,102 @@ static inline void hydro_init_force(struct particles *P, const struct run_params
     P->acc[i][0] = P->acc[i][1] = P->acc[i][2] = 0.0;
 }
 
-/* Velocity of particle k along the face vector A, and its reconstruction by displacement
- * d with the limited gradient, both times |A|: *w = A.v_k, *w_rec = A.(v_k + alpha grad_v d). */
-static inline void mfm_face_velocity(const struct particles *P, const struct hydro_part *h, size_t k,
-                                     const double A[DIM], const double d[DIM], double *w, double *w_rec)
+/* Velocity of side h along the face vector A, and its reconstruction by displacement
+ * d with the limited gradient, both times |A|: *w = A.v, *w_rec = A.(v + alpha grad_v d). */
+static inline void mfm_face_velocity(const struct mfm_side *h, const double A[DIM], const double d[DIM], double *w,
+                                     double *w_rec)
 {
     double u = 0.0, du = 0.0;
     for (int c = 0; c < DIM; c++) {
         double g = 0.0;
         for (int e = 0; e < DIM; e++) g += h->grad_v[c][e] * d[e];
-        u += A[c] * P->vel_pred[k][c];
+        u += A[c] * h->v[c];
         du += A[c] * h->alpha_v[c] * g;
     }
     *w = u;
     *w_rec = u + du;
 }
 
-/* The HLLC flux of pair (i, j) through A_ij, in the contact's frame, and the viscous stress. */
-static inline __attribute__((always_inline)) void hydro_force_pair(struct particles *P, const struct run_params *rp,
-                                                                   size_t i, size_t j, const struct pair_geom *g,
-                                                                   int both)
+#ifdef VISCOSITY
+/* Viscous force tau A_ij of pair (i, j) added to F: the face-averaged velocity gradient and
+ * the face viscosity mu_f (2 mu_i mu_j / (mu_i + mu_j)). */
+static inline void mfm_viscous_force(const struct mfm_side *a, const struct mfm_side *b, double mu_f,
+                                     const double A[DIM], double F[DIM])
 {
-    const struct hydro_part *hp = P->hydro;
-    const struct hydro_part *a = &hp[i], *b = &hp[j];
-    double A[DIM];
-    mfm_face_area(P, i, j, g, A);
-    double A2 = 0.0;
-    for (int k = 0; k < DIM; k++) A2 += A[k] * A[k];
-    if (!(A2 > 0.0)) return; /* both kernels vanish at this distance: no face */
-    const double A_inv = 1.0 / sqrt(A2);
+    double G[DIM][DIM], trace = 0.0;
+    for (int k = 0; k < DIM; k++) {
+        for (int c = 0; c < DIM; c++) G[k][c] = 0.5 * (a->grad_v[k][c] + b->grad_v[k][c]);
+        trace += G[k][k];
+    }
+    for (int k = 0; k < DIM; k++) {
+        double t = -2.0 / 3.0 * trace * A[k];
+        for (int c = 0; c < DIM; c++) t += (G[k][c] + G[c][k]) * A[c];
+        F[k] += mu_f * t;
+    }
+}
+#endif
+
+/* Face states between sides a = i and b = j through the face A (|A| = 1 / A_inv): the
+ * limited, reconstructed pressures *pL, *pR and normal velocities *uL, *uR, and the
+ * particles' own normal velocities *ui, *uj. */
+static inline void mfm_face_states(const struct mfm_side *a, const struct mfm_side *b, const struct pair_geom *g,
+                                   const double A[DIM], double A_inv, double *pL, double *pR, double *uL, double *uR,
+                                   double *ui, double *uj)
+{
     /* face at x_i + s (x_j - x_i): displacements from x_i and from x_j */
-    const double s = mfm_face_fraction(P->H[i], P->H[j]);
+    const double s = mfm_face_fraction(a->H, b->H);
     double di[DIM], dj[DIM];
     for (int k = 0; k < DIM; k++) {
         di[k] = -s * g->dx[k];
         dj[k] = (1.0 - s) * g->dx[k];
     }
     /* pressures: first order (the particles'), then limited reconstruction and the pairwise limiter */
-    const double pi = P->pressure[i], pj = P->pressure[j];
+    const double pi = a->p, pj = b->p;
     double gpi = 0.0, gpj = 0.0;
     for (int k = 0; k < DIM; k++) {
         gpi += a->grad_p[k] * di[k];
         gpj += b->grad_p[k] * dj[k];
     }
-    double pL, pR;
-    mfm_pair_limit(pi + a->alpha_p * gpi, pj + b->alpha_p * gpj, pi, pj, s, MFM_PAIR_PSI, &pL, &pR);
+    mfm_pair_limit(pi + a->alpha_p * gpi, pj + b->alpha_p * gpj, pi, pj, s, MFM_PAIR_PSI, pL, pR);
     /* normal velocities (n = A/|A|): the limiters work on A.u, which scales with |A| */
     double wi, wj, wL, wR;
-    mfm_face_velocity(P, a, i, A, di, &wi, &wL);
-    mfm_face_velocity(P, b, j, A, dj, &wj, &wR);
-    const double ui = wi * A_inv, uj = wj * A_inv;
-    double uL, uR;
-    mfm_pair_limit(wL, wR, wi, wj, s, MFM_PAIR_PSI, &uL, &uR);
-    uL *= A_inv;
-    uR *= A_inv;
+    mfm_face_velocity(a, A, di, &wi, &wL);
+    mfm_face_velocity(b, A, dj, &wj, &wR);
+    *ui = wi * A_inv;
+    *uj = wj * A_inv;
+    mfm_pair_limit(wL, wR, wi, wj, s, MFM_PAIR_PSI, uL, uR);
+    *uL *= A_inv;
+    *uR *= A_inv;
+}
+
+/* Force F on i of pair (i, j) (j feels -F): the HLLC flux through A_ij in the contact's frame,
+ * with the whole fallback chain, and the viscous stress. Returns 0 (F untouched) where the
+ * pair has no face, 1 otherwise. */
+static inline __attribute__((always_inline)) int mfm_pair_force(const struct particles *P,
+                                                                const struct run_params *rp, size_t i, size_t j,
+                                                                const struct pair_geom *g, double F[DIM])
+{
+    struct mfm_side a, b;
+    mfm_side_load(P, i, &a);
+    mfm_side_load(P, j, &b);
+    double A[DIM];
+    mfm_side_face_area(&a, &b, g, A);
+    double A2 = 0.0;
+    for (int k = 0; k < DIM; k++) A2 += A[k] * A[k];
+    if (!(A2 > 0.0)) return 0; /* both kernels vanish at this distance: no face */
+    const double A_inv = 1.0 / sqrt(A2);
+    const double pi = a.p, pj = b.p;
+    double pL, pR, uL, uR, ui, uj;
+    mfm_face_states(&a, &b, g, A, A_inv, &pL, &pR, &uL, &uR, &ui, &uj);
     /* HLLC, each side with its own phase's impedance at its face pressure */
     const struct eos_phase *ei = &rp->eos[P->phase[i]], *ej = &rp->eos[P->phase[j]];
-    const double ZL = mfm_impedance_near(ei, pL, pi, a->Z, a->zeta, a->zeta2);
-    const double ZR = mfm_impedance_near(ej, pR, pj, b->Z, b->zeta, b->zeta2);
+    const double ZL = mfm_impedance_near(ei, pL, pi, a.Z, a.zeta, a.zeta2);
+    const double ZR = mfm_impedance_near(ej, pR, pj, b.Z, b.zeta, b.zeta2);
     double s_star;
     double ps = mfm_hllc_tait_z(ei, pL, uL, ZL, ej, pR, uR, ZR, &s_star);
     if (!isfinite(ps)) { /* unphysical reconstruction: first order */
         mfm_count_first_order();
-        ps = mfm_hllc_tait_z(ei, pi, ui, a->Z, ej, pj, uj, b->Z, &s_star);
+        ps = mfm_hllc_tait_z(ei, pi, ui, a.Z, ej, pj, uj, b.Z, &s_star);
         if (!isfinite(ps)) {
             if (isfinite(pi + pj + ui + uj)) { /* a particle at its tension limit: the face holds no tension */
                 mfm_count_cavity();
@@ -332,25 +412,52 @@ static inline __attribute__((always_inline)) void hydro_force_pair(struct partic
         }
     }
     /* force on i: -p* A (the contact frame carries no mass, so no advective part) */
-    double F[DIM];
     for (int k = 0; k < DIM; k++) F[k] = -ps * A[k];
 #ifdef VISCOSITY
-    /* + tau A with the face-averaged velocity gradient and the harmonic-mean viscosity */
-    const double mu_f = mfm_mu_face[P->phase[i]][P->phase[j]]; /* 2 mu_i mu_j / (mu_i + mu_j) */
-    double G[DIM][DIM], trace = 0.0;
-    for (int k = 0; k < DIM; k++) {
-        for (int c = 0; c < DIM; c++) G[k][c] = 0.5 * (a->grad_v[k][c] + b->grad_v[k][c]);
-        trace += G[k][k];
-    }
-    for (int k = 0; k < DIM; k++) {
-        double t = -2.0 / 3.0 * trace * A[k];
-        for (int c = 0; c < DIM; c++) t += (G[k][c] + G[c][k]) * A[c];
-        F[k] += mu_f * t;
-    }
+    mfm_viscous_force(&a, &b, mfm_mu_face[P->phase[i]][P->phase[j]], A, F);
 #endif
-    for (int k = 0; k < DIM; k++) P->acc[i][k] += F[k] * a->m_inv;
+    return 1;
+}
+
+/* The HLLC flux of pair (i, j) through A_ij, in the contact's frame, and the viscous stress. */
+static inline __attribute__((always_inline)) void hydro_force_pair(struct particles *P, const struct run_params *rp,
+                                                                   size_t i, size_t j, const struct pair_geom *g,
+                                                                   int both)
+{
+    const struct hydro_part *hp = P->hydro;
+    double F[DIM];
+    if (!mfm_pair_force(P, rp, i, j, g, F)) return;
+    for (int k = 0; k < DIM; k++) P->acc[i][k] += F[k] * hp[i].m_inv;
     if (both)
-        for (int k = 0; k < DIM; k++) P->acc[j][k] -= F[k] * b->m_inv;
+        for (int k = 0; k < DIM; k++) P->acc[j][k] -= F[k] * hp[j].m_inv;
+}
+
+/* The force of every pair of batch b (mfm_batch.c): F on i in b->term[0..DIM-1] and in
+ * b->flag 0 (no face), 1 (done) or 2 (a rare path: apply recomputes the pair in full). */
+void mfm_force_batch(const struct particles *P, const struct run_params *rp, struct pair_batch *b);
+
+static inline void hydro_force_batch(struct particles *P, const struct run_params *rp, struct pair_batch *b)
+{
+    mfm_force_batch(P, rp, b);
+}
+
+/* Add pair k of batch b (geometry g) to the accelerations: exactly hydro_force_pair's sums. */
+static inline __attribute__((always_inline)) void hydro_force_apply(struct particles *P, const struct run_params *rp,
+                                                                    const struct pair_batch *b, int k,
+                                                                    const struct pair_geom *g, int both)
+{
+    if (b->flag[k] == 0) return;
+    const struct hydro_part *hp = P->hydro;
+    const size_t i = b->i[k], j = b->j[k];
+    double F[DIM];
+    if (b->flag[k] == 2) {
+        if (!mfm_pair_force(P, rp, i, j, g, F)) return;
+    } else {
+        for (int c = 0; c < DIM; c++) F[c] = b->term[c][k];
+    }
+    for (int c = 0; c < DIM; c++) P->acc[i][c] += F[c] * hp[i].m_inv;
+    if (both)
+        for (int c = 0; c < DIM; c++) P->acc[j][c] -= F[c] * hp[j].m_inv;
 }
 
 static inline void hydro_end_force(struct particles *P, const struct run_params *rp, size_t i)

@@ -82,11 +82,33 @@ static inline double mfm_impedance(const struct eos_phase *e, double p)
  * Z = P/a is linear). It is used for |d| < MFM_LINEAR_IMPEDANCE (relative error < 3.2e-7),
  * the exact rho(p) beyond: this saves a root and a square root on nearly every face. */
 #define MFM_LINEAR_IMPEDANCE 1e-2
+/* The series of mfm_impedance_near alone, with *near = 0 where |d| is beyond its range
+ * (branch-free, for MFM's batched flux pass). */
+static inline double mfm_impedance_series(double p, double p_ref, double Z_ref, double zeta_ref, double c2,
+                                          int *near)
+{
+    const double d = (p - p_ref) * zeta_ref;
+    *near = fabs(d) < MFM_LINEAR_IMPEDANCE;
+    return Z_ref * (1.0 + d * (1.0 + c2 * d));
+}
+
 static inline double mfm_impedance_near(const struct eos_phase *e, double p, double p_ref, double Z_ref,
                                         double zeta_ref, double c2)
 {
-    const double d = (p - p_ref) * zeta_ref;
-    return fabs(d) < MFM_LINEAR_IMPEDANCE ? Z_ref * (1.0 + d * (1.0 + c2 * d)) : mfm_impedance(e, p);
+    int near;
+    const double Z = mfm_impedance_series(p, p_ref, Z_ref, zeta_ref, c2, &near);
+    return near ? Z : mfm_impedance(e, p);
+}
+
+/* HLLC's contact speed and star pressure from the wave mass fluxes mL, mR (floored at the
+ * higher tension limit `floor`: a cavity holds no tension; a NaN stays NaN). */
+static inline double mfm_hllc_star(double pL, double uL, double pR, double uR, double mL, double mR, double floor,
+                                   double *s_star)
+{
+    const double r = 1.0 / (mL + mR);
+    *s_star = (pL - pR + mL * uL + mR * uR) * r;
+    const double ps = (mR * pL + mL * pR + mL * mR * (uL - uR)) * r;
+    return ps < floor ? floor : ps;
 }
 
 /* HLLC for the Tait EOS given the two sides' impedances: left state (pL, uL) of phase eL
@@ -119,12 +141,28 @@ static inline double mfm_hllc_tait_z(const struct eos_phase *eL, double pL, doub
     } else {
         mfm_tait_strong_mass_fluxes(eL, pL, uL, eR, pR, uR, p_ac, &mL, &mR);
     }
-    /* HLLC contact speed and star pressure */
-    const double r = 1.0 / (mL + mR);
-    *s_star = (pL - pR + mL * uL + mR * uR) * r;
-    const double ps = (mR * pL + mL * pR + mL * mR * (uL - uR)) * r;
     const double floor = mfm_max(mfm_tension_limit(eL), mfm_tension_limit(eR));
-    return ps < floor ? floor : ps; /* a NaN stays NaN */
+    return mfm_hllc_star(pL, uL, pR, uR, mL, mR, floor, s_star);
+}
+
+/* mfm_hllc_tait_z's weak-wave path alone, branch-free (for the batched flux pass): the
+ * same p* wherever *ok = 1, which is where both sides are above their tension limits and
+ * both waves are weak; elsewhere the caller takes mfm_hllc_tait_z. */
+static inline double mfm_hllc_tait_weak(const struct eos_phase *eL, double pL, double uL, double ZL,
+                                        const struct eos_phase *eR, double pR, double uR, double ZR, int *ok)
+{
+    const double PL = pL - eL->p0 + eL->B, PR = pR - eR->p0 + eR->B;
+    const double kL = eL->gamma * PL, kR = eR->gamma * PR;
+    const double p_ac = (ZR * pL + ZL * pR + ZL * ZR * (uL - uR)) / (ZL + ZR);
+    const double kLR_inv = 1.0 / (kL * kR);
+    const double cL_inv = ZL * kR * kLR_inv, cR_inv = ZR * kL * kLR_inv;
+    const double dL = p_ac - pL, dR = p_ac - pR;
+    *ok = (PL > 0.0) & (PR > 0.0) & (fabs(dL) < MFM_WEAK_WAVE * kL) & (fabs(dR) < MFM_WEAK_WAVE * kR);
+    const double mL = ZL + 0.25 * (eL->gamma + 1.0) * dL * cL_inv;
+    const double mR = ZR + 0.25 * (eR->gamma + 1.0) * dR * cR_inv;
+    const double floor = mfm_max(mfm_tension_limit(eL), mfm_tension_limit(eR));
+    double s_star;
+    return mfm_hllc_star(pL, uL, pR, uR, mL, mR, floor, &s_star);
 }
 
 /* HLLC for the Tait EOS from the two states alone (each impedance from its own phase). */

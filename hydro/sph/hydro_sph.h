@@ -37,6 +37,7 @@
 #include "eos.h"
 #include "kernel.h"
 #include "pair.h"
+#include "pair_batch.h"
 #include "particles.h"
 #include "runparams.h"
 
@@ -48,6 +49,7 @@
 #define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17)"
 #endif
 #define HYDRO_HAS_GRADIENT_LOOP 0
+#define HYDRO_FORCE_BATCHED 0
 
 /* SPH's data per particle. */
 struct hydro_part {
@@ -157,6 +159,20 @@ static inline void hydro_force_pair(struct particles *P, const struct run_params
         for (int k = 0; k < DIM; k++) P->acc[j][k] -= aj * g->dx[k];
         hp[j].div_v -= Vi * udotr * gbar;
     }
+}
+
+/* The pair terms of a batch (src/pair_batch.h), before they are applied: SPH's are
+ * computed per pair by hydro_force_apply. */
+static inline void hydro_force_batch(struct particles *P, const struct run_params *rp, struct pair_batch *b)
+{
+    (void)P, (void)rp, (void)b;
+}
+
+/* Add pair k of batch b (geometry g): exactly hydro_force_pair. */
+static inline void hydro_force_apply(struct particles *P, const struct run_params *rp, const struct pair_batch *b,
+                                     int k, const struct pair_geom *g, int both)
+{
+    hydro_force_pair(P, rp, b->i[k], b->j[k], g, both);
 }
 
 static inline void hydro_end_force(struct particles *P, const struct run_params *rp, size_t i)

@@ -1,0 +1,22 @@
+/* The batched pair geometry; see pair_batch.h. Compiled for AVX-512, AVX2 and baseline
+ * x86-64 and picked at run time: without FMA contraction (ISO C mode) every version gives
+ * the bits of pair_geom_make_inv. */
+#include "pair_batch.h"
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define PAIR_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define PAIR_BATCH_CLONES
+#endif
+
+PAIR_BATCH_CLONES void pair_batch_geom(struct pair_batch *restrict b, const double *restrict H_inv)
+{
+    const int n = b->n;
+    for (int k = 0; k < n; k++) {
+        const double r = sqrt(b->r2[k]);
+        b->r[k] = r;
+        b->r_inv[k] = r > 0.0 ? 1.0 / r : 0.0;
+        kernel_eval(r, H_inv[b->i[k]], &b->Wi[k], &b->dWi[k]);
+        kernel_eval(r, H_inv[b->j[k]], &b->Wj[k], &b->dWj[k]);
+    }
+}

@@ -1,0 +1,74 @@
+/* Batches of interacting pairs: the neighbour loop collects the pairs of one cell pair
+ * here (in its visiting order), computes their geometry in one pass, and hands the
+ * batch to the per-pair physics.
+ *
+ * Why: the per-pair arithmetic done one pair at a time leaves most of the vector units
+ * idle. Laid out as a structure of arrays, the same arithmetic over a batch is a loop the
+ * compiler vectorises (4 pairs per instruction with AVX2, 8 with AVX-512). Every lane
+ * computes exactly the scalar formulas of pair.h and kernel.h in the same order, and the
+ * sums into particles are added afterwards pair by pair in the visiting order, so a batch
+ * gives the same bits as the pair-at-a-time loop, on any instruction set. */
+#ifndef MFMSPH_PAIR_BATCH_H
+#define MFMSPH_PAIR_BATCH_H
+
+#include <stddef.h>
+#include "common.h"
+#include "kernel.h"
+#include "pair.h"
+
+/* Pairs per batch (a cell pair holds ~10^2 of them in 2D, ~10^3 in 3D; a full batch is
+ * handed on and the collection goes on). */
+#define PAIR_BATCH_MAX 128
+/* Per-pair result slots a method may use between its batch pass and its per-pair apply. */
+#define PAIR_BATCH_TERMS 8
+
+/* Up to PAIR_BATCH_MAX interacting pairs (i, j) and their geometry, one array per quantity. */
+struct pair_batch {
+    int n;                          /* pairs in the batch */
+    size_t i[PAIR_BATCH_MAX];       /* first particle (local) of each pair */
+    size_t j[PAIR_BATCH_MAX];       /* second particle (local or ghost) */
+    double dx[3][PAIR_BATCH_MAX];   /* x_i - x_j [length] */
+    double r2[PAIR_BATCH_MAX];      /* |x_i - x_j|^2 [length^2] */
+    double r[PAIR_BATCH_MAX];       /* |x_i - x_j| [length] */
+    double r_inv[PAIR_BATCH_MAX];   /* 1/r (0 for r = 0) [1/length] */
+    double Wi[PAIR_BATCH_MAX];      /* W(r, H_i) [1/length^d] */
+    double dWi[PAIR_BATCH_MAX];     /* dW/dr(r, H_i) [1/length^(d+1)] */
+    double Wj[PAIR_BATCH_MAX];      /* W(r, H_j) */
+    double dWj[PAIR_BATCH_MAX];     /* dW/dr(r, H_j) */
+    double term[PAIR_BATCH_TERMS][PAIR_BATCH_MAX]; /* the method's per-pair results (its own units) */
+    int flag[PAIR_BATCH_MAX];       /* the method's per-pair state (e.g. no face, redo in scalar) */
+};
+
+/* Append pair (i, j) with separation dx and r2 = |dx|^2 (the caller keeps n < PAIR_BATCH_MAX). */
+static inline void pair_batch_add(struct pair_batch *b, size_t i, size_t j, const double dx[3], double r2)
+{
+    const int n = b->n;
+    b->i[n] = i;
+    b->j[n] = j;
+    b->dx[0][n] = dx[0];
+    b->dx[1][n] = dx[1];
+    b->dx[2][n] = dx[2];
+    b->r2[n] = r2;
+    b->n = n + 1;
+}
+
+/* r, 1/r and both kernels of every pair, H_inv[k] = 1/H of slot k: pair_geom_make_inv's
+ * arithmetic over the batch (a kernel evaluation with H_j = H_i repeats W_i bit for bit).
+ * In pair_batch.c, vectorised. */
+void pair_batch_geom(struct pair_batch *restrict b, const double *restrict H_inv);
+
+/* Pair k of the batch as a pair_geom, for the per-pair functions. */
+static inline void pair_batch_get(const struct pair_batch *b, int k, struct pair_geom *g)
+{
+    g->dx[0] = b->dx[0][k];
+    g->dx[1] = b->dx[1][k];
+    g->dx[2] = b->dx[2][k];
+    g->r = b->r[k];
+    g->r_inv = b->r_inv[k];
+    g->Wi = b->Wi[k];
+    g->dWi = b->dWi[k];
+    g->Wj = b->Wj[k];
+    g->dWj = b->dWj[k];
+}
+
+#endif
