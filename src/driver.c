@@ -138,6 +138,7 @@ static inline __attribute__((always_inline)) void pair_interact(struct sim *S, e
 static inline __attribute__((always_inline)) void pair_interact_batch(struct sim *S, struct pair_batch *b, int both)
 {
     struct particles *P = &S->P;
+    pair_batch_pad(b);
     pair_batch_geom(b, S->H_inv);
     hydro_force_batch(P, &S->rp, b);
     for (int k = 0; k < b->n; k++) {
@@ -166,12 +167,13 @@ static inline __attribute__((always_inline)) void cell_pairs(struct sim *S, enum
             const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
             const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
             const double Hm = Hi > P->H[j] ? Hi : P->H[j];
-            if (!(r2 < Hm * Hm)) continue;
             if (!batched) {
-                pair_interact(S, kind, i, j, dx, r2, both);
+                if (r2 < Hm * Hm) pair_interact(S, kind, i, j, dx, r2, both);
                 continue;
             }
+            /* branch-free: every candidate is written, the pairs within reach are kept */
             pair_batch_add(&b, i, j, dx, r2);
+            b.n -= !(r2 < Hm * Hm);
             if (b.n == PAIR_BATCH_MAX) pair_interact_batch(S, &b, both);
         }
     }

@@ -11,7 +11,7 @@
 
 PAIR_BATCH_CLONES void pair_batch_geom(struct pair_batch *restrict b, const double *restrict H_inv)
 {
-    const int n = b->n;
+    const int n = b->n_lanes;
     for (int k = 0; k < n; k++) {
         const double r = sqrt(b->r2[k]);
         b->r[k] = r;

@@ -19,12 +19,16 @@
 /* Pairs per batch (a cell pair holds ~10^2 of them in 2D, ~10^3 in 3D; a full batch is
  * handed on and the collection goes on). */
 #define PAIR_BATCH_MAX 128
+/* The vectorised passes run over a whole number of this many lanes (8: AVX-512's doubles),
+ * the last pair repeated into the spare ones, so that no pair takes the slow scalar tail. */
+#define PAIR_BATCH_LANES 8
 /* Per-pair result slots a method may use between its batch pass and its per-pair apply. */
 #define PAIR_BATCH_TERMS 8
 
 /* Up to PAIR_BATCH_MAX interacting pairs (i, j) and their geometry, one array per quantity. */
 struct pair_batch {
     int n;                          /* pairs in the batch */
+    int n_lanes;                    /* n rounded up to PAIR_BATCH_LANES (pair_batch_pad) */
     size_t i[PAIR_BATCH_MAX];       /* first particle (local) of each pair */
     size_t j[PAIR_BATCH_MAX];       /* second particle (local or ghost) */
     double dx[3][PAIR_BATCH_MAX];   /* x_i - x_j [length] */
@@ -52,7 +56,20 @@ static inline void pair_batch_add(struct pair_batch *b, size_t i, size_t j, cons
     b->n = n + 1;
 }
 
-/* r, 1/r and both kernels of every pair, H_inv[k] = 1/H of slot k: pair_geom_make_inv's
+/* Fill the spare lanes up to n_lanes with copies of the last pair (n > 0). */
+static inline void pair_batch_pad(struct pair_batch *b)
+{
+    const int last = b->n - 1;
+    b->n_lanes = (b->n + PAIR_BATCH_LANES - 1) / PAIR_BATCH_LANES * PAIR_BATCH_LANES;
+    for (int k = b->n; k < b->n_lanes; k++) {
+        b->i[k] = b->i[last];
+        b->j[k] = b->j[last];
+        for (int d = 0; d < 3; d++) b->dx[d][k] = b->dx[d][last];
+        b->r2[k] = b->r2[last];
+    }
+}
+
+/* r, 1/r and both kernels of every lane (pair_batch_pad first), H_inv[k] = 1/H of slot k: pair_geom_make_inv's
  * arithmetic over the batch (a kernel evaluation with H_j = H_i repeats W_i bit for bit).
  * In pair_batch.c, vectorised. */
 void pair_batch_geom(struct pair_batch *restrict b, const double *restrict H_inv);

@@ -48,7 +48,7 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
 #ifdef VISCOSITY
     const double *mu_face = &mfm_mu_face[0][0]; /* flat: one index per phase pair */
 #endif
-    const int n = b->n;
+    const int n = b->n_lanes; /* the spare lanes repeat the last pair */
     int phi[PAIR_BATCH_MAX], phj[PAIR_BATCH_MAX]; /* phases first: their constants are then one gather away */
     for (int k = 0; k < n; k++) {
         phi[k] = P->phase[b->i[k]];

@@ -1,0 +1,104 @@
+/* MFM's batched force (hydro/mfm/mfm_batch.c, src/pair_batch.h) against the pair function:
+ * on a jittered lattice, one phase and liquid | gas at density ratio 1000, with velocities
+ * from subsonic to several times the liquid's sound speed (so that strong waves, impedances
+ * beyond their series and first-order faces all occur), every pair is run once through
+ * hydro_force_pair and once through batches (collected in the same order, padded, their
+ * geometry from pair_batch_geom, fluxes from hydro_force_batch, sums from
+ * hydro_force_apply). The accelerations and the batch geometry must agree to the bit, and
+ * both the vector path and the scalar redo path must have been taken. */
+#include <stdio.h>
+#include "check.h"
+#include "mfm_testutil.h"
+
+/* Largest |a_batch - a_pair| over all particles and components, and the same for the
+ * geometry of every pair; counts of the lanes that took each path in *nfast, *nredo. */
+static void compare(struct particles *P, const struct run_params *rp, double *acc_diff, double *geom_diff,
+                    long *nfast, long *nredo)
+{
+    const size_t n = P->n_local;
+    test_forces(P, rp);
+    double (*ref)[3] = malloc(n * sizeof *ref);
+    double *H_inv = malloc(n * sizeof *H_inv);
+    for (size_t i = 0; i < n; i++) {
+        for (int k = 0; k < 3; k++) ref[i][k] = P->acc[i][k];
+        H_inv[i] = 1.0 / P->H[i];
+    }
+    for (size_t i = 0; i < n; i++) hydro_init_force(P, rp, i);
+    static struct pair_batch b;
+    b.n = 0;
+    *geom_diff = 0.0;
+    *nfast = *nredo = 0;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = i + 1; j <= n; j++) {
+            const int last = i == n - 1 && j == n;
+            if (j < n && test_interacts(P, i, j)) {
+                double dx[3];
+                for (int k = 0; k < 3; k++) dx[k] = P->pos[i][k] - P->pos[j][k];
+                pair_batch_add(&b, i, j, dx, dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]);
+            }
+            if ((b.n == PAIR_BATCH_MAX || last) && b.n > 0) {
+                pair_batch_pad(&b);
+                pair_batch_geom(&b, H_inv);
+                hydro_force_batch(P, rp, &b);
+                for (int k = 0; k < b.n; k++) {
+                    struct pair_geom g, gref;
+                    pair_batch_get(&b, k, &g);
+                    test_geom(P, b.i[k], b.j[k], &gref);
+                    const double d[5] = {g.r - gref.r, g.r_inv - gref.r_inv, g.Wi - gref.Wi, g.dWi - gref.dWi,
+                                         g.Wj - gref.Wj};
+                    for (int c = 0; c < 5; c++) *geom_diff = fmax(*geom_diff, fabs(d[c]));
+                    *geom_diff = fmax(*geom_diff, fabs(g.dWj - gref.dWj));
+                    *nfast += b.flag[k] == 1;
+                    *nredo += b.flag[k] == 2;
+                    hydro_force_apply(P, rp, &b, k, &g, 1);
+                }
+                b.n = 0;
+            }
+        }
+    *acc_diff = 0.0;
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++) *acc_diff = fmax(*acc_diff, fabs(P->acc[i][k] - ref[i][k]));
+    free(ref);
+    free(H_inv);
+}
+
+int main(void)
+{
+    char name[160];
+    struct run_params rp;
+    const double rho0[2] = {1.0, 0.001}, a[2] = {30.0, 359.0}, gamma[2] = {7.0, 1.0}, mu[2] = {0.05, 0.0005};
+    test_phases(&rp, 2, rho0, a, gamma, mu, 100.0);
+    const int m = DIM == 2 ? 20 : 10;
+    const double dx = 1.0 / m;
+    const double U[3] = {0.3, 10.0, 100.0}; /* against a = 30 (liquid) */
+    long fast_all = 0, redo_all = 0;
+    for (int two = 0; two <= 1; two++)
+        for (int u = 0; u < 3; u++) {
+            /* a jittered lattice: nearly uniform density, so that weak waves are the rule */
+            struct particles P;
+            test_lattice(&P, m, dx, 0.02);
+            for (size_t i = 0; i < P.n_local; i++) {
+                P.phase[i] = two && P.pos[i][0] > 0.0;
+                P.H[i] = test_support(dx) * (0.95 + 0.1 * test_rand());
+                P.mass[i] = rp.eos[P.phase[i]].rho0 * pow(dx, DIM);
+                for (int k = 0; k < DIM; k++) P.vel_pred[i][k] = U[u] * (2.0 * test_rand() - 1.0);
+            }
+            test_density(&P, &rp);
+            test_gradients(&P, &rp);
+            double acc_diff, geom_diff;
+            long nfast, nredo;
+            compare(&P, &rp, &acc_diff, &geom_diff, &nfast, &nredo);
+            fast_all += nfast;
+            redo_all += nredo;
+            snprintf(name, sizeof name, "%s, U = %g: batch - pair accelerations (bitwise: 0; %ld vector, %ld redone)",
+                     two ? "liquid | gas" : "liquid", U[u], nfast, nredo);
+            check_small(name, acc_diff, 0.0);
+            snprintf(name, sizeof name, "%s, U = %g: batch - pair geometry (bitwise: 0)", two ? "liquid | gas" : "liquid",
+                     U[u]);
+            check_small(name, geom_diff, 0.0);
+            particles_free(&P);
+        }
+    check_true("the vector path was taken", fast_all > 0);
+    check_true("the scalar redo path was taken", redo_all > 0);
+    return check_status();
+}
