@@ -4,7 +4,7 @@
  *
  * Why: the per-pair arithmetic done one pair at a time leaves most of the vector units
  * idle. Laid out as a structure of arrays, the same arithmetic over a batch is a loop the
- * compiler vectorises (4 pairs per instruction with AVX2, 8 with AVX-512). Every lane
+ * compiler vectorises (4 pairs per instruction with AVX2). Every lane
  * computes exactly the scalar formulas of pair.h and kernel.h in the same order, and the
  * sums into particles are added afterwards pair by pair in the visiting order, so a batch
  * gives the same bits as the pair-at-a-time loop, on any instruction set. */
@@ -19,7 +19,7 @@
 /* Pairs per batch (a cell pair holds ~10^2 of them in 2D, ~10^3 in 3D; a full batch is
  * handed on and the collection goes on). */
 #define PAIR_BATCH_MAX 128
-/* The vectorised passes run over a whole number of this many lanes (8: AVX-512's doubles),
+/* The vectorised passes run over a whole number of this many lanes (8: two AVX2 vectors of doubles),
  * the last pair repeated into the spare ones, so that no pair takes the slow scalar tail. */
 #define PAIR_BATCH_LANES 8
 /* Per-pair result slots a method may use between its batch pass and its per-pair apply. */

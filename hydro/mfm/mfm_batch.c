@@ -1,27 +1,27 @@
 /* MFM's force over a batch of pairs (src/pair_batch.h; see hydro_mfm.h for the physics).
  *
- * The two sides of every pair (struct mfm_side) are first gathered into one array per
- * field, so that the flux pass reads them four or eight pairs at a time. That pass computes,
- * lane by lane and without branches, the common path of mfm_pair_force: face, limited
- * reconstruction, the impedances by their series, the weak-wave HLLC, the viscous stress.
+ * One pass reads the two sides of four pairs at a time (struct mfm_side, gathered field by
+ * field from the particles) and computes, lane by lane and without branches, the common
+ * path of mfm_pair_force: face, limited reconstruction, the impedances by their series,
+ * the weak-wave HLLC, the viscous stress.
  * Its arithmetic is mfm_pair_force's, operation for operation (the same inline functions on
  * the same sides), so wherever that path applies the result is the same to the bit. A lane
  * that leaves it (a strong wave, an impedance beyond its series, a side at its tension
  * limit, a non-finite p*) is flagged and recomputed by mfm_pair_force in full, fallback
- * chain and diagnostics included, when the pair is applied. The pass is compiled for
- * AVX-512, AVX2 and baseline x86-64 and picked at run time: without FMA contraction (ISO C
- * mode) every version gives the same bits. */
+ * chain and diagnostics included, when the pair is applied. The pass is compiled for AVX2
+ * and baseline x86-64 and picked at run time (an AVX-512 version measured no faster):
+ * without FMA contraction (ISO C mode) every version gives the same bits. */
 #include <float.h>
 #include "hydro/hydro.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define MFM_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define MFM_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define MFM_BATCH_CLONES
 #endif
 
 /* Side of particle i of P, read field by field as array elements: the form the compiler
- * turns into vector gathers (four or eight pairs' fields per instruction). */
+ * turns into vector loads of four pairs' fields at a time. */
 static inline void sides_gather(const struct particles *P, size_t i, struct mfm_side *s)
 {
     const struct hydro_part *hp = P->hydro;
