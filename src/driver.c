@@ -150,14 +150,13 @@ static inline __attribute__((always_inline)) void pair_interact_batch(struct sim
     b->n = 0;
 }
 
-/* Pairs between local slots [a0, a1) and slots [b0, b1); `both` updates the second too.
- * With same = 1 the ranges are one cell's locals and each pair is met once. A batched
- * force collects the pairs within reach into a batch, handed on whenever it fills. */
-static inline __attribute__((always_inline)) void cell_pairs(struct sim *S, enum loop_kind kind, size_t a0,
-                                                             size_t a1, size_t b0, size_t b1, int both, int same)
+/* The pairs of cell_pairs for a batched force: those within reach are collected into a
+ * batch (without a branch: every candidate is written, the pairs within reach are kept),
+ * handed on whenever it fills and at the end. */
+static inline __attribute__((always_inline)) void cell_pairs_batched(struct sim *S, size_t a0, size_t a1, size_t b0,
+                                                                     size_t b1, int both, int same)
 {
     const struct particles *P = &S->P;
-    const int batched = kind == LOOP_FORCE && HYDRO_FORCE_BATCHED;
     struct pair_batch b;
     b.n = 0;
     for (size_t i = a0; i < a1; i++) {
@@ -167,17 +166,34 @@ static inline __attribute__((always_inline)) void cell_pairs(struct sim *S, enum
             const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
             const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
             const double Hm = Hi > P->H[j] ? Hi : P->H[j];
-            if (!batched) {
-                if (r2 < Hm * Hm) pair_interact(S, kind, i, j, dx, r2, both);
-                continue;
-            }
-            /* branch-free: every candidate is written, the pairs within reach are kept */
             pair_batch_add(&b, i, j, dx, r2);
             b.n -= !(r2 < Hm * Hm);
             if (b.n == PAIR_BATCH_MAX) pair_interact_batch(S, &b, both);
         }
     }
-    if (batched && b.n > 0) pair_interact_batch(S, &b, both);
+    if (b.n > 0) pair_interact_batch(S, &b, both);
+}
+
+/* Pairs between local slots [a0, a1) and slots [b0, b1); `both` updates the second too.
+ * With same = 1 the ranges are one cell's locals and each pair is met once. */
+static inline __attribute__((always_inline)) void cell_pairs(struct sim *S, enum loop_kind kind, size_t a0,
+                                                             size_t a1, size_t b0, size_t b1, int both, int same)
+{
+    if (kind == LOOP_FORCE && HYDRO_FORCE_BATCHED) {
+        cell_pairs_batched(S, a0, a1, b0, b1, both, same);
+        return;
+    }
+    const struct particles *P = &S->P;
+    for (size_t i = a0; i < a1; i++) {
+        const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
+        const double Hi = P->H[i];
+        for (size_t j = same ? i + 1 : b0; j < b1; j++) {
+            const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
+            const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+            const double Hm = Hi > P->H[j] ? Hi : P->H[j];
+            if (r2 < Hm * Hm) pair_interact(S, kind, i, j, dx, r2, both);
+        }
+    }
 }
 
 /* All pairs that cell (cx, cy, cz) owns: with itself and with its half stencil.
