@@ -12,7 +12,7 @@ SANITIZE ?=
 
 CC      := mpicc
 PKGS    := hdf5-openmpi gsl
-OPT     ?= -O3 -march=x86-64-v2 -fno-math-errno -fno-trapping-math
+OPT     ?= -O3 -march=x86-64-v2
 CFLAGS  := -std=c11 -D_DEFAULT_SOURCE $(OPT) -g -Wall -Wextra -Werror=implicit-function-declaration \
            -I$(BUILD) -Isrc -I. $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm
@@ -69,6 +69,11 @@ $(BUILD)/config.h: $(CONFIG) src/make_config.sh | check-config
 	@mkdir -p $(BUILD)
 	@sh src/make_config.sh $(CONFIG) > $@.tmp
 	@if cmp -s $@.tmp $@; then rm $@.tmp; else mv $@.tmp $@; fi
+
+# The batched pair passes (src/pair_batch.c, hydro/mfm/mfm_batch.c) vectorise only with sqrt
+# free of errno and selects that may evaluate both sides; no value changes (nothing is
+# reordered or contracted). The rest of the program keeps the default floating-point options.
+$(BUILD)/src/pair_batch.o $(BUILD)/hydro/mfm/mfm_batch.o: CFLAGS += -fno-math-errno -fno-trapping-math
 
 $(BUILD)/%.o: %.c $(BUILD)/config.h
 	@mkdir -p $(dir $@)
