@@ -70,6 +70,11 @@ $(BUILD)/config.h: $(CONFIG) src/make_config.sh | check-config
 	@sh src/make_config.sh $(CONFIG) > $@.tmp
 	@if cmp -s $@.tmp $@; then rm $@.tmp; else mv $@.tmp $@; fi
 
+# The batched pair passes (src/pair_batch.c, hydro/mfm/mfm_batch.c) vectorise only with sqrt
+# free of errno and selects that may evaluate both sides; no value changes (nothing is
+# reordered or contracted). The rest of the program keeps the default floating-point options.
+$(BUILD)/src/pair_batch.o $(BUILD)/hydro/mfm/mfm_batch.o: CFLAGS += -fno-math-errno -fno-trapping-math
+
 $(BUILD)/%.o: %.c $(BUILD)/config.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@

@@ -11,6 +11,7 @@
 #include "kernel.h"
 #include "neighbour_loop.h"
 #include "pair.h"
+#include "pair_batch.h"
 #include "sim.h"
 #include "surface_tension/surface_tension.h"
 
@@ -64,6 +65,27 @@ static inline __attribute__((always_inline)) void pair_interact(void *ctx, int k
     }
 }
 
+/* The force loop's work on a batch of pairs (a neighbour_batch_fn), for a method whose force
+ * runs batched (HYDRO_FORCE_BATCHED): the batch's geometry and the method's fluxes all at
+ * once, then each pair's sums in the order the pairs were met, as pair_interact adds them. */
+static inline __attribute__((always_inline)) void pair_interact_batch(void *ctx, int kind, struct pair_batch *b,
+                                                                      int both)
+{
+    (void)kind; /* only the force loop runs batched */
+    struct sim *S = ctx;
+    struct particles *P = &S->P;
+    pair_batch_pad(b);
+    pair_batch_geom(b, S->H_inv);
+    hydro_force_batch(P, &S->rp, b);
+    for (int k = 0; k < b->n; k++) {
+        struct pair_geom g;
+        pair_batch_get(b, k, &g);
+        hydro_force_apply(P, &S->rp, b, k, &g, both);
+        surften_force_pair(P, &S->rp, S->st, b->i[k], b->j[k], &g, both);
+    }
+    b->n = 0;
+}
+
 /* Run the neighbour loop of `kind` with pair_interact. Each case names its kind as a
  * constant inside its own parallel region, so that every outlined region inlines the
  * pair work of one kind (one region taking the kind as a variable kept the per-pair
@@ -75,7 +97,12 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
     switch (kind) {
     case LOOP_DENSITY: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_DENSITY); break;
     case LOOP_GRADIENT: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_GRADIENT); break;
-    case LOOP_FORCE: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_FORCE); break;
+    case LOOP_FORCE:
+        if (HYDRO_FORCE_BATCHED)
+            NEIGHBOUR_LOOP_BATCHED(&L, pair_interact, pair_interact_batch, LOOP_FORCE);
+        else
+            NEIGHBOUR_LOOP(&L, pair_interact, LOOP_FORCE);
+        break;
     }
 }
 

@@ -9,6 +9,10 @@
  * passes `pair` and `kind` as constants the call is direct and the pair work inlines into
  * the innermost loop, as if the loop were written out for it.
  *
+ * A loop may instead take its pairs in batches (neighbour_batch_fn, NEIGHBOUR_LOOP_BATCHED):
+ * the same pairs in the same order, handed on up to PAIR_BATCH_MAX at a time, so that the
+ * work can run over several pairs at once (the MFM force, hydro/mfm/hydro_mfm.h).
+ *
  * The pairs come from the cell grid (src/cells.h): each cell with itself and with its half
  * stencil, local-local pairs once with both = 1, local-ghost pairs with both = 0. */
 #ifndef MFMSPH_NEIGHBOUR_LOOP_H
@@ -17,10 +21,15 @@
 #include <stddef.h>
 #include "cells.h"
 #include "common.h"
+#include "pair_batch.h"
 #include "particles.h"
 
 /* The per-pair work: ctx is the caller's state, kind which of its loops runs. */
 typedef void (*neighbour_pair_fn)(void *ctx, int kind, size_t i, size_t j, const double dx[3], double r2, int both);
+
+/* The per-pair work over a batch of pairs (src/pair_batch.h) in their visiting order, all with
+ * the same `both`; it empties the batch (b->n = 0). NULL where a loop visits pair by pair. */
+typedef void (*neighbour_batch_fn)(void *ctx, int kind, struct pair_batch *b, int both);
 
 /* What a neighbour loop runs over. */
 struct neighbour_loop {
@@ -29,12 +38,42 @@ struct neighbour_loop {
     void *ctx;                 /* handed to every pair call */
 };
 
+/* cell_pairs for a loop whose work runs batched: the pairs within reach are collected in
+ * their visiting order (without a branch: every candidate is written, those within reach are
+ * kept) and handed on whenever the batch fills and at the end. */
+static inline __attribute__((always_inline)) void cell_pairs_batched(const struct neighbour_loop *L,
+                                                                     neighbour_batch_fn batch, int kind, size_t a0,
+                                                                     size_t a1, size_t b0, size_t b1, int both,
+                                                                     int same)
+{
+    const struct particles *P = L->P;
+    struct pair_batch b;
+    b.n = 0;
+    for (size_t i = a0; i < a1; i++) {
+        const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
+        const double Hi = P->H[i];
+        for (size_t j = same ? i + 1 : b0; j < b1; j++) {
+            const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
+            const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+            const double Hm = Hi > P->H[j] ? Hi : P->H[j];
+            pair_batch_add(&b, i, j, dx, r2);
+            b.n -= !(r2 < Hm * Hm);
+            if (b.n == PAIR_BATCH_MAX) batch(L->ctx, kind, &b, both);
+        }
+    }
+    if (b.n > 0) batch(L->ctx, kind, &b, both);
+}
+
 /* Pairs between local slots [a0, a1) and slots [b0, b1); `both` updates the second too.
  * With same = 1 the ranges are one cell's locals and each pair is met once. */
 static inline __attribute__((always_inline)) void cell_pairs(const struct neighbour_loop *L, neighbour_pair_fn pair,
-                                                             int kind, size_t a0, size_t a1, size_t b0, size_t b1,
-                                                             int both, int same)
+                                                             neighbour_batch_fn batch, int kind, size_t a0, size_t a1,
+                                                             size_t b0, size_t b1, int both, int same)
 {
+    if (batch) {
+        cell_pairs_batched(L, batch, kind, a0, a1, b0, b1, both, same);
+        return;
+    }
     const struct particles *P = L->P;
     for (size_t i = a0; i < a1; i++) {
         const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
@@ -52,37 +91,37 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
  * Local-local pairs update both particles; local-ghost pairs only the local one.
  * The particles it touches all lie in the cell and its 3^d - 1 neighbours. */
 static inline __attribute__((always_inline)) void cell_work(const struct neighbour_loop *L, neighbour_pair_fn pair,
-                                                            int kind, int cx, int cy, int cz)
+                                                            neighbour_batch_fn batch, int kind, int cx, int cy, int cz)
 {
     const struct cell_grid *G = L->G;
     const size_t c = ((size_t)cz * G->n[1] + cy) * G->n[0] + cx;
     const size_t l0 = G->lstart[c], l1 = G->lstart[c + 1];
     const size_t g0 = G->gstart[c], g1 = G->gstart[c + 1];
-    cell_pairs(L, pair, kind, l0, l1, l0, l1, 1, 1);
-    cell_pairs(L, pair, kind, l0, l1, g0, g1, 0, 0);
+    cell_pairs(L, pair, batch, kind, l0, l1, l0, l1, 1, 1);
+    cell_pairs(L, pair, batch, kind, l0, l1, g0, g1, 0, 0);
     for (int s = 0; s < G->nstencil; s++) {
         const int nx = cx + G->stencil[s][0], ny = cy + G->stencil[s][1], nz = cz + G->stencil[s][2];
         if (nx < 0 || ny < 0 || nz < 0 || nx >= G->n[0] || ny >= G->n[1] || nz >= G->n[2]) continue;
         const size_t d = ((size_t)nz * G->n[1] + ny) * G->n[0] + nx;
         const size_t m0 = G->lstart[d], m1 = G->lstart[d + 1];
-        cell_pairs(L, pair, kind, l0, l1, m0, m1, 1, 0);
-        cell_pairs(L, pair, kind, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0);
-        cell_pairs(L, pair, kind, m0, m1, g0, g1, 0, 0);
+        cell_pairs(L, pair, batch, kind, l0, l1, m0, m1, 1, 0);
+        cell_pairs(L, pair, batch, kind, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0);
+        cell_pairs(L, pair, batch, kind, m0, m1, g0, g1, 0, 0);
     }
 }
 
 /* All pairs owned by the cells of layers [l0, l1) along the grid's last axis (y in 2D, z in 3D). */
 static inline __attribute__((always_inline)) void layer_work(const struct neighbour_loop *L, neighbour_pair_fn pair,
-                                                             int kind, int l0, int l1)
+                                                             neighbour_batch_fn batch, int kind, int l0, int l1)
 {
     const struct cell_grid *G = L->G;
 #if DIM == 3
     for (int cz = l0; cz < l1; cz++)
         for (int cy = 0; cy < G->n[1]; cy++)
-            for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, kind, cx, cy, cz);
+            for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, batch, kind, cx, cy, cz);
 #else
     for (int cy = l0; cy < l1; cy++)
-        for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, kind, cx, cy, 0);
+        for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, batch, kind, cx, cy, 0);
 #endif
 }
 
@@ -100,7 +139,8 @@ static inline __attribute__((always_inline)) void layer_work(const struct neighb
  * opened in here would take them as variables and lose the inlining). Outside a parallel
  * region, or without OPENMP, the loop runs on the calling thread. */
 static inline __attribute__((always_inline)) void neighbour_loop(const struct neighbour_loop *L,
-                                                                 neighbour_pair_fn pair, int kind)
+                                                                 neighbour_pair_fn pair, neighbour_batch_fn batch,
+                                                                 int kind)
 {
     const int layers = L->G->n[DIM - 1];
 #ifdef OPENMP
@@ -108,21 +148,23 @@ static inline __attribute__((always_inline)) void neighbour_loop(const struct ne
     for (int colour = 0; colour < 2; colour++) {
 #pragma omp for schedule(dynamic, 1)
         for (int slab = colour; slab < nslab; slab += 2)
-            layer_work(L, pair, kind, 2 * slab, 2 * slab + 2 < layers ? 2 * slab + 2 : layers);
+            layer_work(L, pair, batch, kind, 2 * slab, 2 * slab + 2 < layers ? 2 * slab + 2 : layers);
     }
 #else
-    layer_work(L, pair, kind, 0, layers);
+    layer_work(L, pair, batch, kind, 0, layers);
 #endif
 }
 
 /* neighbour_loop on all threads of an OPENMP build (one parallel region), else on this one. */
 #ifdef OPENMP
-#define NEIGHBOUR_LOOP(L, PAIR, KIND)                                                                                  \
+#define NEIGHBOUR_LOOP_BATCHED(L, PAIR, BATCH, KIND)                                                                   \
     do {                                                                                                               \
-        _Pragma("omp parallel") neighbour_loop(L, PAIR, KIND);                                                         \
+        _Pragma("omp parallel") neighbour_loop(L, PAIR, BATCH, KIND);                                                  \
     } while (0)
 #else
-#define NEIGHBOUR_LOOP(L, PAIR, KIND) neighbour_loop(L, PAIR, KIND)
+#define NEIGHBOUR_LOOP_BATCHED(L, PAIR, BATCH, KIND) neighbour_loop(L, PAIR, BATCH, KIND)
 #endif
+/* The loop pair by pair. */
+#define NEIGHBOUR_LOOP(L, PAIR, KIND) NEIGHBOUR_LOOP_BATCHED(L, PAIR, NULL, KIND)
 
 #endif

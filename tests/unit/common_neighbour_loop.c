@@ -56,6 +56,16 @@ static inline __attribute__((always_inline)) void record_pair(void *ctx, int kin
     if (both) V->wsum[j] += Wj;
 }
 
+/* The same recording over a batch (a neighbour_batch_fn): the pairs in the order they came. */
+static inline __attribute__((always_inline)) void record_batch(void *ctx, int kind, struct pair_batch *b, int both)
+{
+    for (int k = 0; k < b->n; k++) {
+        const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
+        record_pair(ctx, kind, b->i[k], b->j[k], dx, b->r2[k], both);
+    }
+    b->n = 0;
+}
+
 /* Uniform random number in [0, 1). */
 static double uniform(void) { return (double)rand() / ((double)RAND_MAX + 1.0); }
 
@@ -208,6 +218,19 @@ static void check_box(int periodic)
     }
     snprintf(name, sizeof name, "%s box: kernel sum omega_i, largest relative error", box);
     check_small(name, err, 1e-12);
+
+    /* the batched loop (NEIGHBOUR_LOOP_BATCHED, as the MFM force runs): the same visits, and
+     * the same sums to the bit, because the pairs come in the same order */
+    struct visits VB = {&P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
+                        calloc(P.n_local + P.n_ghost, sizeof(double))};
+    const struct neighbour_loop LB = {&G, &P, &VB};
+    NEIGHBOUR_LOOP_BATCHED(&LB, record_pair, record_batch, 0);
+    int batch_diff = 0;
+    for (size_t k = 0; k < (size_t)N * N; k++) batch_diff += V.count[k] != VB.count[k] || V.both[k] != VB.both[k];
+    for (size_t i = 0; i < P.n_local; i++) batch_diff += V.wsum[i] != VB.wsum[i];
+    snprintf(name, sizeof name, "%s box: batched loop, visits or sums that differ from pair by pair", box);
+    check_small(name, batch_diff, 0);
+    free(VB.count), free(VB.both), free(VB.wsum);
 
     free(V.count), free(V.both), free(V.wsum), free(x0), free(H0);
     cells_free(&G);
