@@ -18,6 +18,10 @@ KERNEL_FUNCTION=7               # 3 cubic spline, 6 Wendland C2, 7 Wendland C4 (
 # ---- optional physics ----
 VISCOSITY                       # Newtonian viscosity, PhaseDynamicViscosity per phase
 #SURFACE_TENSION                # Adami et al. (2010) surface tension, SurfaceTensionCoeff
+#GRAVITY_UNIFORM                # uniform body force on the fluid, GravityAcceleration_X/_Y/_Z
+#BOX_BND_PARTICLES              # wall particles: PartType0/WallFlag = 1 in the IC marks them; they are
+                                # never kicked, move with their IC velocity, and give the fluid a no-slip
+                                # wall (SPH: Adami et al. 2012; MFM: reflecting faces); docs/walls.md
 #SPH_DENSITY_WEIGHTED_PRESSURE  # SPH only: Adami et al. (2010) pressure force (V_i^2+V_j^2) and
                                 # (rho_j p_i + rho_i p_j)/(rho_i + rho_j) instead of the paper's (16);
                                 # (density ratio 1000, see hydro/sph/hydro_sph.h)

@@ -16,6 +16,8 @@
  *   hydro_end_force(P, rp, i)              finish i's acceleration
  *   hydro_drift_velocity(P, i, k, dt)      velocity component k that i drifts with (u for a
  *                                          Lagrangian method)
+ *   hydro_wall_force_pair(P, rp, i, j, g, both)   with BOX_BND_PARTICLES: the force of a pair
+ *                                          of one fluid and one wall particle (src/walls.h)
  *
  * Pair functions add i's share and, when `both` is 1, j's share too (when j is a
  * ghost, `both` is 0 and j's owner computes j's share itself). The engine has
@@ -30,6 +32,9 @@
 #error "Config.sh sets both HYDRO_SPH and HYDRO_MESHLESS_FINITE_MASS: keep exactly one"
 #elif defined(HYDRO_SPH)
 #include "hydro/sph/hydro_sph.h"
+#ifdef BOX_BND_PARTICLES
+#include "hydro/sph/sph_wall.h" /* hydro_wall_force_pair: a fluid-wall pair */
+#endif
 #elif defined(HYDRO_MESHLESS_FINITE_MASS)
 #ifdef SPH_DENSITY_WEIGHTED_PRESSURE
 #error "SPH_DENSITY_WEIGHTED_PRESSURE is an SPH option: remove it from a HYDRO_MESHLESS_FINITE_MASS Config.sh"
@@ -38,6 +43,9 @@
 #error "SPH_TRANSPORT_VELOCITY is an SPH option: remove it from a HYDRO_MESHLESS_FINITE_MASS Config.sh"
 #endif
 #include "hydro/mfm/hydro_mfm.h"
+#ifdef BOX_BND_PARTICLES
+#include "hydro/mfm/mfm_wall.h" /* hydro_wall_force_pair: a fluid-wall pair */
+#endif
 #else
 #error "Config.sh must set one hydro method: HYDRO_SPH or HYDRO_MESHLESS_FINITE_MASS"
 #endif

@@ -116,7 +116,7 @@ def _write_header(group, n, box_size, time, units=CODE_UNITS):
     group.attrs["Unit_System"] = np.bytes_(unit_system_text(units))  # fixed-length ASCII, as the engine writes
 
 
-def write_ic(path, pos, vel, mass, phase, H, box_size, time=0.0, ids=None, units=CODE_UNITS):
+def write_ic(path, pos, vel, mass, phase, H, box_size, time=0.0, ids=None, units=CODE_UNITS, wall=None):
     """Write a GIZMO-format HDF5 IC file with one particle type (PartType0).
 
     pos, vel: (N, 3) positions (length, inside [0, box_size), z = 0 in 2D) and
@@ -124,10 +124,16 @@ def write_ic(path, pos, vel, mass, phase, H, box_size, time=0.0, ids=None, units
     H: (N,) kernel support radius (length), stored as SmoothingLength;
     box_size: periodic box side (length); time: Header Time; ids: (N,) unique
     IDs >= 1 (default 1..N); units: (cm, g, cm/s) of the code's length, mass and
-    velocity (SI_UNITS for metres and kilograms) or CODE_UNITS. Raises ValueError naming
-    the offending array.
+    velocity (SI_UNITS for metres and kilograms) or CODE_UNITS; wall: (N,) 0 (fluid) or 1
+    (wall particle), written as PartType0/WallFlag (only a BOX_BND_PARTICLES build reads it),
+    or None to write no such dataset. Raises ValueError naming the offending array.
     """
     data = _validated(pos, vel, mass, phase, H, box_size, time, ids)
+    if wall is not None:
+        flags = _as_array("wall (WallFlag)", wall, (len(data["Masses"]),), np.int32)
+        if np.any((flags != 0) & (flags != 1)):
+            raise ValueError("wall (WallFlag): values must be 0 (fluid) or 1 (wall)")
+        data["WallFlag"] = flags
     if units is not None:
         _checked_units(units)
     with h5py.File(path, "w") as f:
@@ -140,4 +146,5 @@ def write_ic(path, pos, vel, mass, phase, H, box_size, time=0.0, ids=None, units
 def write_particles(path, particles, time=0.0):
     """Write an `ics.particles.Particles` set with `write_ic`."""
     p = particles
-    write_ic(path, p.pos, p.vel, p.mass, p.phase, p.H, p.box_size, time=time, units=p.units)
+    write_ic(path, p.pos, p.vel, p.mass, p.phase, p.H, p.box_size, time=time, units=p.units,
+             wall=getattr(p, "wall", None))

@@ -13,7 +13,9 @@ class Particles:
     mass: (N,) masses; phase: (N,) integer phase index (CompositionType);
     H: (N,) kernel support radius, length; box_size: box side, length; dims: 2 or 3;
     units: (cm, g, cm/s) of the code's length, mass and velocity, None for dimensionless
-    code units (ics.gizmo_hdf5.SI_UNITS for a scene in metres and kilograms).
+    code units (ics.gizmo_hdf5.SI_UNITS for a scene in metres and kilograms);
+    wall: (N,) 1 for a wall particle (PartType0/WallFlag, BOX_BND_PARTICLES builds; docs/walls.md),
+    None for a scene without walls.
     """
 
     pos: np.ndarray
@@ -24,6 +26,7 @@ class Particles:
     box_size: float
     dims: int
     units: tuple = None
+    wall: np.ndarray = None
 
     @property
     def n(self):

@@ -21,6 +21,7 @@
 #include "cells.h"
 #include "common.h"
 #include "domain.h"
+#include "gravity.h"
 #include "hydro/hydro.h"
 #include "io.h"
 #include "kernel.h"
@@ -34,6 +35,7 @@
 #include "runparams.h"
 #include "surface_tension/surface_tension.h"
 #include "timestep.h"
+#include "walls.h"
 
 #define HAS_GRADIENT_LOOP (HYDRO_HAS_GRADIENT_LOOP || SURFTEN_HAS_GRADIENT_LOOP)
 #define ERRLEN 2048
@@ -51,6 +53,8 @@ struct sim {
     int rank, nranks;           /* this rank, number of ranks */
     struct run_params rp;       /* engine parameters and phase table */
     struct surften_params st;   /* surface-tension parameters */
+    struct gravity_params grav; /* uniform body force (GRAVITY_UNIFORM; else zero) */
+    struct walls walls;         /* the wall extrapolation loop's sums (BOX_BND_PARTICLES) */
     struct particles P;         /* particles */
     struct domain D;            /* decomposition and ghosts */
     struct cell_grid G;         /* neighbour cells */
@@ -100,7 +104,8 @@ static void timer_add(struct sim *S, enum timer_phase p, double t0) { S->L.t_pha
 
 /* ------------------------------------------------------------- neighbour loops */
 
-enum loop_kind { LOOP_DENSITY, LOOP_GRADIENT, LOOP_FORCE };
+/* LOOP_WALL: the wall particles' state from the fluid (BOX_BND_PARTICLES, src/walls.h). */
+enum loop_kind { LOOP_DENSITY, LOOP_WALL, LOOP_GRADIENT, LOOP_FORCE };
 
 /* The per-pair work of each loop; `kind` is a constant at every call, so the
  * switch folds away when the loop is inlined. */
@@ -120,11 +125,23 @@ static inline __attribute__((always_inline)) void pair_interact(struct sim *S, e
         }
         hydro_density_pair(P, &S->rp, i, j, &g, both);
         break;
+    case LOOP_WALL:
+#ifdef BOX_BND_PARTICLES
+        walls_extrapolation_pair(&S->walls, P, i, j, &g, both);
+#endif
+        break;
     case LOOP_GRADIENT:
         hydro_gradient_pair(P, &S->rp, i, j, &g, both);
+        if (walls_pair_has_wall(P, i, j)) break; /* walls have no colour (docs/walls.md) */
         surften_gradient_pair(P, &S->rp, &S->st, i, j, &g, both);
         break;
     case LOOP_FORCE:
+#ifdef BOX_BND_PARTICLES
+        if (walls_pair_has_wall(P, i, j)) { /* a wall face; two walls do not interact */
+            if (!(walls_is_wall(P, i) && walls_is_wall(P, j))) hydro_wall_force_pair(P, &S->rp, i, j, &g, both);
+            break;
+        }
+#endif
         hydro_force_pair(P, &S->rp, i, j, &g, both);
         surften_force_pair(P, &S->rp, &S->st, i, j, &g, both);
         break;
@@ -214,6 +231,7 @@ static inline __attribute__((always_inline)) void neighbour_loop(struct sim *S, 
     const int nslab = (layers + 1) / 2;
     switch (kind) {
     case LOOP_DENSITY: SLAB_LOOP(LOOP_DENSITY) break;
+    case LOOP_WALL: SLAB_LOOP(LOOP_WALL) break;
     case LOOP_GRADIENT: SLAB_LOOP(LOOP_GRADIENT) break;
     case LOOP_FORCE: SLAB_LOOP(LOOP_FORCE) break;
     }
@@ -358,6 +376,26 @@ PARALLEL_FOR
     timer_add(S, T_GHOSTS, tg);
 }
 
+/* The wall particles' pressure, density and no-slip velocity from the fluid (src/walls.h),
+ * between the density loop and the loops that read them. */
+static void wall_state(struct sim *S)
+{
+#ifdef BOX_BND_PARTICLES
+    struct particles *P = &S->P;
+    const double t0 = MPI_Wtime();
+    walls_init_extrapolation(&S->walls, P, S->grav.g);
+    neighbour_loop(S, LOOP_WALL);
+PARALLEL_FOR
+    for (size_t i = 0; i < P->n_local; i++) walls_end_extrapolation(&S->walls, P, &S->rp, i);
+    timer_add(S, T_DENSITY, t0);
+    const double tg = MPI_Wtime();
+    domain_refresh_ghosts(&S->D, P);
+    timer_add(S, T_GHOSTS, tg);
+#else
+    (void)S;
+#endif
+}
+
 /* Force loop: accelerations of every local particle. */
 static void forces(struct sim *S)
 {
@@ -373,6 +411,7 @@ PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_end_force(P, &S->rp, i);
         surften_end_force(P, &S->rp, &S->st, i);
+        if (!walls_is_wall(P, i)) gravity_add(P, &S->grav, i);
     }
     timer_add(S, T_FORCE, t0);
 }
@@ -465,6 +504,7 @@ static int compute_forces(struct sim *S)
     double tg = MPI_Wtime();
     domain_refresh_ghosts(&S->D, &S->P);
     timer_add(S, T_GHOSTS, tg);
+    wall_state(S);
     gradients(S);
     forces(S);
     S->ghost_sum += (double)S->P.n_ghost;
@@ -481,6 +521,7 @@ static double global_timestep(struct sim *S)
 #pragma omp parallel for reduction(min : dt)
 #endif
     for (size_t i = 0; i < S->P.n_local; i++) {
+        if (walls_is_wall(&S->P, i)) continue; /* walls move as prescribed */
         dt = fmin(dt, timestep_particle(&S->P, &S->rp, i));
         dt = fmin(dt, surften_timestep(&S->P, &S->rp, &S->st, i));
     }
@@ -494,7 +535,8 @@ static void kick(struct particles *P, double half_dt)
 {
 PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++)
-        for (int k = 0; k < DIM; k++) P->vel[i][k] += P->acc[i][k] * half_dt;
+        if (!walls_is_wall(P, i)) /* walls keep their prescribed velocity */
+            for (int k = 0; k < DIM; k++) P->vel[i][k] += P->acc[i][k] * half_dt;
 }
 
 /* Drift x += v dt (v: the method's drift velocity), and predict the velocity at the end of
@@ -509,11 +551,15 @@ PARALLEL_FOR
         }
 }
 
-/* Global sums for conservation.txt. */
+/* Global sums for conservation.txt: of the fluid, and the force on the walls. */
 static void conserved_sums(const struct sim *S, struct conserved *c)
 {
-    double loc[6] = {0}, glob[6];
+    double loc[9] = {0}, glob[9];
+#ifdef BOX_BND_PARTICLES
+    walls_force_local(&S->P, loc + 6);
+#endif
     for (size_t i = 0; i < S->P.n_local; i++) {
+        if (walls_is_wall(&S->P, i)) continue;
         const double m = S->P.mass[i], *v = S->P.vel[i];
         const double u2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
         loc[0] += m;
@@ -523,13 +569,14 @@ static void conserved_sums(const struct sim *S, struct conserved *c)
         loc[4] += 0.5 * m * u2;
         loc[5] += m * sqrt(u2);
     }
-    MPI_Allreduce(loc, glob, 6, MPI_DOUBLE, MPI_SUM, S->comm);
+    MPI_Allreduce(loc, glob, 9, MPI_DOUBLE, MPI_SUM, S->comm);
     c->mass = glob[0];
     c->mom[0] = glob[1];
     c->mom[1] = glob[2];
     c->mom[2] = glob[3];
     c->ekin = glob[4];
     c->sum_m_abs_u = glob[5];
+    for (int k = 0; k < 3; k++) c->wall_force[k] = glob[6 + k];
 }
 
 /* ------------------------------------------------------------- set-up */
@@ -540,6 +587,7 @@ static int read_parameters(struct sim *S, const char *paramfile, char *err)
     struct param_def defs[64];
     int n = runparams_defs(&S->rp, defs);
     n += surften_param_defs(&S->st, defs + n);
+    n += gravity_param_defs(&S->grav, defs + n);
     int nforeign;
     const struct param_foreign *foreign = runparams_foreign(&nforeign);
     char *text = NULL;
@@ -559,6 +607,7 @@ static int read_parameters(struct sim *S, const char *paramfile, char *err)
     free(text);
     if (status == 0) status = runparams_finish(&S->rp, paramfile, err, ERRLEN);
     if (status == 0) status = surften_finish(&S->st, &S->rp, paramfile, err, ERRLEN);
+    if (status == 0) status = gravity_finish(&S->grav, paramfile, err, ERRLEN);
     if (status == 0) restart_identity_params(&S->ident, defs, n, &S->rp);
     if (status == 0 && S->rank == 0) {
         printf("mfmsph %s: %s, %dD, kernel %d, %d rank(s)\ncompiled with Config.sh flags:\n", MFMSPH_VERSION,
@@ -898,6 +947,7 @@ static int dry_run(struct sim *S)
     for (int k = 0; k <= TIMESTEP_NLIMITS; k++) loc[k] = INFINITY;
     double nmin = INFINITY, nmax = 0.0, nsum = 0.0;
     for (size_t i = 0; i < S->P.n_local; i++) {
+        if (walls_is_wall(&S->P, i)) continue;
         double lim[TIMESTEP_NLIMITS];
         timestep_limits(&S->P, &S->rp, i, lim);
         for (int k = 0; k < TIMESTEP_NLIMITS; k++) loc[k] = fmin(loc[k], lim[k]);
@@ -944,6 +994,9 @@ static void sim_free(struct sim *S)
     domain_free(&S->D);
     cells_free(&S->G);
     particles_free(&S->P);
+#ifdef BOX_BND_PARTICLES
+    walls_free(&S->walls);
+#endif
     free(S->H_inv);
     free(S);
 }

@@ -154,6 +154,13 @@ static int validate_ic(const char *file, const struct ic_spec *spec, const struc
                      (unsigned long long)P->id[i], P->phase[i], spec->nphases - 1);
             return -1;
         }
+#ifdef BOX_BND_PARTICLES
+        if (P->wall[i] != 0 && P->wall[i] != 1) {
+            snprintf(err, errlen, "IC file '%s': dataset PartType0/WallFlag row %lld (ParticleID %llu) is %d; it must "
+                                  "be 0 (fluid) or 1 (wall)", file, row, (unsigned long long)P->id[i], P->wall[i]);
+            return -1;
+        }
+#endif
         if (spec->need_H && (!(P->H[i] > 0.0) || !isfinite(P->H[i]))) {
             snprintf(err, errlen, "IC file '%s': dataset PartType0/SmoothingLength row %lld (ParticleID %llu) is %g; "
                                   "it must be positive", file, row, (unsigned long long)P->id[i], P->H[i]);
@@ -305,6 +312,17 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
         if (check_dataset(grp, file, want[w].name, n, want[w].ncomp, want[w].cls, err, errlen)) failed = 1;
         else if (w == nwant - 1) have_H = 1;
     }
+    /* wall particles (BOX_BND_PARTICLES): PartType0/WallFlag, 1 for a wall; optional */
+    const int have_wall = !failed && H5Lexists(grp, "WallFlag", H5P_DEFAULT) > 0;
+#ifdef BOX_BND_PARTICLES
+    if (have_wall && check_dataset(grp, file, "WallFlag", n, 1, H5T_INTEGER, err, errlen)) failed = 1;
+#else
+    if (have_wall) {
+        snprintf(err, errlen, "IC file '%s': dataset PartType0/WallFlag marks wall particles, but this build has no "
+                 "walls: build with BOX_BND_PARTICLES in Config.sh", file);
+        failed = 1;
+    }
+#endif
     if (!failed) {
         const long long start = n * rank / nranks, count = n * (rank + 1) / nranks - start;
         particles_reserve(P, (size_t)count + 1);
@@ -317,6 +335,10 @@ int io_read_ic(const char *file, MPI_Comm comm, const struct ic_spec *spec, stru
         e |= read_rows(grp, "Masses", H5T_NATIVE_DOUBLE, start, count, 1, P->mass);
         e |= read_rows(grp, "CompositionType", H5T_NATIVE_INT, start, count, 1, P->phase);
         if (have_H) e |= read_rows(grp, "SmoothingLength", H5T_NATIVE_DOUBLE, start, count, 1, P->H);
+#ifdef BOX_BND_PARTICLES
+        if (have_wall) e |= read_rows(grp, "WallFlag", H5T_NATIVE_INT, start, count, 1, P->wall);
+        else memset(P->wall, 0, (size_t)count * sizeof *P->wall);
+#endif
         if (e) {
             snprintf(err, errlen, "IC file '%s': reading PartType0 failed (truncated file?)", file);
             failed = 1;
@@ -488,7 +510,7 @@ int io_library_broken(void)
 /* Bytes a snapshot of n particles takes at most: its datasets and a generous allowance for the header. */
 static double snapshot_bytes(long long n)
 {
-    return (double)n * (3 * 3 * 8 + 5 * 8 + 8 + 4) + 256.0 * 1024.0;
+    return (double)n * (3 * 3 * 8 + 5 * 8 + 8 + 4 + 4) + 256.0 * 1024.0; /* + WallFlag */
 }
 
 /* Rank 0: whether a snapshot of n particles fits the free space of its folder and the
@@ -590,6 +612,9 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     e |= write_rows(g, "Density", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 1, P->rho);
     e |= write_rows(g, "Pressure", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 1, P->pressure);
     e |= write_rows(g, "Acceleration", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 3, P->acc);
+#ifdef BOX_BND_PARTICLES
+    e |= write_rows(g, "WallFlag", H5T_NATIVE_INT, H5T_STD_I32LE, ntot, offset, c, 1, P->wall);
+#endif
     H5Gclose(g);
     if (H5Fclose(f) < 0) {
         e = 1;

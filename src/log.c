@@ -4,6 +4,7 @@
 #include <mpi.h>
 #include <stdlib.h>
 #include <string.h>
+#include "common.h"
 
 static const char *phase_name[T_NPHASES] = {"domain", "ghosts", "cells", "density", "gradient",
                                             "force", "timestep", "integrate", "io"};
@@ -46,7 +47,12 @@ int log_open(struct runlog *L, const char *outdir, int rank, long resume_step)
     L->cons = fopen(cpath, "w");
     L->timing = fopen(tpath, "w");
     if (!L->cons || !L->timing) return -1;
+#ifdef BOX_BND_PARTICLES /* the fluid's sums, and the force on the walls */
+    fprintf(L->cons, "# step time dt mass momentum_x momentum_y momentum_z kinetic_energy sum_m_abs_u wall_force_x "
+                     "wall_force_y wall_force_z\n");
+#else
     fprintf(L->cons, "# step time dt mass momentum_x momentum_y momentum_z kinetic_energy sum_m_abs_u\n");
+#endif
     fprintf(L->timing, "# wall seconds per phase of each step (rank 0)\n# step");
     for (int p = 0; p < T_NPHASES; p++) fprintf(L->timing, " %s", phase_name[p]);
     fprintf(L->timing, "\n");
@@ -56,8 +62,14 @@ int log_open(struct runlog *L, const char *outdir, int rank, long resume_step)
 void log_step(struct runlog *L, long step, double t, double dt, const struct conserved *c)
 {
     if (L->cons) {
+#ifdef BOX_BND_PARTICLES
+        fprintf(L->cons, "%ld %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", step, t, dt,
+                c->mass, c->mom[0], c->mom[1], c->mom[2], c->ekin, c->sum_m_abs_u, c->wall_force[0], c->wall_force[1],
+                c->wall_force[2]);
+#else
         fprintf(L->cons, "%ld %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", step, t, dt, c->mass, c->mom[0],
                 c->mom[1], c->mom[2], c->ekin, c->sum_m_abs_u);
+#endif
         fprintf(L->timing, "%ld", step);
         for (int p = 0; p < T_NPHASES; p++) fprintf(L->timing, " %.6e", L->t_phase[p]);
         fprintf(L->timing, "\n");

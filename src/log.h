@@ -26,6 +26,7 @@ struct conserved {
     double mom[3];       /* total momentum */
     double ekin;         /* kinetic energy */
     double sum_m_abs_u;  /* sum of m |u|, the scale for momentum errors */
+    double wall_force[3]; /* force of the fluid on the wall particles (BOX_BND_PARTICLES; else 0) */
 };
 
 struct runlog {

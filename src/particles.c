@@ -33,6 +33,9 @@ void particles_init(struct particles *P, size_t hydro_size, size_t surften_size)
     add_field(P, (void **)&P->csound, sizeof *P->csound);
     add_field(P, (void **)&P->id, sizeof *P->id);
     add_field(P, (void **)&P->phase, sizeof *P->phase);
+#ifdef BOX_BND_PARTICLES
+    add_field(P, (void **)&P->wall, sizeof *P->wall);
+#endif
     add_field(P, &P->hydro, hydro_size);
     add_field(P, &P->surften, surften_size);
 }

@@ -11,6 +11,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "common.h"
 
 #define PARTICLES_MAX_FIELDS 32
 
@@ -38,6 +39,9 @@ struct particles {
     double *csound;        /* sound speed [length/time] */
     uint64_t *id;          /* particle ID, unique and constant */
     int *phase;            /* phase index (CompositionType) */
+#ifdef BOX_BND_PARTICLES
+    int *wall;             /* 1 for a wall particle (the IC's WallFlag), else 0 (src/walls.h) */
+#endif
     void *hydro;           /* the method's per-particle block (struct hydro_part) */
     void *surften;         /* the surface-tension block (struct surften_part), or NULL */
 

@@ -40,6 +40,9 @@ const struct param_foreign *runparams_foreign(int *n)
     static const struct param_foreign f[] = {
         {"PhaseDynamicViscosity", "VISCOSITY"},
         {"SurfaceTensionCoeff", "SURFACE_TENSION"},
+        {"GravityAcceleration_X", "GRAVITY_UNIFORM"},
+        {"GravityAcceleration_Y", "GRAVITY_UNIFORM"},
+        {"GravityAcceleration_Z", "GRAVITY_UNIFORM"},
     };
     *n = (int)(sizeof f / sizeof f[0]);
     return f;

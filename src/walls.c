@@ -1,0 +1,65 @@
+/* Wall particles, the engine's side; see walls.h. */
+#include "walls.h"
+
+#ifdef BOX_BND_PARTICLES
+
+#include <math.h>
+#include <mpi.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "eos.h"
+
+void walls_init_extrapolation(struct walls *Wl, const struct particles *P, const double g[3])
+{
+    if (Wl->cap < P->n_local) {
+        Wl->cap = P->n_local + P->n_local / 4 + 16;
+        free(Wl->sum);
+        Wl->sum = malloc(Wl->cap * sizeof *Wl->sum);
+        if (!Wl->sum) {
+            fprintf(stderr, "error: out of memory for the wall sums of %zu particles\n", P->n_local);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+    }
+    memset(Wl->sum, 0, P->n_local * sizeof *Wl->sum);
+    for (int k = 0; k < 3; k++) Wl->g[k] = g[k];
+}
+
+void walls_end_extrapolation(const struct walls *Wl, struct particles *P, const struct run_params *rp, size_t i)
+{
+    if (!P->wall[i]) return;
+    const double *s = Wl->sum[i];
+    const struct eos_phase *e = &rp->eos[P->phase[i]];
+    double p = rp->BackgroundPressure;
+    for (int k = 0; k < 3; k++) P->vel_pred[i][k] = P->vel[i][k];
+    if (s[0] > 0.0) {
+        /* eq. (22) with a_w = 0: the fluid's mean pressure plus the hydrostatic head to the wall */
+        double head = 0.0;
+        for (int k = 0; k < DIM; k++) head += Wl->g[k] * s[2 + k];
+        p = (s[1] + head) / s[0];
+        /* eq. (23): the velocity mirrored about the wall's, so that it is u_w on the wall face */
+        for (int k = 0; k < DIM; k++) P->vel_pred[i][k] = 2.0 * P->vel[i][k] - s[5 + k] / s[0];
+    }
+    P->pressure[i] = p;
+    double rho = eos_density_from_pressure(e, p);
+    if (!(rho > 0.0)) rho = e->rho0; /* below the tension limit: a wall holds no cavity */
+    P->rho[i] = rho;
+    P->csound[i] = eos_soundspeed_from_density(e, rho);
+}
+
+void walls_force_local(const struct particles *P, double F[3])
+{
+    F[0] = F[1] = F[2] = 0.0;
+    for (size_t i = 0; i < P->n_local; i++)
+        if (P->wall[i])
+            for (int k = 0; k < DIM; k++) F[k] += P->mass[i] * P->acc[i][k];
+}
+
+void walls_free(struct walls *Wl)
+{
+    free(Wl->sum);
+    Wl->sum = NULL;
+    Wl->cap = 0;
+}
+
+#endif

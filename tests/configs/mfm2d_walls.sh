@@ -1,0 +1,8 @@
+# test configuration mfm2d_walls: walls and gravity (tests/test_walls.py)
+HYDRO_MESHLESS_FINITE_MASS
+BOX_SPATIAL_DIMENSION=2
+BOX_PERIODIC
+KERNEL_FUNCTION=7
+VISCOSITY
+GRAVITY_UNIFORM
+BOX_BND_PARTICLES

@@ -1,0 +1,223 @@
+"""Wall particles (BOX_BND_PARTICLES) and the uniform body force (GRAVITY_UNIFORM), both methods:
+free fall against g t, no fluid particle crossing a wall (also shot at it at Mach 0.5), the fluid's
+momentum against the force on the walls to round-off, a fluid at rest next to walls under gravity
+staying at rest, the Poiseuille profile against the series solution, restarts bit for bit and 2
+ranks against 1 with walls on the rank boundary."""
+
+import json
+
+import h5py
+import numpy as np
+import pytest
+
+from ics import poiseuille
+from ics.gizmo_hdf5 import write_ic, write_particles
+from tests.cbuild import mpirun
+from tests.engine_run import binary, params_text, read_sorted
+
+CONFIGS = {"sph": "sph2d_walls", "mfm": "mfm2d_walls"}
+SOUND_SPEED = 10.0
+"""The channel's sound speed: Mach 0.01 at the Poiseuille speed."""
+
+
+def channel_case(tmp, method, N, tmax, g=(0.0, 0.0), vy0=0.0, nranks=1, n_snap=4, stratified=False, **extra):
+    """Run the poiseuille channel IC (N rows) with body force g and the fluid's initial v_y = vy0;
+    `stratified` gives the fluid the hydrostatic density of g_y (gamma = 1: rho ~ exp(g_y y / a^2)).
+
+    Returns (process, outdir, particles)."""
+    tmp.mkdir(parents=True, exist_ok=True)
+    p = poiseuille.make(N, 2, 1.5, 7)
+    p.vel[p.wall == 0, 1] = vy0
+    if stratified:
+        fluid = p.wall == 0
+        y_mid = 0.5 * (p.geometry["y_lo"] + p.geometry["y_hi"])
+        p.mass[fluid] *= np.exp(g[1] * (p.pos[fluid, 1] - y_mid) / SOUND_SPEED**2)
+    write_particles(tmp / "ic.hdf5", p)
+    tags = dict(BoxSize=p.box_size, GravityAcceleration_X=g[0], GravityAcceleration_Y=g[1], GravityAcceleration_Z=0.0,
+                MaxSizeTimestep=0.1)
+    tags.update(extra)
+    text = params_text(tmp / "out", tmp / "ic.hdf5", tmax, tmax / n_snap,
+                       [(poiseuille.RHO0, SOUND_SPEED, 1.0, poiseuille.NU * poiseuille.RHO0)], **tags)
+    (tmp / "params.txt").write_text(text)
+    proc = mpirun(nranks, binary(CONFIGS[method]), tmp / "params.txt", timeout=600)
+    assert proc.returncode == 0, proc.stderr + proc.stdout
+    return proc, tmp / "out", p
+
+
+def fluid_snapshots(out):
+    """(time, state) of every snapshot, the fluid particles only, sorted by ID."""
+    result = []
+    for path in sorted(out.glob("snapshot_0*.hdf5")):
+        s = read_sorted(path)
+        with h5py.File(path, "r") as f:
+            t = float(f["Header"].attrs["Time"])
+        fluid = s["WallFlag"] == 0
+        result.append((t, {k: v[fluid] for k, v in s.items()}))
+    return result
+
+
+def test_free_fall_is_g_t_without_walls(tmp_path):
+    """A resting periodic lattice (no wall particles) falls freely: every velocity is g t to round-off."""
+    n = 16
+    dx = 1.0 / n
+    x = (np.arange(n) + 0.5) * dx
+    X, Y = np.meshgrid(x, x, indexing="ij")
+    pos = np.zeros((n * n, 3))
+    pos[:, 0], pos[:, 1] = X.ravel(), Y.ravel()
+    mass = np.full(n * n, dx * dx)
+    write_ic(tmp_path / "ic.hdf5", pos, np.zeros_like(pos), mass, np.zeros(n * n, dtype=np.int32),
+             np.full(n * n, 2.171 * 1.5 * dx), box_size=1.0)
+    g = (0.3, -0.7)
+    tmax = 0.05
+    text = params_text(tmp_path / "out", tmp_path / "ic.hdf5", tmax, tmax, [(1.0, 10.0, 1.0, 0.01)],
+                       GravityAcceleration_X=g[0], GravityAcceleration_Y=g[1], GravityAcceleration_Z=0.0,
+                       MaxSizeTimestep=1e-3)
+    (tmp_path / "params.txt").write_text(text)
+    proc = mpirun(1, binary("sph2d_walls"), tmp_path / "params.txt", timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    s = read_sorted(tmp_path / "out" / "snapshot_001.hdf5")
+    for k in range(2):
+        assert np.abs(s["Velocities"][:, k] - g[k] * tmax).max() < 1e-12
+    cons = np.loadtxt(tmp_path / "out" / "conservation.txt")
+    mom = cons[-1, 4:6] / cons[-1, 3]
+    assert np.allclose(mom, np.array(g) * tmax, rtol=1e-12, atol=0)
+
+
+def test_gravity_tag_needs_its_flag(tmp_path):
+    """A build without GRAVITY_UNIFORM refuses the gravity tags and names the flag."""
+    n = 8
+    pos = np.zeros((n * n, 3))
+    x = (np.arange(n) + 0.5) / n
+    pos[:, 0], pos[:, 1] = [a.ravel() for a in np.meshgrid(x, x, indexing="ij")]
+    write_ic(tmp_path / "ic.hdf5", pos, np.zeros_like(pos), np.full(n * n, 1.0 / n**2),
+             np.zeros(n * n, dtype=np.int32), np.full(n * n, 0.4), box_size=1.0)
+    text = params_text(tmp_path / "out", tmp_path / "ic.hdf5", 1e-3, 1e-3, [(1.0, 10.0, 1.0, 0.01)],
+                       GravityAcceleration_X=1.0)
+    (tmp_path / "params.txt").write_text(text)
+    proc = mpirun(1, binary("sph2d"), tmp_path / "params.txt", timeout=600)
+    assert proc.returncode == 1 and "GRAVITY_UNIFORM" in proc.stderr, proc.stderr
+
+
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_no_fluid_crosses_a_wall_at_mach_half(tmp_path, method):
+    """The whole fluid shot at the lower wall at half the sound speed: no particle comes within a
+    quarter spacing of the first wall row in any snapshot, and the walls push it back (the wall
+    force points into the wall). The impact's water-hammer pressure rho c |v| compresses the fluid
+    by half (gamma = 1), so the first fluid row may come to a third of a spacing of the wall row."""
+    vy0 = -0.5 * SOUND_SPEED
+    proc, out, p = channel_case(tmp_path, method, 16, 0.02, vy0=vy0, n_snap=8)
+    geom = p.geometry
+    lowest, highest = [], []
+    for t, s in fluid_snapshots(out):
+        lowest.append(s["Coordinates"][:, 1].min())
+        highest.append(s["Coordinates"][:, 1].max())
+    dy = geom["dy"]
+    gap_lo = min(lowest) - (geom["y_lo"] - 0.5 * dy)  # to the first wall row below
+    gap_hi = (geom["y_hi"] + 0.5 * dy) - max(highest)  # and above
+    print(f"{method}: closest approach to the wall rows {gap_lo / dy:.3f} dy (below), {gap_hi / dy:.3f} dy (above)")
+    assert gap_lo > 0.25 * dy and gap_hi > 0.25 * dy
+    cons = np.loadtxt(out / "conservation.txt")
+    # the impact's push on the lower wall: about the water-hammer pressure rho c |v| over the wall's length
+    hammer = poiseuille.RHO0 * SOUND_SPEED * abs(vy0) * p.box_size
+    print(f"{method}: largest push on the walls {-cons[:, 10].min():.3e}, rho c |v| L_x = {hammer:.3e}")
+    assert cons[:, 10].min() < -0.5 * hammer
+
+
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_fluid_momentum_and_wall_force_balance_to_roundoff(tmp_path, method):
+    """The fluid's momentum changes by what the walls take, step by step (leapfrog: the mean of
+    the wall force at the step's two ends), with a body force and an impact on the wall."""
+    g = (0.2, -1.0)
+    proc, out, p = channel_case(tmp_path, method, 12, 0.1, g=g, vy0=-1.0, n_snap=1)
+    cons = np.loadtxt(out / "conservation.txt")
+    dt, mass, mom, force = cons[1:, 2], cons[0, 3], cons[:, 4:6], cons[:, 9:11]
+    predicted = mom[0] + np.cumsum(dt[:, None] * (mass * np.array(g) - 0.5 * (force[1:] + force[:-1])), axis=0)
+    err = np.abs(predicted - mom[1:]).max() / cons[:, 8].max()
+    print(f"{method}: {len(dt)} steps, momentum against the wall force {err:.2e} of sum m|u|")
+    assert len(dt) > 20 and err < 1e-12
+
+
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_fluid_at_rest_next_to_walls_stays_at_rest(tmp_path, method):
+    """Without a body force the resting fluid between the walls stays at rest to round-off: the
+    walls complete every fluid particle's support (V_w, the wall pressure, the MFM faces)."""
+    proc, out, p = channel_case(tmp_path, method, 16, 0.2, n_snap=1)
+    t, s = fluid_snapshots(out)[-1]
+    vmax = np.abs(s["Velocities"]).max()
+    print(f"{method}: max speed {vmax:.3e} of c = {SOUND_SPEED}")
+    assert vmax < 1e-12 * SOUND_SPEED
+
+
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_hydrostatic_fluid_under_gravity_stays_at_rest(tmp_path, method):
+    """The channel's fluid in its hydrostatic density with gravity towards the lower wall: the wall
+    pressure carries the head g . sum rho r W, and after 2 sound crossings the fastest particle
+    moves at under 0.1 % of the free-fall speed g t (measured: SPH 0.03 %, MFM 1e-6; with the
+    head left out of the wall pressure 0.5 % and 0.7 %)."""
+    g = 1.0
+    tmax = 0.2
+    proc, out, p = channel_case(tmp_path, method, 16, tmax, g=(0.0, -g), n_snap=2, stratified=True)
+    t, s = fluid_snapshots(out)[-1]
+    vmax = np.abs(s["Velocities"]).max()
+    print(f"{method}: max speed {vmax:.3e}, g t = {g * t:.3e}")
+    assert vmax < 0.001 * g * t
+
+
+@pytest.mark.parametrize("method,t_check,bound", [("mfm", 4.0, 0.02), ("sph", 1.0, 0.02)])
+def test_poiseuille_profile_against_series(tmp_path, method, t_check, bound):
+    """Body-forced channel from rest, N = 16: the velocity profile's relative L2 error against the
+    transient series solution. MFM at t = 4 (0.98 of the steady speed): measured 1.5 %; SPH at t = 1
+    before its lattice is sheared (later the paper's viscosity (17) on a sheared lattice is 10 %
+    weak: docs/walls.md): measured 1.2 %."""
+    proc, out, p = channel_case(tmp_path, method, 16, t_check, g=(poiseuille.body_force(), 0.0), n_snap=1)
+    t, s = fluid_snapshots(out)[-1]
+    y = s["Coordinates"][:, 1] - p.geometry["y_lo"]
+    u = s["Velocities"][:, 0]
+    exact = poiseuille.velocity(y, t)
+    err = np.sqrt(((u - exact) ** 2).sum() / (exact**2).sum())
+    print(f"{method}: t = {t}, profile L2 error {err:.4f}")
+    assert err < bound
+
+
+def resume_until_done(par, config, nranks=1):
+    for _ in range(200):
+        proc = mpirun(nranks, binary(config), par, 1, timeout=600)
+        assert proc.returncode == 0, proc.stderr + proc.stdout
+        if "stopped at step" not in proc.stdout:
+            return
+    raise AssertionError("the run never finished")
+
+
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_restart_with_walls_is_bitwise(tmp_path, method):
+    """Stopped by TimeLimitCPU and resumed, a walled run under gravity ends bit for bit where the
+    uninterrupted one does, wall particles and wall force included."""
+    kw = dict(g=(0.1, -1.0), vy0=-0.5, n_snap=2)
+    ref_proc, ref_out, _ = channel_case(tmp_path / "ref", method, 12, 0.1, **kw)
+    wall = json.loads((ref_out / "run_summary.json").read_text())["wall_seconds"]
+    proc, out, _ = channel_case(tmp_path / "run", method, 12, 0.1, TimeLimitCPU=max(0.02, wall / 3.0), **kw)
+    assert "stopped at step" in proc.stdout
+    resume_until_done(tmp_path / "run" / "params.txt", CONFIGS[method])
+    a, b = read_sorted(ref_out / "snapshot_002.hdf5"), read_sorted(out / "snapshot_002.hdf5")
+    for key in a:
+        assert np.array_equal(a[key], b[key]), key
+    ca, cb = np.loadtxt(ref_out / "conservation.txt"), np.loadtxt(out / "conservation.txt")
+    assert np.array_equal(ca, cb)
+
+
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_two_ranks_agree_with_one_with_walls(tmp_path, method):
+    """2 ranks against 1 on the channel under gravity with an impact: wall particles lie on both
+    ranks' boundaries (the ORB cut and the periodic one) and reach the other rank as ghosts."""
+    kw = dict(g=(0.1, -1.0), vy0=-0.5, n_snap=1)
+    _, out1, _ = channel_case(tmp_path / "np1", method, 12, 0.02, nranks=1, **kw)
+    _, out2, _ = channel_case(tmp_path / "np2", method, 12, 0.02, nranks=2, **kw)
+    a, b = read_sorted(out1 / "snapshot_001.hdf5"), read_sorted(out2 / "snapshot_001.hdf5")
+    vscale = np.abs(a["Velocities"]).max()
+    dpos = np.abs(a["Coordinates"] - b["Coordinates"]).max()
+    dvel = np.abs(a["Velocities"] - b["Velocities"]).max() / vscale
+    dp = np.abs(a["Pressure"] - b["Pressure"]).max() / np.abs(a["Pressure"]).max()
+    print(f"{method}: 2 ranks against 1: positions {dpos:.2e}, velocities {dvel:.2e}, pressures {dp:.2e}")
+    assert dpos < 1e-10 and dvel < 1e-10 and dp < 1e-9
+    ca, cb = np.loadtxt(out1 / "conservation.txt"), np.loadtxt(out2 / "conservation.txt")
+    assert np.abs(ca[:, 9:11] - cb[:, 9:11]).max() < 1e-9 * np.abs(ca[:, 9:11]).max()
