@@ -22,12 +22,14 @@ SCENES = {
     "kh_jet": ("kh_jet", []),
     "square_droplet": ("droplet", ["square"]),
     "oscillating_droplet": ("droplet", ["oscillating"]),
+    "poiseuille": ("poiseuille", []),
 }
 """Scene -> (module of analysis with main(argv), the arguments before RUN_DIR)."""
 
 FROM_PARAMS = {
     "shear_wave": (("--mu", "PhaseDynamicViscosity"), ("--rho0", "PhaseReferenceDensity")),
     "sound_wave": (("--a", "PhaseSoundSpeed"),),
+    "poiseuille": (("--g", "GravityAcceleration_X"),),
     "square_droplet": (("--sigma", "SurfaceTensionCoeff"),),
     "oscillating_droplet": (("--sigma", "SurfaceTensionCoeff"), ("--rho-drop", "PhaseReferenceDensity"),
                             ("--rho-outer", "PhaseReferenceDensity:1")),
