@@ -23,6 +23,7 @@ SCENES = {
     "square_droplet": ("droplet", ["square"]),
     "oscillating_droplet": ("droplet", ["oscillating"]),
     "poiseuille": ("poiseuille", []),
+    "hydrostatic": ("hydrostatic", []),
 }
 """Scene -> (module of analysis with main(argv), the arguments before RUN_DIR)."""
 

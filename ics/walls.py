@@ -29,7 +29,7 @@ def walled_hex_box(n_rows, n_wall_rows, height, hdx, kernel, n_fluid_cols=None, 
     n_rows: fluid rows across the walled y direction, spanning `height` (row spacing
     dy = height / n_rows); n_wall_rows: wall rows below and above the fluid (None: one support H,
     from hdx and kernel); wall_x: walls left and right too (a closed tank), with n_fluid_cols
-    fluid columns. The box side is the row count times dy (a square periodic box); the number of
+    fluid columns (None: as many as keep the cells closest to equilateral). The box side is the row count times dy (a square periodic box); the number of
     columns makes the cells as close to equilateral as whole numbers allow.
     geometry: dict with box_size, dx (column spacing), dy, H, y_lo, y_hi (wall surfaces), and
     x_lo, x_hi for walls in x.
@@ -43,6 +43,8 @@ def walled_hex_box(n_rows, n_wall_rows, height, hdx, kernel, n_fluid_cols=None, 
     box = rows * dy
     if wall_x:
         nwx = wall_layers(H, dx_guess)
+        if n_fluid_cols is None:  # the closest to equilateral cells
+            n_fluid_cols = max(2, int(round(box / dx_guess)) - 2 * nwx)
         cols = n_fluid_cols + 2 * nwx
         dx = box / cols
         if abs(dx / dx_guess - 1.0) > 0.15:

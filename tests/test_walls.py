@@ -221,3 +221,55 @@ def test_two_ranks_agree_with_one_with_walls(tmp_path, method):
     assert dpos < 1e-10 and dvel < 1e-10 and dp < 1e-9
     ca, cb = np.loadtxt(out1 / "conservation.txt"), np.loadtxt(out2 / "conservation.txt")
     assert np.abs(ca[:, 9:11] - cb[:, 9:11]).max() < 1e-9 * np.abs(ca[:, 9:11]).max()
+
+
+@pytest.mark.parametrize("method,bound", [("mfm", 0.02), ("sph", 0.04)])
+def test_hydrostatic_tank_pressure_against_exact_profile(tmp_path, method, bound):
+    """Liquid under gas (density ratio 10) in the closed tank, N = 16, to t = 1: the pressure's RMS
+    error against the exact hydrostatic profile of the Tait EOS, relative to the pressure
+    difference (measured: MFM 1.2 %, SPH 2.7 %; at N = 32 0.50 % and 1.0 %), and both phases'
+    largest speeds under 0.5 % of sqrt(g depth) (measured 0.1-0.2 %)."""
+    from analysis import hydrostatic as analysis
+    from benchmarks.runner import make_setup
+    from benchmarks.scenes import hydrostatic as scene
+    from ics import hydrostatic as tank
+
+    setup = make_setup("hydrostatic", method, N=16, dims=2, run_dir=str(tmp_path), tmax=1.0)
+    write_particles(tmp_path / "ic.hdf5", scene.make_ic(setup))
+    tags = scene.params(setup)
+    tags = {k: ",".join(str(x) for x in v) if isinstance(v, list) else v for k, v in tags.items()}
+    tags.update(InitCondFile=tmp_path / "ic.hdf5", OutputDir=tmp_path / "out", TimeLimitCPU=0, CpuTimeBetRestartFile=0)
+    (tmp_path / "params.txt").write_text("".join(f"{k} {v}\n" for k, v in tags.items()))
+    proc = mpirun(1, binary(CONFIGS[method]), tmp_path / "params.txt", timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    m = analysis.analyse(str(tmp_path / "out"))
+    print(f"{method}: pressure error {m['pressure_profile_error']:.4f}, speeds {m['max_speed_liquid_rel']:.2e} "
+          f"(liquid) {m['max_speed_gas_rel']:.2e} (gas) of sqrt(g depth)")
+    assert m["pressure_profile_error"] < bound
+    assert max(m["max_speed_liquid_rel"], m["max_speed_gas_rel"]) < 0.005
+
+
+def test_exact_hydrostatic_profile_against_numerical_integration():
+    """ics.hydrostatic.pressure (closed form per phase) against RK4 of dp/dh = -rho(p) g from the
+    top down, with the phase switching at the liquid surface: to 1e-10 of the pressure difference."""
+    from ics import hydrostatic as tank
+
+    n = 4000
+    dh = tank.FLUID_HEIGHT / n
+    p = tank.P0
+    worst = 0.0
+    for k in range(n):
+        h = tank.FLUID_HEIGHT - k * dh
+        phase = 1 if h - 0.5 * dh > tank.LIQUID_DEPTH else 0
+
+        def slope(q):
+            return tank.GRAVITY * tank.density(phase, q)  # dp/d(depth)
+
+        k1 = slope(p)
+        k2 = slope(p + 0.5 * dh * k1)
+        k3 = slope(p + 0.5 * dh * k2)
+        k4 = slope(p + dh * k3)
+        p += dh * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0
+        worst = max(worst, abs(p - float(tank.pressure(h - dh))))
+    scale = float(tank.pressure(0.0) - tank.pressure(tank.FLUID_HEIGHT))
+    assert worst < 1e-10 * scale, worst / scale
