@@ -4,8 +4,6 @@ momentum against the force on the walls to round-off, a fluid at rest next to wa
 staying at rest, the Poiseuille profile against the series solution, restarts bit for bit and 2
 ranks against 1 with walls on the rank boundary."""
 
-import json
-
 import h5py
 import numpy as np
 import pytest
@@ -190,14 +188,16 @@ def resume_until_done(par, config, nranks=1):
 
 @pytest.mark.parametrize("method", ["sph", "mfm"])
 def test_restart_with_walls_is_bitwise(tmp_path, method):
-    """Stopped by TimeLimitCPU and resumed, a walled run under gravity ends bit for bit where the
-    uninterrupted one does, wall particles and wall force included."""
+    """Stopped by TimeLimitCPU after its first step (a limit of 1e-6 s stops it there on any
+    machine) and resumed, a walled run under gravity ends bit for bit where the uninterrupted one
+    does, wall particles and wall force included."""
     kw = dict(g=(0.1, -1.0), vy0=-0.5, n_snap=2)
     ref_proc, ref_out, _ = channel_case(tmp_path / "ref", method, 12, 0.1, **kw)
-    wall = json.loads((ref_out / "run_summary.json").read_text())["wall_seconds"]
-    proc, out, _ = channel_case(tmp_path / "run", method, 12, 0.1, TimeLimitCPU=max(0.02, wall / 3.0), **kw)
+    proc, out, _ = channel_case(tmp_path / "run", method, 12, 0.1, TimeLimitCPU=1e-6, **kw)
     assert "stopped at step" in proc.stdout
-    resume_until_done(tmp_path / "run" / "params.txt", CONFIGS[method])
+    par = tmp_path / "run" / "params.txt"  # TimeLimitCPU may change on a resume: none for the rest
+    par.write_text(par.read_text().replace("TimeLimitCPU 1e-06", "TimeLimitCPU 0"))
+    resume_until_done(par, CONFIGS[method])
     a, b = read_sorted(ref_out / "snapshot_002.hdf5"), read_sorted(out / "snapshot_002.hdf5")
     for key in a:
         assert np.array_equal(a[key], b[key]), key
@@ -273,3 +273,75 @@ def test_exact_hydrostatic_profile_against_numerical_integration():
         worst = max(worst, abs(p - float(tank.pressure(h - dh))))
     scale = float(tank.pressure(0.0) - tank.pressure(tank.FLUID_HEIGHT))
     assert worst < 1e-10 * scale, worst / scale
+
+
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_flat_interface_meeting_walls_at_90_degrees_stays(tmp_path, method):
+    """Surface tension next to walls: two phases in the channel with straight interfaces
+    perpendicular to the walls (the neutral contact angle's equilibrium). Walls have no colour,
+    so nothing pulls the contact lines: after t = 0.5 the largest spurious speed is under 3.5 % of
+    the capillary speed sigma / mu (measured: SPH 2.5 %, MFM 2.0 %, largest at the contact lines;
+    0.8 % in the middle of the channel, the flat interface's own). With the walls coloured as
+    phase 0 (a wetting wall) MFM's contact lines move at 6.7 %."""
+    p = poiseuille.make(16, 2, 1.5, 7)
+    box = p.box_size
+    fluid = p.wall == 0
+    p.phase[fluid & (p.pos[:, 0] > 0.25 * box) & (p.pos[:, 0] < 0.75 * box)] = 1
+    write_particles(tmp_path / "ic.hdf5", p)
+    sigma, mu = 0.01, 0.1
+    text = params_text(tmp_path / "out", tmp_path / "ic.hdf5", 0.5, 0.5,
+                       [(1.0, SOUND_SPEED, 1.0, mu), (1.0, SOUND_SPEED, 1.0, mu)], BoxSize=box,
+                       GravityAcceleration_X=0.0, GravityAcceleration_Y=0.0, GravityAcceleration_Z=0.0,
+                       SurfaceTensionCoeff=sigma, MaxSizeTimestep=0.1)
+    (tmp_path / "params.txt").write_text(text)
+    proc = mpirun(1, binary(f"st_{method}2d_walls"), tmp_path / "params.txt", timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    t, s = fluid_snapshots(tmp_path / "out")[-1]
+    speed = np.sqrt((s["Velocities"] ** 2).sum(axis=1))
+    y = s["Coordinates"][:, 1]
+    g = p.geometry
+    near = (y - g["y_lo"] < 2 * g["dy"]) | (g["y_hi"] - y < 2 * g["dy"])
+    middle = np.abs(y - 0.5 * (g["y_lo"] + g["y_hi"])) < 0.25
+    print(f"{method}: largest speed {speed.max():.3e} ({speed.max() / (sigma / mu):.2e} sigma/mu), near the walls "
+          f"{speed[near].max():.3e}, in the middle {speed[middle].max():.3e}")
+    assert speed.max() < 0.035 * sigma / mu
+
+
+def couette_velocity(y, t, U, nu, L, terms=200):
+    """Plane Couette flow from rest, the upper wall moving at U from t = 0 (y from the lower wall)."""
+    n = np.arange(1, terms + 1)[:, None]
+    series = (2.0 * U / (n * np.pi) * (-1.0) ** n * np.sin(n * np.pi * y / L)
+              * np.exp(-(n**2) * np.pi**2 * nu * t / L**2)).sum(axis=0)
+    return U * y / L + series
+
+
+@pytest.mark.parametrize("method,bound", [("mfm", 0.01), ("sph", 0.03)])
+def test_moving_wall_drives_couette_flow(tmp_path, method, bound):
+    """The upper wall's particles move at U along x (prescribed, never kicked): the fluid follows
+    the transient Couette series; relative L2 error at t = 2 (0.2 L^2 / nu) at N = 16 (measured:
+    MFM 0.41 %, SPH 2.2 %, its sheared lattice as in poiseuille), and every upper wall particle
+    still moves at exactly U."""
+    U = 0.1
+    tmax = 2.0
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    p = poiseuille.make(16, 2, 1.5, 7)
+    upper = (p.wall == 1) & (p.pos[:, 1] > p.geometry["y_hi"])
+    p.vel[upper, 0] = U
+    write_particles(tmp_path / "ic.hdf5", p)
+    text = params_text(tmp_path / "out", tmp_path / "ic.hdf5", tmax, tmax,
+                       [(poiseuille.RHO0, SOUND_SPEED, 1.0, poiseuille.NU * poiseuille.RHO0)], BoxSize=p.box_size,
+                       GravityAcceleration_X=0.0, GravityAcceleration_Y=0.0, GravityAcceleration_Z=0.0,
+                       MaxSizeTimestep=0.1)
+    (tmp_path / "params.txt").write_text(text)
+    proc = mpirun(1, binary(CONFIGS[method]), tmp_path / "params.txt", timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    s = read_sorted(tmp_path / "out" / "snapshot_001.hdf5")
+    moving = (s["WallFlag"] == 1) & (s["Velocities"][:, 0] != 0.0)
+    assert moving.sum() == upper.sum() and np.all(s["Velocities"][moving, 0] == U)
+    fluid = s["WallFlag"] == 0
+    g = p.geometry
+    y = s["Coordinates"][fluid, 1] - g["y_lo"]
+    exact = couette_velocity(y, tmax, U, poiseuille.NU, g["y_hi"] - g["y_lo"])
+    err = np.sqrt(((s["Velocities"][fluid, 0] - exact) ** 2).sum() / (exact**2).sum())
+    print(f"{method}: Couette profile L2 error {err:.4f}")
+    assert err < bound

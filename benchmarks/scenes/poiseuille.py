@@ -10,6 +10,10 @@ DEFAULT_TMAX = 8.0
 """Default end time: 0.8 L^2 / nu, where the slowest mode is down to exp(-pi^2 0.8) = 4e-4 (steady)."""
 SOUND_SPEED = 10.0
 """Artificial sound speed a: Mach 0.01 at the centre-line speed (at a = 1 the resting lattice is unstable)."""
+SPH_VISCOUS_STEP_FRACTION = 0.4
+"""SPH's largest step as a fraction of the engine's viscous limit 0.125 h^2 / nu (h = 1.5 dx): the
+channel at N = 64, whose acoustic step is 0.8 of that limit, is unstable within t = 0.5 (its
+velocity grows to 5 times the steady one); at N = 32 (0.4) it is stable. MFM needs no such cap."""
 
 
 def flags(setup):
@@ -20,12 +24,16 @@ def flags(setup):
 def params(setup):
     """Parameter-file tags of the channel."""
     geom = ic.channel_geometry(setup.N, setup.hdx, setup.kernel)
+    max_step = 0.01
+    if setup.method == "sph":
+        h = 1.5 * (geom["dx"] * geom["dy"]) ** 0.5
+        max_step = min(max_step, SPH_VISCOUS_STEP_FRACTION * 0.125 * h * h / ic.NU)
     return {
         "TimeBegin": 0.0,
         "TimeMax": setup.tmax,
         "TimeBetSnapshot": 0.5,
         "CourantFac": 0.25,
-        "MaxSizeTimestep": 0.01,
+        "MaxSizeTimestep": max_step,
         "MinSizeTimestep": 0.0,
         "BoxSize": geom["box_size"],
         "DesNumNgb": 0,
