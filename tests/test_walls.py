@@ -4,6 +4,8 @@ momentum against the force on the walls to round-off, a fluid at rest next to wa
 staying at rest, the Poiseuille profile against the series solution, restarts bit for bit and 2
 ranks against 1 with walls on the rank boundary."""
 
+import os
+
 import h5py
 import numpy as np
 import pytest
@@ -18,7 +20,8 @@ SOUND_SPEED = 10.0
 """The channel's sound speed: Mach 0.01 at the Poiseuille speed."""
 
 
-def channel_case(tmp, method, N, tmax, g=(0.0, 0.0), vy0=0.0, nranks=1, n_snap=4, stratified=False, **extra):
+def channel_case(tmp, method, N, tmax, g=(0.0, 0.0), vy0=0.0, nranks=1, n_snap=4, stratified=False, config=None,
+                 threads=None, **extra):
     """Run the poiseuille channel IC (N rows) with body force g and the fluid's initial v_y = vy0;
     `stratified` gives the fluid the hydrostatic density of g_y (gamma = 1: rho ~ exp(g_y y / a^2)).
 
@@ -37,7 +40,12 @@ def channel_case(tmp, method, N, tmax, g=(0.0, 0.0), vy0=0.0, nranks=1, n_snap=4
     text = params_text(tmp / "out", tmp / "ic.hdf5", tmax, tmax / n_snap,
                        [(poiseuille.RHO0, SOUND_SPEED, 1.0, poiseuille.NU * poiseuille.RHO0)], **tags)
     (tmp / "params.txt").write_text(text)
-    proc = mpirun(nranks, binary(CONFIGS[method]), tmp / "params.txt", timeout=600)
+    if threads is not None:
+        os.environ["OMP_NUM_THREADS"] = str(threads)
+    try:
+        proc = mpirun(nranks, binary(config or CONFIGS[method]), tmp / "params.txt", timeout=600)
+    finally:
+        os.environ.pop("OMP_NUM_THREADS", None)
     assert proc.returncode == 0, proc.stderr + proc.stdout
     return proc, tmp / "out", p
 
@@ -345,3 +353,19 @@ def test_moving_wall_drives_couette_flow(tmp_path, method, bound):
     err = np.sqrt(((s["Velocities"][fluid, 0] - exact) ** 2).sum() / (exact**2).sum())
     print(f"{method}: Couette profile L2 error {err:.4f}")
     assert err < bound
+
+
+def test_threads_with_walls_match_serial_and_repeat(tmp_path):
+    """OPENMP with walls (MFM, gravity, an impact): the wall-state loop's sums follow the same
+    two-colour slabs as the other loops, so 1 and 2 threads agree bit for bit and match the
+    serial build to round-off."""
+    kw = dict(g=(0.1, -1.0), vy0=-0.5, n_snap=1)
+    _, serial, _ = channel_case(tmp_path / "serial", "mfm", 16, 0.02, **kw)
+    _, one, _ = channel_case(tmp_path / "t1", "mfm", 16, 0.02, config="mfm2d_walls_omp", threads=1, **kw)
+    _, two, _ = channel_case(tmp_path / "t2", "mfm", 16, 0.02, config="mfm2d_walls_omp", threads=2, **kw)
+    a, b, c = (read_sorted(o / "snapshot_001.hdf5") for o in (serial, one, two))
+    dv = np.abs(c["Velocities"] - a["Velocities"]).max() / np.abs(a["Velocities"]).max()
+    print(f"2 threads against the serial build: velocities {dv:.2e}")
+    assert dv < 1e-10
+    for key in b:
+        assert np.array_equal(b[key], c[key]), key

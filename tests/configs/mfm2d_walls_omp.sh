@@ -1,0 +1,9 @@
+# test configuration mfm2d_walls_omp: walls and gravity with threads (tests/test_walls.py)
+HYDRO_MESHLESS_FINITE_MASS
+BOX_SPATIAL_DIMENSION=2
+BOX_PERIODIC
+KERNEL_FUNCTION=7
+VISCOSITY
+GRAVITY_UNIFORM
+BOX_BND_PARTICLES
+OPENMP
