@@ -24,6 +24,7 @@ SCENES = {
     "oscillating_droplet": ("droplet", ["oscillating"]),
     "poiseuille": ("poiseuille", []),
     "hydrostatic": ("hydrostatic", []),
+    "wall_drop": ("wall_drop", []),
 }
 """Scene -> (module of analysis with main(argv), the arguments before RUN_DIR)."""
 
@@ -31,6 +32,7 @@ FROM_PARAMS = {
     "shear_wave": (("--mu", "PhaseDynamicViscosity"), ("--rho0", "PhaseReferenceDensity")),
     "sound_wave": (("--a", "PhaseSoundSpeed"),),
     "poiseuille": (("--g", "GravityAcceleration_X"),),
+    "wall_drop": (("--sigma", "SurfaceTensionCoeff"), ("--mu", "PhaseDynamicViscosity")),
     "square_droplet": (("--sigma", "SurfaceTensionCoeff"),),
     "oscillating_droplet": (("--sigma", "SurfaceTensionCoeff"), ("--rho-drop", "PhaseReferenceDensity"),
                             ("--rho-outer", "PhaseReferenceDensity:1")),

@@ -132,13 +132,14 @@ static inline __attribute__((always_inline)) void pair_interact(struct sim *S, e
         break;
     case LOOP_GRADIENT:
         hydro_gradient_pair(P, &S->rp, i, j, &g, both);
-        if (walls_pair_has_wall(P, i, j)) break; /* walls have no colour (docs/walls.md) */
-        surften_gradient_pair(P, &S->rp, &S->st, i, j, &g, both);
+        surften_gradient_pair(P, &S->rp, &S->st, i, j, &g, both); /* walls carry the mirrored colour */
         break;
     case LOOP_FORCE:
 #ifdef BOX_BND_PARTICLES
         if (walls_pair_has_wall(P, i, j)) { /* a wall face; two walls do not interact */
-            if (!(walls_is_wall(P, i) && walls_is_wall(P, j))) hydro_wall_force_pair(P, &S->rp, i, j, &g, both);
+            if (walls_is_wall(P, i) && walls_is_wall(P, j)) break;
+            hydro_wall_force_pair(P, &S->rp, i, j, &g, both);
+            surften_force_pair(P, &S->rp, &S->st, i, j, &g, both); /* the fluid's curvature sees the mirror */
             break;
         }
 #endif
@@ -410,8 +411,9 @@ PARALLEL_FOR
 PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) {
         hydro_end_force(P, &S->rp, i);
+        if (walls_is_wall(P, i)) continue; /* a wall's acceleration is the fluid's reaction alone */
         surften_end_force(P, &S->rp, &S->st, i);
-        if (!walls_is_wall(P, i)) gravity_add(P, &S->grav, i);
+        gravity_add(P, &S->grav, i);
     }
     timer_add(S, T_FORCE, t0);
 }

@@ -39,6 +39,14 @@ void walls_end_extrapolation(const struct walls *Wl, struct particles *P, const 
         p = (s[1] + head) / s[0];
         /* eq. (23): the velocity mirrored about the wall's, so that it is u_w on the wall face */
         for (int k = 0; k < DIM; k++) P->vel_pred[i][k] = 2.0 * P->vel[i][k] - s[5 + k] / s[0];
+#ifdef SURFACE_TENSION
+        /* the colour of the fluid nearest in weight: the interface continues into the wall as its mirror */
+        int best = P->phase[i];
+        for (int ph = 0; ph < rp->nphases; ph++)
+            if (s[8 + ph] > s[8 + best]) best = ph;
+        P->phase[i] = best;
+        e = &rp->eos[best];
+#endif
     }
     P->pressure[i] = p;
     double rho = eos_density_from_pressure(e, p);

@@ -11,7 +11,10 @@
  * with W_wf = W(|x_w - x_f|, H_w) and a_w = 0 (walls move at constant velocity); the
  * wall's density and sound speed follow from p_w by the EOS of the wall's own phase
  * (the hydro method's wall faces take the fluid's phase where it matters). A wall with
- * no fluid in its support gets p0 and its own velocity. The per-pair wall forces are
+ * no fluid in its support gets p0 and its own velocity. With SURFACE_TENSION a wall
+ * particle also takes the phase that weighs most among its fluid neighbours (sum_f W_wf per
+ * phase): the colour field is mirrored into the wall, so an interface meets the wall at the
+ * neutral 90 degrees (docs/walls.md). The per-pair wall forces are
  * the method's (hydro/sph/sph_wall.h, hydro/mfm/mfm_wall.h); the force on the walls is
  * their sum, written to conservation.txt. */
 #ifndef MFMSPH_WALLS_H
@@ -25,12 +28,13 @@
 
 #ifdef BOX_BND_PARTICLES
 
-/* Sums of the extrapolation per wall: W, p W, rho r W (DIM), u W (DIM). */
-#define WALLS_NSUM 8
+/* Sums of the extrapolation per wall: W, p W, rho r W (3), u W (3), then W per phase. */
+#define WALLS_NSUM (8 + MAX_PHASES)
 
 /* The extrapolation loop's state. */
 struct walls {
-    double (*sum)[WALLS_NSUM]; /* per local slot: sum W [1/length^d], sum p W, sum rho (x_w - x_f) W, sum u W */
+    double (*sum)[WALLS_NSUM]; /* per local slot: sum W [1/length^d], sum p W, sum rho (x_w - x_f) W, sum u W,
+                                  sum W of each phase */
     size_t cap;                /* slots of sum */
     double g[3];               /* body force the wall pressure carries [length/time^2] (0 without gravity) */
 };
@@ -55,6 +59,7 @@ static inline void walls_add_fluid(struct walls *Wl, const struct particles *P, 
         s[2 + k] += P->rho[f] * rw[k] * W;
         s[5 + k] += P->vel_pred[f][k] * W;
     }
+    s[8 + P->phase[f]] += W;
 }
 
 /* Extrapolation terms of pair (i, j): only wall-fluid pairs count. */

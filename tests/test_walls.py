@@ -286,11 +286,12 @@ def test_exact_hydrostatic_profile_against_numerical_integration():
 @pytest.mark.parametrize("method", ["sph", "mfm"])
 def test_flat_interface_meeting_walls_at_90_degrees_stays(tmp_path, method):
     """Surface tension next to walls: two phases in the channel with straight interfaces
-    perpendicular to the walls (the neutral contact angle's equilibrium). Walls have no colour,
-    so nothing pulls the contact lines: after t = 0.5 the largest spurious speed is under 3.5 % of
-    the capillary speed sigma / mu (measured: SPH 2.5 %, MFM 2.0 %, largest at the contact lines;
-    0.8 % in the middle of the channel, the flat interface's own). With the walls coloured as
-    phase 0 (a wetting wall) MFM's contact lines move at 6.7 %."""
+    perpendicular to the walls (the neutral contact angle's equilibrium). The walls carry the
+    mirrored colour of the fluid next to them, so the interface continues into the wall and
+    nothing pulls the contact lines: after t = 0.5 the largest spurious speed is under 1.5 % of the
+    capillary speed sigma / mu (measured: SPH 0.73 %, MFM 0.66 %, largest at the contact lines;
+    0.12-0.16 % in the middle of the channel). Walls left out of the colour sums gave 2.5 % and
+    2.0 %, walls coloured as phase 0 (a wetting wall) 6.7 % (MFM)."""
     p = poiseuille.make(16, 2, 1.5, 7)
     box = p.box_size
     fluid = p.wall == 0
@@ -312,7 +313,7 @@ def test_flat_interface_meeting_walls_at_90_degrees_stays(tmp_path, method):
     middle = np.abs(y - 0.5 * (g["y_lo"] + g["y_hi"])) < 0.25
     print(f"{method}: largest speed {speed.max():.3e} ({speed.max() / (sigma / mu):.2e} sigma/mu), near the walls "
           f"{speed[near].max():.3e}, in the middle {speed[middle].max():.3e}")
-    assert speed.max() < 0.035 * sigma / mu
+    assert speed.max() < 0.015 * sigma / mu
 
 
 def couette_velocity(y, t, U, nu, L, terms=200):
@@ -369,3 +370,29 @@ def test_threads_with_walls_match_serial_and_repeat(tmp_path):
     assert dv < 1e-10
     for key in b:
         assert np.array_equal(b[key], c[key]), key
+
+
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_drop_on_a_wall_keeps_the_neutral_angle(tmp_path, method):
+    """wall_drop at N = 24 to t = 1: the half-disc drop on the lower wall keeps a contact angle
+    within 10 degrees of 90 (measured from the fitted circle: MFM 82.3, SPH 81.5; walls left out of
+    the colour sums let it spread to 77.7 by t = 1 at N = 32), its Laplace jump within 12 % of
+    sigma / R (measured -5.7 %, -7.2 %), and spurious speeds under 1.5 % of sigma / mu."""
+    from analysis import wall_drop as analysis
+    from benchmarks.runner import make_setup
+    from benchmarks.scenes import wall_drop as scene
+
+    setup = make_setup("wall_drop", method, N=24, dims=2, run_dir=str(tmp_path), tmax=1.0)
+    write_particles(tmp_path / "ic.hdf5", scene.make_ic(setup))
+    tags = {k: ",".join(str(x) for x in v) if isinstance(v, list) else v for k, v in scene.params(setup).items()}
+    tags.update(InitCondFile=tmp_path / "ic.hdf5", OutputDir=tmp_path / "out", TimeLimitCPU=0, CpuTimeBetRestartFile=0,
+                GravityAcceleration_X=0.0, GravityAcceleration_Y=0.0, GravityAcceleration_Z=0.0)  # the build has it
+    (tmp_path / "params.txt").write_text("".join(f"{k} {v}\n" for k, v in tags.items()))
+    proc = mpirun(1, binary(f"st_{method}2d_walls"), tmp_path / "params.txt", timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    m = analysis.analyse(str(tmp_path / "out"), scene.SIGMA, scene.DYNAMIC_VISCOSITY)
+    print(f"{method}: contact angle {m['contact_angle']:.1f}, Laplace jump {m['pressure_jump_rel_error']:+.3f}, "
+          f"speed {m['max_speed_capillary']:.2e} sigma/mu")
+    assert abs(m["contact_angle_error_deg"]) < 10.0
+    assert abs(m["pressure_jump_rel_error"]) < 0.12
+    assert m["max_speed_capillary"] < 0.015
