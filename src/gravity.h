@@ -4,8 +4,10 @@
  * enters the time step's acceleration limit like any other (src/timestep.h), and the wall
  * boundary condition extrapolates the wall pressure with it (src/walls.h).
  *
- * Without the flag the same names exist, g is zero, nothing is added and the three tags
- * are refused with a message naming the flag (src/runparams.c). */
+ * It is an entry of the module table (src/modules.c): its tags through the table's
+ * registration, gravity_add in the end-of-force hook. Without the flag the same names exist,
+ * g is zero, nothing is added and the three tags are refused with a message naming the flag
+ * (src/runparams.c). */
 #ifndef MFMSPH_GRAVITY_H
 #define MFMSPH_GRAVITY_H
 
@@ -21,6 +23,8 @@ struct gravity_params {
 };
 
 #ifdef GRAVITY_UNIFORM
+
+#define GRAVITY_ENABLED 1
 
 /* The gravity tags, pointing into gp; returns their number (3). */
 static inline int gravity_param_defs(struct gravity_params *gp, struct param_def *defs)
@@ -53,6 +57,8 @@ static inline void gravity_add(struct particles *P, const struct gravity_params 
 }
 
 #else
+
+#define GRAVITY_ENABLED 0
 
 static inline int gravity_param_defs(struct gravity_params *gp, struct param_def *defs)
 {

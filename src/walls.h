@@ -5,7 +5,8 @@
  * they keep the IC's velocity and drift with it (a moving wall), and they are left out
  * of the time step, the conserved sums and the body force. Each force computation gives
  * them the state the fluid should see, Adami, Hu & Adams (2012, J. Comput. Phys. 231,
- * 7057), eqs. (22)-(23), in a loop over wall-fluid pairs after the density loop:
+ * 7057), eqs. (22)-(23), in a loop over wall-fluid pairs after the density loop (LOOP_WALL
+ * in src/forces.c; struct walls is the walls module's block, src/modules.c):
  *     p_w  = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f (x_w - x_f) W_wf] / sum_f W_wf
  *     u~_w = sum_f u_f W_wf / sum_f W_wf,   u_pred,w = 2 u_w - u~_w   (no-slip)
  * with W_wf = W(|x_w - x_f|, H_w) and a_w = 0 (walls move at constant velocity); the
@@ -27,6 +28,8 @@
 #include "runparams.h"
 
 #ifdef BOX_BND_PARTICLES
+
+#define WALLS_ENABLED 1
 
 /* Sums of the extrapolation per wall: W, p W, rho r W (3), u W (3), then W per phase. */
 #define WALLS_NSUM (8 + MAX_PHASES)
@@ -89,6 +92,8 @@ void walls_force_local(const struct particles *P, double F[3]);
 void walls_free(struct walls *Wl);
 
 #else
+
+#define WALLS_ENABLED 0
 
 /* Without BOX_BND_PARTICLES no particle is a wall. */
 struct walls {

@@ -2,6 +2,7 @@
 velocity profile against the transient series solution (docs/walls.md)."""
 
 from analysis import poiseuille as analysis
+from benchmarks import timestep
 from ics import poiseuille as ic
 
 DEFAULT_N = ic.DEFAULT_N
@@ -26,8 +27,8 @@ def params(setup):
     geom = ic.channel_geometry(setup.N, setup.hdx, setup.kernel)
     max_step = 0.01
     if setup.method == "sph":
-        h = 1.5 * (geom["dx"] * geom["dy"]) ** 0.5
-        max_step = min(max_step, SPH_VISCOUS_STEP_FRACTION * 0.125 * h * h / ic.NU)
+        viscous = float(timestep.viscous((geom["dx"] * geom["dy"]) ** 0.5, ic.NU))
+        max_step = min(max_step, SPH_VISCOUS_STEP_FRACTION * viscous)
     return {
         "TimeBegin": 0.0,
         "TimeMax": setup.tmax,
