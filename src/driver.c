@@ -192,7 +192,7 @@ static int dry_run(struct sim *S)
         if (modules[m]->timestep_name) lim_module[nlim] = m, names[nlim++] = modules[m]->timestep_name;
     double loc[NLIM], glob[NLIM];
     for (int k = 0; k < nlim; k++) loc[k] = INFINITY;
-    double nmin = INFINITY, nmax = 0.0, nsum = 0.0;
+    double nmin = INFINITY, nmax = 0.0, nsum[2] = {0.0, 0.0}; /* sum of N, particles counted (walls left out) */
     for (size_t i = 0; i < S->P.n_local; i++) {
         if (walls_is_wall(&S->P, i)) continue; /* walls move as prescribed */
         double lim[TIMESTEP_NLIMITS];
@@ -205,12 +205,13 @@ static int dry_run(struct sim *S)
         const double N = sim_neighbour_number(&S->P, i);
         nmin = fmin(nmin, N);
         nmax = fmax(nmax, N);
-        nsum += N;
+        nsum[0] += N;
+        nsum[1] += 1.0;
     }
     MPI_Allreduce(loc, glob, nlim, MPI_DOUBLE, MPI_MIN, S->comm);
-    double nst[2] = {nmin, -nmax}, nst_g[2], nsum_g;
+    double nst[2] = {nmin, -nmax}, nst_g[2], nsum_g[2];
     MPI_Allreduce(nst, nst_g, 2, MPI_DOUBLE, MPI_MIN, S->comm);
-    MPI_Allreduce(&nsum, &nsum_g, 1, MPI_DOUBLE, MPI_SUM, S->comm);
+    MPI_Allreduce(nsum, nsum_g, 2, MPI_DOUBLE, MPI_SUM, S->comm);
     double cpu, rss;
     resource_totals(S, &cpu, &rss);
     if (S->rank != 0) return 0;
@@ -228,7 +229,7 @@ static int dry_run(struct sim *S)
         printf("%s\"%s\": %s%.17g%s", k ? ", " : "", names[k], isfinite(glob[k]) ? "" : "\"", glob[k],
                isfinite(glob[k]) ? "" : "\"");
     printf("},\n  \"neighbours\": {\"min\": %.4g, \"mean\": %.4g, \"max\": %.4g},\n", nst_g[0],
-           nsum_g / (double)S->ntot, -nst_g[1]);
+           nsum_g[0] / nsum_g[1], -nst_g[1]);
     printf("  \"memory_bytes\": %.6g,\n  \"memory_bytes_per_particle\": %.4g,\n", rss, rss / (double)S->ntot);
     printf("  \"steps_estimate\": %.6g,\n  \"particle_updates_estimate\": %.6g,\n", steps, steps * (double)S->ntot);
     printf("  \"force_computation_wall_seconds\": %.6g,\n  \"cpu_seconds_estimate\": %.6g,\n", wall_max,

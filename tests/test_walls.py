@@ -396,3 +396,34 @@ def test_drop_on_a_wall_keeps_the_neutral_angle(tmp_path, method):
     assert abs(m["contact_angle_error_deg"]) < 10.0
     assert abs(m["pressure_jump_rel_error"]) < 0.12
     assert m["max_speed_capillary"] < 0.015
+
+
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_dry_run_leaves_the_walls_out(tmp_path, method):
+    """--dry-run on the resting channel: the neighbour numbers are the fluid's alone, so their mean
+    lies between their min and max (dividing the fluid's sum by all particles, walls included, gave
+    a mean of 13.8 against a min of 33.4), and the time-step limits are the fluid's: walls moving at
+    u = 1 (a tenth of the sound speed, which would shorten a wall's acoustic step by 9 %) leave the
+    acoustic and viscous limits exactly as with resting walls."""
+    import json
+
+    reports = []
+    for u_wall in (0.0, 1.0):
+        run = tmp_path / f"u{u_wall:g}"
+        run.mkdir()
+        p = poiseuille.make(16, 2, 1.5, 7)
+        p.vel[p.wall == 1, 0] = u_wall
+        write_particles(run / "ic.hdf5", p)
+        text = params_text(run / "out", run / "ic.hdf5", 1.0, 0.5,
+                           [(poiseuille.RHO0, SOUND_SPEED, 1.0, poiseuille.NU * poiseuille.RHO0)], BoxSize=p.box_size,
+                           GravityAcceleration_X=0.0, GravityAcceleration_Y=0.0, GravityAcceleration_Z=0.0,
+                           MaxSizeTimestep=0.1)
+        (run / "params.txt").write_text(text)
+        proc = mpirun(1, binary(CONFIGS[method]), run / "params.txt", "--dry-run", timeout=120)
+        assert proc.returncode == 0, proc.stderr
+        reports.append(json.loads(proc.stdout))
+        nb = reports[-1]["neighbours"]
+        print(f"{method}, walls at u = {u_wall:g}: neighbours {nb}, limits {reports[-1]['dt_limits']}")
+        assert nb["min"] <= nb["mean"] <= nb["max"]
+    for limit in ("acoustic", "viscous"):  # the acceleration limit sees the moving walls' shear on the fluid
+        assert reports[0]["dt_limits"][limit] == reports[1]["dt_limits"][limit]
