@@ -40,7 +40,7 @@ SRC += $(wildcard surface_tension/*.c)
 endif
 OBJ := $(patsubst %.c,$(BUILD)/%.o,$(SRC))
 LIBOBJ := $(filter-out $(BUILD)/src/main.o,$(OBJ))
-# Unit tests: common_*.c for every configuration, sph_*/mfm_*/st_*.c for builds with that method or module.
+# Unit tests: common_*.c for every configuration, sph_*/mfm_*/st_*/walls_*.c for builds with that method or module.
 UNIT_SRC := $(wildcard tests/unit/common_*.c)
 ifneq ($(filter HYDRO_SPH,$(FLAGS)),)
 UNIT_SRC += $(wildcard tests/unit/sph_*.c)
@@ -50,6 +50,9 @@ UNIT_SRC += $(wildcard tests/unit/mfm_*.c)
 endif
 ifneq ($(filter SURFACE_TENSION,$(FLAGS)),)
 UNIT_SRC += $(wildcard tests/unit/st_*.c)
+endif
+ifneq ($(filter BOX_BND_PARTICLES,$(FLAGS)),)
+UNIT_SRC += $(wildcard tests/unit/walls_*.c)
 endif
 UNIT_TESTS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 

@@ -1,0 +1,125 @@
+/* Wall particles (BOX_BND_PARTICLES): the wall state Adami et al. (2012) eqs. (22)-(23) extrapolate
+ * from the fluid, and (SPH) the fluid-wall pair force.
+ *   - A fluid in hydrostatic balance at constant rho, grad p = rho g, p(x) = p_top + rho g.(x - x_top),
+ *     gives a wall the same linear profile at the wall's own position, whatever the kernel weights:
+ *     the head term carries each fluid particle's pressure to the wall exactly.
+ *   - A fluid moving uniformly at u_f past a wall moving at u_w gives the wall the predicted
+ *     velocity 2 u_w - u_f (no-slip: the mean of the two is the wall's).
+ *   - Both hold with the wall as first or second particle of a pair (both branches of the loop).
+ *   - SPH: a fluid-wall pair's accelerations conserve momentum, m_f a_f + m_w a_w = 0, and swapping
+ *     the pair's order changes nothing. */
+#include <math.h>
+#include <stdlib.h>
+#include "check.h"
+#include "hydro/hydro.h"
+#include "walls.h"
+
+#define NPART 4
+
+static struct run_params rp;
+
+/* Particle 0 a wall, 1..3 fluid around it, all within the wall's support. */
+static void setup(struct particles *P, const double g[3], double rho, double p_top, double y_top)
+{
+    particles_init(P, sizeof(struct hydro_part), 0);
+    particles_reserve(P, NPART);
+    P->n_local = NPART;
+    const double x[NPART][3] = {{0.5, 0.1, 0.0}, {0.47, 0.16, 0.0}, {0.55, 0.18, DIM == 3 ? 0.02 : 0.0},
+                                {0.52, 0.13, DIM == 3 ? -0.03 : 0.0}};
+    for (int i = 0; i < NPART; i++) {
+        for (int k = 0; k < 3; k++) {
+            P->pos[i][k] = x[i][k];
+            P->vel[i][k] = P->vel_pred[i][k] = 0.0;
+        }
+        P->wall[i] = i == 0;
+        P->mass[i] = 1e-3;
+        P->H[i] = 0.12;
+        P->phase[i] = 0;
+        P->rho[i] = rho;
+        double head = 0.0;
+        const double top[3] = {0.0, y_top, 0.0}; /* the reference point of p_top */
+        for (int k = 0; k < DIM; k++) head += g[k] * (x[i][k] - top[k]);
+        P->pressure[i] = p_top + rho * head;
+        struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
+        hp->V = P->mass[i] / P->rho[i];
+        hp->m_inv = 1.0 / P->mass[i];
+    }
+}
+
+static void geom(const struct particles *P, size_t i, size_t j, struct pair_geom *g)
+{
+    double dx[3];
+    for (int k = 0; k < 3; k++) dx[k] = P->pos[i][k] - P->pos[j][k];
+    pair_geom_make(P, i, j, dx, dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2], g);
+}
+
+/* The wall state from pairs (0, 1), (2, 0), (0, 3): the wall first, second, first. */
+static void wall_state(struct walls *Wl, struct particles *P, const double g[3])
+{
+    walls_init_extrapolation(Wl, P, g);
+    const size_t pairs[3][2] = {{0, 1}, {2, 0}, {0, 3}};
+    for (int n = 0; n < 3; n++) {
+        struct pair_geom pg;
+        geom(P, pairs[n][0], pairs[n][1], &pg);
+        walls_extrapolation_pair(Wl, P, pairs[n][0], pairs[n][1], &pg, 1);
+    }
+    for (size_t i = 0; i < P->n_local; i++) walls_end_extrapolation(Wl, P, &rp, i);
+}
+
+int main(void)
+{
+    rp.nphases = 1;
+    rp.nu[0] = 0.05;
+    rp.BackgroundPressure = 100.0;
+    rp.eos[0] = eos_phase_make(1.0, 10.0, 1.0, 100.0);
+    const double g[3] = {0.3, -9.8, 0.0}, rho = 1.0, p_top = 100.0, y_top = 0.3;
+    struct particles P;
+    struct walls Wl = {0};
+    setup(&P, g, rho, p_top, y_top);
+    wall_state(&Wl, &P, g);
+    const double p_exact = p_top + rho * (g[0] * P.pos[0][0] + g[1] * (P.pos[0][1] - y_top));
+    check_small("wall pressure against the hydrostatic line (relative)", (P.pressure[0] - p_exact) / p_exact, 1e-14);
+    check_small("wall density is the EOS's at that pressure (relative)",
+                P.rho[0] / eos_density_from_pressure(&rp.eos[0], p_exact) - 1.0, 1e-14);
+
+    /* a uniform flow past a moving wall, no gravity: p_w is the fluid's, u_pred = 2 u_w - u_f */
+    const double none[3] = {0.0, 0.0, 0.0}, uf[3] = {0.7, -0.2, DIM == 3 ? 0.1 : 0.0}, uw[3] = {-0.4, 0.0, 0.0};
+    setup(&P, none, rho, p_top, y_top);
+    for (int i = 0; i < NPART; i++)
+        for (int k = 0; k < 3; k++) P.vel[i][k] = P.vel_pred[i][k] = i ? uf[k] : uw[k];
+    wall_state(&Wl, &P, none);
+    double dv = 0.0;
+    for (int k = 0; k < DIM; k++) dv = fmax(dv, fabs(P.vel_pred[0][k] - (2.0 * uw[k] - uf[k])));
+    check_small("wall velocity 2 u_w - u_f (no-slip)", dv, 1e-15);
+    check_small("wall pressure of a uniform fluid (relative)", P.pressure[0] / p_top - 1.0, 1e-15);
+    check_true("the wall keeps its own velocity", P.vel[0][0] == uw[0] && P.vel[0][1] == uw[1]);
+
+#ifdef HYDRO_SPH
+    /* the fluid-wall pair force: momentum and order */
+    setup(&P, g, rho, p_top, y_top);
+    for (int i = 0; i < NPART; i++)
+        for (int k = 0; k < 3; k++) P.vel[i][k] = P.vel_pred[i][k] = i ? uf[k] : uw[k];
+    wall_state(&Wl, &P, g);
+    struct pair_geom pg;
+    double a[2][2][3];
+    for (int order = 0; order < 2; order++) {
+        const size_t i = order ? 1 : 0, j = order ? 0 : 1;
+        for (int k = 0; k < 3; k++) P.acc[0][k] = P.acc[1][k] = 0.0;
+        geom(&P, i, j, &pg);
+        hydro_wall_force_pair(&P, &rp, i, j, &pg, 1);
+        for (int k = 0; k < 3; k++) a[order][0][k] = P.acc[0][k], a[order][1][k] = P.acc[1][k];
+    }
+    double mom = 0.0, scale = 0.0, swap = 0.0;
+    for (int k = 0; k < DIM; k++) {
+        mom = fmax(mom, fabs(P.mass[0] * a[0][0][k] + P.mass[1] * a[0][1][k]));
+        scale = fmax(scale, fabs(P.mass[1] * a[0][1][k]));
+        swap = fmax(swap, fabs(a[0][0][k] - a[1][0][k]) + fabs(a[0][1][k] - a[1][1][k]));
+    }
+    check_true("the fluid-wall force is not zero", scale > 0.0);
+    check_small("m_f a_f + m_w a_w (relative)", mom / scale, 1e-15);
+    check_small("swapping fluid and wall changes nothing (relative)", swap / (scale / P.mass[1]), 1e-15);
+#endif
+    walls_free(&Wl);
+    particles_free(&P);
+    return check_status();
+}
