@@ -9,6 +9,12 @@ VERDICT_METRICS = {
     "square_droplet": ("pressure_jump_rel_error", "pressure-jump error against Laplace's sigma/R", True),
     "oscillating_droplet": ("period_rel_error", "period error against the exact linear normal mode "
                             "(analysis.normal_modes)", True),
+    "poiseuille": ("profile_l2_error", "relative L2 error of the steady channel profile against the series solution",
+                   True),
+    "hydrostatic": ("pressure_profile_error", "RMS pressure error against the exact hydrostatic Tait profile, relative "
+                    "to the tank's pressure difference", True),
+    "wall_drop": ("contact_angle_error_deg", "contact-angle error against the neutral 90 degrees, in degrees "
+                  "(lower is better)", False),
     "kh_jet": ("uy_noise_gas_final", "gas u_y noise about its smoothed field at the end, m/s (no analytic "
                "reference: lower is cleaner)", False),
 }

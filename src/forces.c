@@ -1,5 +1,6 @@
-/* The force computation of a step: the cell grid and ghosts, the three neighbour loops
- * (density, gradients, force) with the per-pair work of the compiled-in method and modules,
+/* The force computation of a step: the cell grid and ghosts, the neighbour loops (density,
+ * the walls' state with BOX_BND_PARTICLES, gradients, force) with the per-pair work of the
+ * compiled-in method and modules,
  * the modules' per-particle hooks around each loop, and the check that every value is finite.
  * The one place where the pair functions meet the neighbour loop (src/neighbour_loop.h). */
 #include <math.h>
@@ -7,6 +8,7 @@
 #include <stdlib.h>
 
 #include "common.h"
+#include "gravity.h"
 #include "hydro/hydro.h"
 #include "kernel.h"
 #include "neighbour_loop.h"
@@ -14,6 +16,7 @@
 #include "pair_batch.h"
 #include "sim.h"
 #include "surface_tension/surface_tension.h"
+#include "walls.h"
 
 /* 1/H of every local and ghost slot, for the pair loops (a division per particle, not per pair). */
 static void sim_fill_H_inv(struct sim *S)
@@ -32,8 +35,9 @@ PARALLEL_FOR
     for (size_t i = 0; i < n; i++) S->H_inv[i] = 1.0 / S->P.H[i];
 }
 
-/* The loops of a step. */
-enum loop_kind { LOOP_DENSITY, LOOP_GRADIENT, LOOP_FORCE };
+/* The loops of a step; LOOP_WALL: the wall particles' state from the fluid (BOX_BND_PARTICLES,
+ * src/walls.h). */
+enum loop_kind { LOOP_DENSITY, LOOP_WALL, LOOP_GRADIENT, LOOP_FORCE };
 
 /* The per-pair work of each loop (a neighbour_pair_fn, src/neighbour_loop.h); `kind` is a
  * constant at every call, so the switch folds away when the loop is inlined. */
@@ -54,11 +58,24 @@ static inline __attribute__((always_inline)) void pair_interact(void *ctx, int k
         }
         hydro_density_pair(P, &S->rp, i, j, &g, both);
         break;
+    case LOOP_WALL:
+#ifdef BOX_BND_PARTICLES
+        walls_extrapolation_pair(S->mparams[MODULE_WALLS], P, i, j, &g, both);
+#endif
+        break;
     case LOOP_GRADIENT:
         hydro_gradient_pair(P, &S->rp, i, j, &g, both);
-        surften_gradient_pair(P, &S->rp, S->st, i, j, &g, both);
+        surften_gradient_pair(P, &S->rp, S->st, i, j, &g, both); /* walls carry the mirrored colour */
         break;
     case LOOP_FORCE:
+#ifdef BOX_BND_PARTICLES
+        if (walls_pair_has_wall(P, i, j)) { /* a wall face; two walls do not interact */
+            if (walls_is_wall(P, i) && walls_is_wall(P, j)) break;
+            hydro_wall_force_pair(P, &S->rp, i, j, &g, both);
+            surften_force_pair(P, &S->rp, S->st, i, j, &g, both); /* the fluid's curvature sees the mirror */
+            break;
+        }
+#endif
         hydro_force_pair(P, &S->rp, i, j, &g, both);
         surften_force_pair(P, &S->rp, S->st, i, j, &g, both);
         break;
@@ -96,6 +113,7 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
     const struct neighbour_loop L = {&S->G, &S->P, S};
     switch (kind) {
     case LOOP_DENSITY: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_DENSITY); break;
+    case LOOP_WALL: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_WALL); break;
     case LOOP_GRADIENT: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_GRADIENT); break;
     case LOOP_FORCE:
         if (HYDRO_FORCE_BATCHED)
@@ -163,6 +181,29 @@ static void gradients(struct sim *S)
     const double tg = MPI_Wtime();
     domain_refresh_ghosts(&S->D, P);
     timer_add(S, T_GHOSTS, tg);
+}
+
+/* The wall particles' pressure, density and no-slip velocity from the fluid (src/walls.h),
+ * between the density loop and the loops that read them, with the body force's head. */
+static void wall_state(struct sim *S)
+{
+#ifdef BOX_BND_PARTICLES
+    struct particles *P = &S->P;
+    struct walls *Wl = S->mparams[MODULE_WALLS];
+    const struct gravity_params *grav = S->mparams[MODULE_GRAVITY];
+    const double none[3] = {0.0, 0.0, 0.0};
+    const double t0 = MPI_Wtime();
+    walls_init_extrapolation(Wl, P, grav ? grav->g : none);
+    sim_neighbour_loop(S, LOOP_WALL);
+PARALLEL_FOR
+    for (size_t i = 0; i < P->n_local; i++) walls_end_extrapolation(Wl, P, &S->rp, i);
+    timer_add(S, T_DENSITY, t0);
+    const double tg = MPI_Wtime();
+    domain_refresh_ghosts(&S->D, P);
+    timer_add(S, T_GHOSTS, tg);
+#else
+    (void)S;
+#endif
 }
 
 /* Force loop: accelerations of every local particle. */
@@ -247,6 +288,7 @@ int sim_compute_forces(struct sim *S)
     double tg = MPI_Wtime();
     domain_refresh_ghosts(&S->D, &S->P);
     timer_add(S, T_GHOSTS, tg);
+    wall_state(S);
     gradients(S);
     forces(S);
     S->ghost_sum += (double)S->P.n_ghost;

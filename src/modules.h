@@ -1,5 +1,5 @@
 /* The physics modules of a build, in one table (src/modules.c): the hydro method, surface
- * tension, and any later one (walls, gravity). An entry names the module's parameter block,
+ * tension, uniform gravity and wall particles. An entry names the module's parameter block,
  * its tags, and its per-particle hooks; the driver calls every non-NULL hook of every module,
  * in table order, at that hook's point of the step, so adding a module is adding one entry
  * (and its index below). Entries exist in every build: a module whose Config.sh flag is off
@@ -42,6 +42,8 @@ struct module {
     int (*param_finish)(void *mp, const struct run_params *rp, const char *file, char *err, size_t errlen);
     /* once per rank when the particles are in place (fresh or resumed run); 0, or -1 with err set */
     int (*init)(void *mp, struct particles *P, const struct run_params *rp, char *err, size_t errlen);
+    /* free what the module allocated inside its block (the driver frees the block itself) */
+    void (*release)(void *mp);
     int gradient_loop;                  /* 1: its pair functions need the gradient loop */
     module_particles_fn hook[MODULE_NHOOKS]; /* per-particle hooks, indexed by enum module_hook */
     /* largest step particle i allows [time] */
@@ -50,7 +52,7 @@ struct module {
 };
 
 /* Index of each module in the table (pair_interact reaches a module's parameters by it). */
-enum module_index { MODULE_HYDRO, MODULE_SURFACE_TENSION, MODULE_COUNT };
+enum module_index { MODULE_HYDRO, MODULE_SURFACE_TENSION, MODULE_GRAVITY, MODULE_WALLS, MODULE_COUNT };
 
 /* The table, in the order hooks run. */
 extern const struct module *const modules[MODULE_COUNT];

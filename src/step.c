@@ -8,6 +8,7 @@
 #include "hydro/hydro.h"
 #include "sim.h"
 #include "timestep.h"
+#include "walls.h"
 
 /* Re-balance the domains when the largest rank holds this much more than the mean. */
 #define REBALANCE_THRESHOLD 1.10
@@ -21,6 +22,7 @@ double sim_global_timestep(struct sim *S)
 #pragma omp parallel for reduction(min : dt)
 #endif
     for (size_t i = 0; i < S->P.n_local; i++) {
+        if (walls_is_wall(&S->P, i)) continue; /* walls move as prescribed */
         dt = fmin(dt, timestep_particle(&S->P, &S->rp, i));
         for (int m = 0; m < MODULE_COUNT; m++)
             if (modules[m]->timestep) dt = fmin(dt, modules[m]->timestep(&S->P, &S->rp, S->mparams[m], i));
@@ -35,7 +37,8 @@ static void kick(struct particles *P, double half_dt)
 {
 PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++)
-        for (int k = 0; k < DIM; k++) P->vel[i][k] += P->acc[i][k] * half_dt;
+        if (!walls_is_wall(P, i)) /* walls keep their prescribed velocity */
+            for (int k = 0; k < DIM; k++) P->vel[i][k] += P->acc[i][k] * half_dt;
 }
 
 /* Drift x += v dt (v: the method's drift velocity), and predict the velocity at the end of
@@ -50,11 +53,15 @@ PARALLEL_FOR
         }
 }
 
-/* Global sums for conservation.txt. */
+/* Global sums for conservation.txt: of the fluid, and the force on the walls. */
 void sim_conserved_sums(const struct sim *S, struct conserved *c)
 {
-    double loc[6] = {0}, glob[6];
+    double loc[9] = {0}, glob[9];
+#ifdef BOX_BND_PARTICLES
+    walls_force_local(&S->P, loc + 6);
+#endif
     for (size_t i = 0; i < S->P.n_local; i++) {
+        if (walls_is_wall(&S->P, i)) continue;
         const double m = S->P.mass[i], *v = S->P.vel[i];
         const double u2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
         loc[0] += m;
@@ -64,13 +71,14 @@ void sim_conserved_sums(const struct sim *S, struct conserved *c)
         loc[4] += 0.5 * m * u2;
         loc[5] += m * sqrt(u2);
     }
-    MPI_Allreduce(loc, glob, 6, MPI_DOUBLE, MPI_SUM, S->comm);
+    MPI_Allreduce(loc, glob, 9, MPI_DOUBLE, MPI_SUM, S->comm);
     c->mass = glob[0];
     c->mom[0] = glob[1];
     c->mom[1] = glob[2];
     c->mom[2] = glob[3];
     c->ekin = glob[4];
     c->sum_m_abs_u = glob[5];
+    for (int k = 0; k < 3; k++) c->wall_force[k] = glob[6 + k];
 }
 
 /* Advance one step of size dt; 0 or the exit status of a failure. */
