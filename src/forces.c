@@ -39,6 +39,25 @@ PARALLEL_FOR
  * src/walls.h). */
 enum loop_kind { LOOP_DENSITY, LOOP_WALL, LOOP_GRADIENT, LOOP_FORCE };
 
+/* The force of a pair with a wall particle in it (BOX_BND_PARTICLES): a wall face, the fluid's
+ * curvature seeing the mirrored colour; two walls do not interact. Returns 1 where the pair had
+ * a wall (and is done), 0 for a fluid pair (always, without walls). */
+static inline __attribute__((always_inline)) int wall_force_pair(struct sim *S, size_t i, size_t j,
+                                                                 const struct pair_geom *g, int both)
+{
+#ifdef BOX_BND_PARTICLES
+    struct particles *P = &S->P;
+    if (!walls_pair_has_wall(P, i, j)) return 0;
+    if (walls_is_wall(P, i) && walls_is_wall(P, j)) return 1;
+    hydro_wall_force_pair(P, &S->rp, i, j, g, both);
+    surften_force_pair(P, &S->rp, S->st, i, j, g, both);
+    return 1;
+#else
+    (void)S, (void)i, (void)j, (void)g, (void)both;
+    return 0;
+#endif
+}
+
 /* The per-pair work of each loop (a neighbour_pair_fn, src/neighbour_loop.h); `kind` is a
  * constant at every call, so the switch folds away when the loop is inlined. */
 static inline __attribute__((always_inline)) void pair_interact(void *ctx, int kind, size_t i, size_t j,
@@ -68,14 +87,7 @@ static inline __attribute__((always_inline)) void pair_interact(void *ctx, int k
         surften_gradient_pair(P, &S->rp, S->st, i, j, &g, both); /* walls carry the mirrored colour */
         break;
     case LOOP_FORCE:
-#ifdef BOX_BND_PARTICLES
-        if (walls_pair_has_wall(P, i, j)) { /* a wall face; two walls do not interact */
-            if (walls_is_wall(P, i) && walls_is_wall(P, j)) break;
-            hydro_wall_force_pair(P, &S->rp, i, j, &g, both);
-            surften_force_pair(P, &S->rp, S->st, i, j, &g, both); /* the fluid's curvature sees the mirror */
-            break;
-        }
-#endif
+        if (wall_force_pair(S, i, j, &g, both)) break;
         hydro_force_pair(P, &S->rp, i, j, &g, both);
         surften_force_pair(P, &S->rp, S->st, i, j, &g, both);
         break;
@@ -97,6 +109,7 @@ static inline __attribute__((always_inline)) void pair_interact_batch(void *ctx,
     for (int k = 0; k < b->n; k++) {
         struct pair_geom g;
         pair_batch_get(b, k, &g);
+        if (wall_force_pair(S, b->i[k], b->j[k], &g, both)) continue; /* its batch flux unused */
         hydro_force_apply(P, &S->rp, b, k, &g, both);
         surften_force_pair(P, &S->rp, S->st, b->i[k], b->j[k], &g, both);
     }

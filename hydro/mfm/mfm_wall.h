@@ -67,7 +67,9 @@ static inline void hydro_wall_force_pair(struct particles *P, const struct run_p
     for (int k = 0; k < DIM; k++) gp += a->grad_p[k] * df[k];
     const double pL = pf + a->alpha_p * gp;
     double wf, wL;
-    mfm_face_velocity(P, a, f, A, df, &wf, &wL);
+    struct mfm_side sf;
+    mfm_side_load(P, f, &sf);
+    mfm_face_velocity(&sf, A, df, &wf, &wL);
     double uw = 0.0; /* the wall's prescribed normal velocity */
     for (int k = 0; k < DIM; k++) uw += A[k] * P->vel[w][k];
     uw *= A_inv;
