@@ -79,8 +79,11 @@ def test_time_limit_then_resume_is_bitwise(tmp_path, reference, time_limit):
     for cost in ("cpu_seconds", "wall_seconds"):
         assert first[cost] == first["part_" + cost]
         # the first part's summary also counts the writing of its restart files, which those files
-        # cannot carry (their cost so far is taken just before): allow that 5 %
-        assert whole[cost] >= 0.95 * first[cost] + whole["part_" + cost] > whole["part_" + cost]
+        # cannot carry (their cost so far is taken just before): allow that a quarter of the part (5 %
+        # failed once at a load of 4.5, a write of a few ms stretched to ~25 ms); a whole run that
+        # left out the first part still fails
+        assert whole[cost] >= 0.75 * first[cost] + whole["part_" + cost]
+        assert whole[cost] > whole["part_" + cost]
     phases = lambda summary: sum(summary["phase_seconds"].values())  # noqa: E731
     assert phases(first) < phases(whole) <= whole["wall_seconds"]
     cons = np.loadtxt(out / "conservation.txt")
