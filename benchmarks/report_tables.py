@@ -120,14 +120,18 @@ def run_flags(scene, metrics):
 
 
 def load_warning(record):
-    """Return a sentence when the load average per core exceeded LOAD_PER_CORE_MAX as the runs started, else ""."""
+    """Return a sentence when the 1-minute load average per core exceeded LOAD_PER_CORE_MAX as the
+    runs started, else "". The 5- and 15-minute averages are printed with it but do not raise it:
+    they remember jobs that had ended before the runs began. Whether a run then got its cores is
+    its own CPU share (run_flags), flagged per run in the verdict."""
     machine = record.get("machine") or {}
     load, cores = machine.get("load_average"), machine.get("cores")
-    if not load or not cores or max(load) / cores <= LOAD_PER_CORE_MAX:
+    if not load or not cores or load[0] / cores <= LOAD_PER_CORE_MAX:
         return ""
     return (f"The machine was loaded when the runs started: load average {', '.join(f'{v:.2f}' for v in load)} "
-            f"(1, 5, 15 min) on {cores} cores, above {LOAD_PER_CORE_MAX:g} per core; wall times and rates "
-            "are slower than the code's, and the runs flagged in the verdict did not get their cores.")
+            f"(1, 5, 15 min) on {cores} cores, above {LOAD_PER_CORE_MAX:g} per core over the last minute; wall "
+            "times and rates may be slower than the code's, and a run that did not get its cores is flagged "
+            "in the verdict.")
 
 
 def _value_text(value, relative):

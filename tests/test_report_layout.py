@@ -97,3 +97,13 @@ def test_kinetic_energy_caption_names_the_peak_and_its_cause(tmp_path):
     assert "MFM: 2.5 E_kin(0) at t = 0.004" in caption and "staircase interface" in caption
     caption, _ = report.fig_kinetic_energy([("MFM", str(out), {"scene": "kh_jet"})], str(tmp_path / "ke2.png"))
     assert "in ms" in caption and "staircase" not in caption and "at t = 4" in caption
+
+
+def test_load_warning_reads_the_last_minute():
+    """The warning follows the 1-minute load per core: a busy quarter hour that ended before the
+    runs (high 5- and 15-minute averages) does not raise it; a loaded last minute does."""
+    from benchmarks.report_tables import load_warning
+    quiet_now = {"machine": {"load_average": [1.1, 1.7, 2.4], "cores": 2}}
+    busy_now = {"machine": {"load_average": [2.6, 1.7, 1.2], "cores": 2}}
+    assert load_warning(quiet_now) == ""
+    assert "2.60" in load_warning(busy_now) and "over the last minute" in load_warning(busy_now)
