@@ -321,6 +321,18 @@ static inline void mfm_face_velocity(const struct mfm_side *h, const double A[DI
 }
 
 #ifdef VISCOSITY
+/* Newtonian stress through face A added to F: mu (G + G^T - 2/3 tr(G) I) A for the velocity
+ * gradient G on the face and viscosity mu. */
+static inline void mfm_stress_force(const double G[DIM][DIM], double trace, double mu, const double A[DIM],
+                                    double F[DIM])
+{
+    for (int k = 0; k < DIM; k++) {
+        double t = -2.0 / 3.0 * trace * A[k];
+        for (int c = 0; c < DIM; c++) t += (G[k][c] + G[c][k]) * A[c];
+        F[k] += mu * t;
+    }
+}
+
 /* Viscous force tau A_ij of pair (i, j) added to F: the face-averaged velocity gradient and
  * the face viscosity mu_f (2 mu_i mu_j / (mu_i + mu_j)). */
 static inline void mfm_viscous_force(const struct mfm_side *a, const struct mfm_side *b, double mu_f,
@@ -331,11 +343,7 @@ static inline void mfm_viscous_force(const struct mfm_side *a, const struct mfm_
         for (int c = 0; c < DIM; c++) G[k][c] = 0.5 * (a->grad_v[k][c] + b->grad_v[k][c]);
         trace += G[k][k];
     }
-    for (int k = 0; k < DIM; k++) {
-        double t = -2.0 / 3.0 * trace * A[k];
-        for (int c = 0; c < DIM; c++) t += (G[k][c] + G[c][k]) * A[c];
-        F[k] += mu_f * t;
-    }
+    mfm_stress_force(G, trace, mu_f, A, F);
 }
 #endif
 

@@ -101,11 +101,7 @@ static inline void hydro_wall_force_pair(struct particles *P, const struct run_p
         for (int c = 0; c < DIM; c++) G[k][c] = a->grad_v[k][c];
         trace += G[k][k];
     }
-    for (int k = 0; k < DIM; k++) {
-        double t = -2.0 / 3.0 * trace * A[k];
-        for (int c = 0; c < DIM; c++) t += (G[k][c] + G[c][k]) * A[c];
-        F[k] += mu * t;
-    }
+    mfm_stress_force(G, trace, mu, A, F);
 #else
     (void)b;
 #endif
