@@ -1,10 +1,12 @@
 """`python -m benchmarks results-doc [--out docs/results.md]`: the measured results page, generated
 from the committed results under benchmarks/results/ so that its numbers cannot drift from them.
 
-Sections: speed against a baseline revision (perf_vs_*/perf_vs_baseline.json), every sweep
+Sections: speed against a baseline revision (*/perf_vs_baseline.json), every sweep
 (sweep_*/sweep.json: the drop's period and damping errors against the exact normal mode, the
 square drop's Laplace jump), the comparisons (*/comparison.json: the KH jet's metrics at each run's
-end and the scene's verdict on the paper's claims), and the stability map (stability/stability.json).
+end and the scene's verdict on the paper's claims), single runs kept as their metrics
+(*/<scene>_<method>_N<N>.json: each scene's key metric, e.g. the wall scenes), and the stability
+map (stability/stability.json).
 Each table names the file it came from; a result file this page does not know is listed by name.
 """
 
@@ -14,7 +16,7 @@ import json
 import os
 import sys
 
-from .report_tables import markdown_table
+from .report_tables import VERDICT_METRICS, markdown_table
 from .paths import PACKAGE_DIR, REPO_ROOT
 
 RESULTS_DIR = os.path.join(PACKAGE_DIR, "results")
@@ -117,6 +119,37 @@ def comparison_section(paths):
     return lines
 
 
+def run_files(results_dir):
+    """The committed single-run metrics files: */<scene>_<method>_N<N>.json of a scene with a key metric."""
+    out = []
+    for path in sorted(glob.glob(os.path.join(results_dir, "*", "*_N*.json"))):
+        name = os.path.basename(path)
+        scene = next((s for s in VERDICT_METRICS if name.startswith(s + "_")), None)
+        if scene and name[len(scene) + 1:].split("_")[0] in ("mfm", "sph"):
+            out.append(path)
+    return out
+
+
+def runs_section(paths):
+    """Markdown lines of the single runs, one table per results folder: the scene's key metric."""
+    lines, by_dir = [], {}
+    for path, d in loaded(paths):
+        by_dir.setdefault(os.path.dirname(path), []).append(d)
+    for folder, runs in by_dir.items():
+        rows = []
+        for d in sorted(runs, key=lambda d: (d.get("scene", ""), d.get("method", ""), d.get("N") or 0)):
+            key, what, relative = VERDICT_METRICS[d["scene"]]
+            v = d.get(key)
+            value = "–" if not isinstance(v, (int, float)) else (f"{100 * v:.2f} %" if relative else f"{v:.3g}")
+            if d.get("unstable"):  # no number from a run that went unstable
+                value = "unstable: " + str(d.get("unstable_reason", "see the folder's README"))
+            rows.append([d["scene"], str(d.get("method", "")).upper(), d.get("N"), d.get("n_particles"),
+                         f"{key}: {value}", cell("", d.get("cpu_seconds"))])
+        lines += [f"### Runs in `{rel(folder)}`", "", markdown_table(["scene", "method", "N", "particles",
+                                                                      "key metric", "CPU s"], rows), ""]
+    return lines
+
+
 def stability_section(path):
     """Markdown lines of the stability map's counts per method."""
     if not os.path.exists(path):
@@ -136,7 +169,7 @@ def stability_section(path):
 
 def render(results_dir=RESULTS_DIR):
     """Return the page's Markdown."""
-    perf = sorted(glob.glob(os.path.join(results_dir, "perf_vs_*", "perf_vs_baseline.json")))
+    perf = sorted(glob.glob(os.path.join(results_dir, "*", "perf_vs_baseline.json")))
     perf = [p for p in perf if not os.path.dirname(p).endswith("_quick")]
     sweeps = sorted(glob.glob(os.path.join(results_dir, "sweep_*", "sweep.json")))
     comparisons = sorted(glob.glob(os.path.join(results_dir, "*", "comparison.json")))
@@ -147,6 +180,7 @@ def render(results_dir=RESULTS_DIR):
     lines += ["## Speed", ""] + perf_section(perf)
     lines += ["## Sweeps", ""] + sweep_section(sweeps)
     lines += ["## Comparisons", ""] + comparison_section(comparisons)
+    lines += ["## Single runs", ""] + runs_section(run_files(results_dir))
     lines += ["## Stability", ""] + stability_section(os.path.join(results_dir, "stability", "stability.json"))
     return "\n".join(lines) + "\n"
 

@@ -31,3 +31,20 @@ def test_every_sweep_run_has_a_row(tmp_path):
                 if json.load(open(p)).get("scene") in results_doc.SWEEP_COLUMNS)
     fresh = results_doc.render()
     assert sum(fresh.count(f"| {m} |") for m in ("MFM", "SPH")) >= total
+
+
+def test_single_runs_show_their_key_metric_and_no_number_when_unstable(tmp_path):
+    """A results folder of single runs (<scene>_<method>_N<N>.json) is tabulated with the scene's key
+    metric; a run marked unstable shows the reason instead of its number."""
+    import json
+    from benchmarks.results_doc import render
+    folder = tmp_path / "walls"
+    folder.mkdir()
+    ok = {"scene": "poiseuille", "method": "mfm", "N": 32, "n_particles": 1400, "profile_l2_error": 0.0034,
+          "cpu_seconds": 17.0}
+    bad = dict(ok, method="sph", profile_l2_error=0.079, unstable=True, unstable_reason="bursts")
+    (folder / "poiseuille_mfm_N32.json").write_text(json.dumps(ok))
+    (folder / "poiseuille_sph_N32.json").write_text(json.dumps(bad))
+    page = render(str(tmp_path))
+    assert "profile_l2_error: 0.34 %" in page
+    assert "unstable: bursts" in page and "7.90 %" not in page
