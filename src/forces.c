@@ -94,25 +94,59 @@ static inline __attribute__((always_inline)) void pair_interact(void *ctx, int k
     }
 }
 
+/* The method's fluxes of every pair of batch f at once (its geometry first). */
+static inline __attribute__((always_inline)) void batch_fluxes(struct sim *S, struct pair_batch *f)
+{
+    pair_batch_pad(f);
+    pair_batch_geom(f, S->H_inv);
+    hydro_force_batch(&S->P, &S->rp, f);
+}
+
+/* The sums of pair m of batch f (batch_fluxes done), as pair_interact adds a fluid pair's. */
+static inline __attribute__((always_inline)) void batch_apply(struct sim *S, const struct pair_batch *f, int m,
+                                                              int both)
+{
+    struct pair_geom g;
+    pair_batch_get(f, m, &g);
+    hydro_force_apply(&S->P, &S->rp, f, m, &g, both);
+    surften_force_pair(&S->P, &S->rp, S->st, f->i[m], f->j[m], &g, both);
+}
+
 /* The force loop's work on a batch of pairs (a neighbour_batch_fn), for a method whose force
- * runs batched (HYDRO_FORCE_BATCHED): the batch's geometry and the method's fluxes all at
- * once, then each pair's sums in the order the pairs were met, as pair_interact adds them. */
+ * runs batched (HYDRO_FORCE_BATCHED): the method's fluxes all at once, then each pair's sums
+ * in the order the pairs were met, as pair_interact adds them. With walls the batch's fluxes
+ * are those of its fluid pairs only (gathered into a batch of their own), and a pair with a
+ * wall takes the wall face in its place in the order. */
 static inline __attribute__((always_inline)) void pair_interact_batch(void *ctx, int kind, struct pair_batch *b,
                                                                       int both)
 {
     (void)kind; /* only the force loop runs batched */
     struct sim *S = ctx;
-    struct particles *P = &S->P;
-    pair_batch_pad(b);
-    pair_batch_geom(b, S->H_inv);
-    hydro_force_batch(P, &S->rp, b);
-    for (int k = 0; k < b->n; k++) {
-        struct pair_geom g;
-        pair_batch_get(b, k, &g);
-        if (wall_force_pair(S, b->i[k], b->j[k], &g, both)) continue; /* its batch flux unused */
-        hydro_force_apply(P, &S->rp, b, k, &g, both);
-        surften_force_pair(P, &S->rp, S->st, b->i[k], b->j[k], &g, both);
+#ifdef BOX_BND_PARTICLES
+    const struct particles *P = &S->P;
+    struct pair_batch fluid;
+    fluid.n = 0;
+    for (int k = 0; k < b->n; k++)
+        if (!walls_pair_has_wall(P, b->i[k], b->j[k])) {
+            const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
+            pair_batch_add(&fluid, b->i[k], b->j[k], dx, b->r2[k]);
+        }
+    if (fluid.n > 0) batch_fluxes(S, &fluid);
+    for (int k = 0, m = 0; k < b->n; k++) {
+        const size_t i = b->i[k], j = b->j[k];
+        if (walls_pair_has_wall(P, i, j)) {
+            const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
+            struct pair_geom g;
+            pair_geom_make_inv(dx, b->r2[k], S->H_inv[i], S->H_inv[j], &g);
+            wall_force_pair(S, i, j, &g, both);
+        } else {
+            batch_apply(S, &fluid, m++, both);
+        }
     }
+#else
+    batch_fluxes(S, b);
+    for (int k = 0; k < b->n; k++) batch_apply(S, b, k, both);
+#endif
     b->n = 0;
 }
 
