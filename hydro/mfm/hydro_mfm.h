@@ -251,25 +251,26 @@ struct mfm_side {
     double Z, zeta, zeta2;   /* impedance and its series coefficients (hydro_part) */
 };
 
-/* Side of particle i of P. */
+/* Side of particle i of P, read field by field as array elements (the form in which the
+ * batched force, mfm_batch.c, turns the reads into vector loads of several pairs at once). */
 static inline void mfm_side_load(const struct particles *P, size_t i, struct mfm_side *s)
 {
-    const struct hydro_part *h = (const struct hydro_part *)P->hydro + i;
-    for (int k = 0; k < MFM_NSYM; k++) s->B[k] = h->B[k];
-    s->V = h->V;
-    s->sph = h->sph;
+    const struct hydro_part *hp = P->hydro;
+    for (int c = 0; c < MFM_NSYM; c++) s->B[c] = hp[i].B[c];
+    s->V = hp[i].V;
+    s->sph = hp[i].sph;
     s->H = P->H[i];
     s->p = P->pressure[i];
-    for (int k = 0; k < DIM; k++) {
-        s->grad_p[k] = h->grad_p[k];
-        for (int c = 0; c < DIM; c++) s->grad_v[k][c] = h->grad_v[k][c];
-        s->alpha_v[k] = h->alpha_v[k];
-        s->v[k] = P->vel_pred[i][k];
+    for (int d = 0; d < DIM; d++) {
+        s->grad_p[d] = hp[i].grad_p[d];
+        for (int c = 0; c < DIM; c++) s->grad_v[d][c] = hp[i].grad_v[d][c];
+        s->alpha_v[d] = hp[i].alpha_v[d];
+        s->v[d] = P->vel_pred[i][d];
     }
-    s->alpha_p = h->alpha_p;
-    s->Z = h->Z;
-    s->zeta = h->zeta;
-    s->zeta2 = h->zeta2;
+    s->alpha_p = hp[i].alpha_p;
+    s->Z = hp[i].Z;
+    s->zeta = hp[i].zeta;
+    s->zeta2 = hp[i].zeta2;
 }
 
 /* Effective face A_ij between sides a = i and b = j (pointing from i to j), with the SPH

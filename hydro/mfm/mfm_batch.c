@@ -20,28 +20,6 @@
 #define MFM_BATCH_CLONES
 #endif
 
-/* Side of particle i of P, read field by field as array elements: the form the compiler
- * turns into vector loads of four pairs' fields at a time. */
-static inline void sides_gather(const struct particles *P, size_t i, struct mfm_side *s)
-{
-    const struct hydro_part *hp = P->hydro;
-    for (int c = 0; c < MFM_NSYM; c++) s->B[c] = hp[i].B[c];
-    s->V = hp[i].V;
-    s->sph = hp[i].sph;
-    s->H = P->H[i];
-    s->p = P->pressure[i];
-    for (int d = 0; d < DIM; d++) {
-        s->grad_p[d] = hp[i].grad_p[d];
-        for (int c = 0; c < DIM; c++) s->grad_v[d][c] = hp[i].grad_v[d][c];
-        s->alpha_v[d] = hp[i].alpha_v[d];
-        s->v[d] = P->vel_pred[i][d];
-    }
-    s->alpha_p = hp[i].alpha_p;
-    s->Z = hp[i].Z;
-    s->zeta = hp[i].zeta;
-    s->zeta2 = hp[i].zeta2;
-}
-
 MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct run_params *rp, struct pair_batch *b)
 {
     const struct eos_phase *eos = rp->eos;
@@ -59,8 +37,8 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
     int flag[PAIR_BATCH_MAX];
     for (int k = 0; k < n; k++) {
         struct mfm_side a, o;
-        sides_gather(P, b->i[k], &a);
-        sides_gather(P, b->j[k], &o);
+        mfm_side_load(P, b->i[k], &a);
+        mfm_side_load(P, b->j[k], &o);
         struct pair_geom g;
         pair_batch_get(b, k, &g);
         double A[DIM];
