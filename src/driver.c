@@ -296,14 +296,17 @@ int driver_run(const char *paramfile, int flags, MPI_Comm comm)
     int interrupted = 0;
     status = run(S, &interrupted);
     if (status == 0 && interrupted && write_restart(S)) status = 1;
-    double cpu, rss, cnt[3] = {S->ghost_sum, S->D.messages_sent, S->D.bytes_sent}, cnt_all[3];
+    double nwall = 0.0;
+    for (size_t i = 0; i < S->P.n_local; i++) nwall += walls_is_wall(&S->P, i);
+    double cpu, rss, cnt[4] = {S->ghost_sum, S->D.messages_sent, S->D.bytes_sent, nwall}, cnt_all[4];
     resource_totals(S, &cpu, &rss);
-    MPI_Allreduce(cnt, cnt_all, 3, MPI_DOUBLE, MPI_SUM, S->comm);
+    MPI_Allreduce(cnt, cnt_all, 4, MPI_DOUBLE, MPI_SUM, S->comm);
     const double per = S->nforce > 0 ? 1.0 / (double)S->nforce : 0.0;
     S->L.ghosts_per_step = cnt_all[0] * per;
     S->L.messages_per_step = cnt_all[1] * per;
     S->L.bytes_per_step = cnt_all[2] * per;
     S->L.record_bytes = S->P.record_size;
+    S->L.wall_particles = (long long)cnt_all[3];
     const char *word = status ? "failed (see the run's stderr)" : interrupted ? "interrupted (restart written)" : "ok";
     if (status && S->failure.kind == FAILURE_NONE) record_failure(S, FAILURE_ERROR, word);
     log_summary(&S->L, S->rp.OutputDir, word, &S->failure, S->step, S->ntot, S->nranks, S->ntot * (long long)S->step,

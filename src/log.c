@@ -149,7 +149,8 @@ void log_summary(const struct runlog *L, const char *outdir, const char *status,
     json_string(f, status);
     fputs(",\n  \"failure\": ", f);
     json_failure(f, failure);
-    fprintf(f, ",\n  \"steps\": %ld,\n  \"n_particles\": %lld,\n  \"nranks\": %d,\n", steps, nparts, nranks);
+    fprintf(f, ",\n  \"steps\": %ld,\n  \"n_particles\": %lld,\n  \"n_wall_particles\": %lld,\n  \"nranks\": %d,\n",
+            steps, nparts, L->wall_particles, nranks);
     const double part_wall = MPI_Wtime() - L->wall_start;
     fprintf(f, "  \"particle_updates\": %lld,\n  \"wall_seconds\": %.6f,\n  \"cpu_seconds\": %.6f,\n", updates,
             L->wall_before + part_wall, L->cpu_before + cpu_seconds);

@@ -70,6 +70,7 @@ struct runlog {
     double messages_per_step;  /* messages between ranks (all exchanges), per force computation */
     double bytes_per_step;     /* bytes between ranks, per force computation */
     size_t record_bytes;       /* bytes of one packed particle */
+    long long wall_particles;  /* wall particles (BOX_BND_PARTICLES) summed over ranks; 0 without walls */
 };
 
 /* Open the logs in outdir (rank 0 only; the others get an inert log). With
