@@ -5,7 +5,8 @@ Sections: speed against a baseline revision (*/perf_vs_baseline.json), every swe
 (sweep_*/sweep.json: the drop's period and damping errors against the exact normal mode, the
 square drop's Laplace jump), the comparisons (*/comparison.json: the KH jet's metrics at each run's
 end and the scene's verdict on the paper's claims), single runs kept as their metrics
-(*/<scene>_<method>_N<N>.json: each scene's key metric, e.g. the wall scenes), and the stability
+(*/<scene>_<method>_N<N>.json: each scene's key metric, e.g. the wall scenes), the trade-off
+studies (tradeoff*/tradeoff.json: error and cost per config, module costs), and the stability
 map (stability/stability.json).
 Each table names the file it came from; a result file this page does not know is listed by name.
 """
@@ -150,6 +151,36 @@ def runs_section(paths):
     return lines
 
 
+def tradeoff_section(paths):
+    """Markdown lines of each trade-off study: per scene and config the finest run's error, its CPU
+    seconds and the observed order; then the module costs (CPU per fluid update, relative)."""
+    lines = []
+    for path, d in loaded(paths):
+        lines += [f"### `{rel(path)}`", "", f"Command: `{d.get('command', '')}`", ""]
+        for scene, block in d.get("scenes", {}).items():
+            rows = []
+            for config, c in block["summary"]["configs"].items():
+                runs = [e for e in block["runs"] if e["config"] == config and e["status"] == "ok"]
+                if not runs:
+                    continue
+                finest = max(runs, key=lambda e: e["N"])
+                rows.append([config, finest["N"], cell("", finest["error"]), cell("", finest["cpu_seconds"]),
+                             cell("", c.get("order"))])
+            unstable = [f"{e['config']} N {e['N']}" for e in block["runs"] if e["status"] != "ok"]
+            lines += [f"{scene}: {block['summary']['label']}", "",
+                      markdown_table(["config", "finest N", "error", "CPU s", "observed order"], rows), ""]
+            if unstable:
+                lines += ["Not ok (no number): " + ", ".join(unstable) + ".", ""]
+        modules = d.get("modules") or []
+        if modules:
+            rows = [[e["module"], e["variant"], e["method"].upper(),
+                     cell("", e.get("fluid_updates_per_cpu_second") or e.get("updates_per_cpu_second")),
+                     cell("", e.get("cost_relative"))] for e in modules]
+            lines += ["Module costs:", "",
+                      markdown_table(["module", "variant", "method", "fluid updates / CPU s", "relative cost"], rows), ""]
+    return lines
+
+
 def stability_section(path):
     """Markdown lines of the stability map's counts per method."""
     if not os.path.exists(path):
@@ -180,6 +211,9 @@ def render(results_dir=RESULTS_DIR):
     lines += ["## Speed", ""] + perf_section(perf)
     lines += ["## Sweeps", ""] + sweep_section(sweeps)
     lines += ["## Comparisons", ""] + comparison_section(comparisons)
+    tradeoffs = [p for p in sorted(glob.glob(os.path.join(results_dir, "tradeoff*", "tradeoff.json")))
+                 if not os.path.dirname(p).endswith("_quick")]
+    lines += ["## Speed-accuracy trade", ""] + tradeoff_section(tradeoffs)
     lines += ["## Single runs", ""] + runs_section(run_files(results_dir))
     lines += ["## Stability", ""] + stability_section(os.path.join(results_dir, "stability", "stability.json"))
     return "\n".join(lines) + "\n"

@@ -50,8 +50,27 @@ from .tradeoff_plan import MODULE_CASES, QUICK_SCENES, SCENES, accuracy_setups, 
 from .tradeoff_report import fmt, markdown, pareto_figure, reach_figure
 
 
+MIN_PERIODS_FITTED = 1.0
+"""A fitted oscillation must span at least this many of its own periods to give a period."""
+
+
+def judged_status(status, metrics):
+    """Return (status, reason) of a finished run: "unstable" where the scene's blow-up verdict
+    says so, "fit failed" where a fitted period spans less than MIN_PERIODS_FITTED of itself (the
+    fit did not find the oscillation), else the run's own status. Neither gives a number."""
+    if status != "ok":
+        return status, None
+    if metrics.get("unstable"):
+        return "unstable", str(metrics.get("instability") or "the scene's blow-up verdict")
+    fitted = metrics.get("periods_fitted")
+    if isinstance(fitted, (int, float)) and not fitted >= MIN_PERIODS_FITTED:
+        return "fit failed", f"the fit spans {fitted:.3g} of its own periods (< {MIN_PERIODS_FITTED:g})"
+    return status, None
+
+
 def accuracy_run(setup, error_key, reuse=False):
-    """Run one accuracy setup (or reuse its entry.json); return its tradeoff.json entry."""
+    """Run one accuracy setup (or reuse its entry.json); return its tradeoff.json entry: no error
+    for a run that failed, went unstable or whose fit failed (error_signed keeps what it measured)."""
     path = os.path.join(setup.run_dir, "entry.json")
     cached = load_cached(path, reuse)
     if cached:
@@ -59,10 +78,12 @@ def accuracy_run(setup, error_key, reuse=False):
     outcome = run(setup)
     summary, metrics = outcome.summary or {}, outcome.metrics or {}
     signed = metrics.get(error_key)
+    status, reason = judged_status(outcome.status, metrics)
+    ok = status == "ok" and isinstance(signed, (int, float)) and math.isfinite(signed)
     entry = {"scene": setup.scene, "method": setup.method, "hdx": setup.hdx, "config": setup.label, "N": setup.N,
-             "tmax": setup.tmax, "run_dir": setup.run_dir, "status": outcome.status,
-             "error": abs(signed) if isinstance(signed, (int, float)) and math.isfinite(signed) else None,
-             "error_signed": signed, "failure": describe(outcome.failure) or outcome.analysis_error or None}
+             "tmax": setup.tmax, "run_dir": setup.run_dir, "status": status,
+             "error": abs(signed) if ok else None, "error_signed": signed,
+             "failure": reason or describe(outcome.failure) or outcome.analysis_error or None}
     for key in ("n_particles", "steps", "cpu_seconds", "wall_seconds", "max_rss_bytes", "particle_record_bytes"):
         entry[key] = summary.get(key)
     save(path, entry)
@@ -73,7 +94,7 @@ def module_run(case, method, quick, work, repeat, reuse=False, nranks=1):
     """Run one module case `repeat` times; return its entry (median updates per CPU second)."""
     entry = {"module": case.module, "variant": case.variant, "method": method, "scene": case.scene,
              "dims": case.dims, "kernel": case.kernel}
-    rates, runs = [], []
+    rates, fluid_rates, runs = [], [], []
     for setup in module_setups(case, method, quick, work, repeat, nranks):
         path = os.path.join(setup.run_dir, "entry.json")
         done = load_cached(path, reuse)
@@ -81,18 +102,21 @@ def module_run(case, method, quick, work, repeat, reuse=False, nranks=1):
             outcome = run(setup, analyse=False)
             s = outcome.summary or {}
             done = {"status": outcome.status, "failure": describe(outcome.failure) or None,
-                    **{k: s.get(k) for k in ("n_particles", "steps", "particle_updates", "cpu_seconds",
-                                             "max_rss_bytes", "particle_record_bytes")}}
+                    **{k: s.get(k) for k in ("n_particles", "n_wall_particles", "steps", "particle_updates",
+                                             "cpu_seconds", "max_rss_bytes", "particle_record_bytes")}}
             save(path, done)
         runs.append(done)
         if done["status"] == "ok" and done["cpu_seconds"]:
             rates.append(done["particle_updates"] / done["cpu_seconds"])
+            walls = done.get("n_wall_particles") or 0
+            fluid_rates.append(rates[-1] * (1.0 - walls / done["n_particles"]))
     entry["runs"] = runs
     entry["status"] = "ok" if rates else (runs[0]["status"] if runs else "not run")
     entry["failure"] = None if rates else runs[0].get("failure")
     entry["updates_per_cpu_second"] = statistics.median(rates) if rates else None
     entry["updates_per_cpu_second_all"] = rates
-    for key in ("n_particles", "steps", "max_rss_bytes", "particle_record_bytes"):
+    entry["fluid_updates_per_cpu_second"] = statistics.median(fluid_rates) if fluid_rates else None
+    for key in ("n_particles", "n_wall_particles", "steps", "max_rss_bytes", "particle_record_bytes"):
         entry[key] = runs[0].get(key) if runs else None
     return entry
 
@@ -108,6 +132,9 @@ def add_parser(subparsers):
     cli.add_methods(p)
     p.add_argument("--repeat", type=int, default=None, help="runs per module case (default 3, --quick 1)")
     p.add_argument("--no-modules", action="store_true", help="skip the module costs")
+    p.add_argument("--modules", default=None,
+                   help="comma-separated modules of the module costs (default all: "
+                        f"{', '.join(dict.fromkeys(c.module for c in MODULE_CASES))})")
     p.add_argument("--reuse", action="store_true", help="keep runs whose entry.json exists")
 
 
@@ -140,9 +167,14 @@ def command(args):
     record["reach_figure"] = reach_figure(record, os.path.join(out_dir, "cost_to_reach.png"))
     if not args.no_modules:
         modules, methods = [], args.methods.split(",")
-        for k, (case, method) in enumerate(((c, m) for c in MODULE_CASES for m in methods), 1):
-            print(f"== module [{k}/{len(MODULE_CASES) * len(methods)}] {case.module}: {case.variant} ({method})",
-                  flush=True)
+        known = dict.fromkeys(c.module for c in MODULE_CASES)
+        wanted = [m.strip() for m in args.modules.split(",")] if args.modules else list(known)
+        for m in wanted:
+            if m not in known:
+                raise ValueError(f"unknown module {m!r} of --modules; known: {', '.join(known)}")
+        cases = [(c, m) for c in MODULE_CASES if c.module in wanted for m in methods]
+        for k, (case, method) in enumerate(cases, 1):
+            print(f"== module [{k}/{len(cases)}] {case.module}: {case.variant} ({method})", flush=True)
             modules.append(module_run(case, method, args.quick, work, repeat, reuse=args.reuse, nranks=args.nranks))
         record["module_savings"] = module_summary(modules)
         record["modules"] = modules

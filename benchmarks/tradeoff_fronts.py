@@ -73,8 +73,8 @@ def scene_summary(label, entries):
     targets = target_errors([e["error"] for e in done])
     configs = {}
     for method, hdx in CONFIGS:
-        label = config_label(method, hdx)
-        mine = [e for e in done if e["config"] == label]
+        config = config_label(method, hdx)
+        mine = [e for e in done if e["config"] == config]
         cpu_front = pareto_front([(e["cpu_seconds"], e["error"], e["N"]) for e in mine])
         mem_front = pareto_front([(e["max_rss_bytes"], e["error"], e["N"]) for e in mine])
         reach = []
@@ -82,13 +82,13 @@ def scene_summary(label, entries):
             cpu, how = cost_to_reach(cpu_front, t)
             mem, how_mem = cost_to_reach(mem_front, t)
             reach.append({"target": t, "cpu_seconds": cpu, "how": how, "max_rss_bytes": mem, "how_memory": how_mem})
-        configs[label] = {"method": method, "hdx": hdx, "resolutions": sorted(e["N"] for e in mine),
+        configs[config] = {"method": method, "hdx": hdx, "resolutions": sorted(e["N"] for e in mine),
                           "order": convergence_order([e["N"] for e in mine], [e["error"] for e in mine]),
                           "cpu_front": [list(p) for p in cpu_front], "memory_front": [list(p) for p in mem_front],
                           "cost_to_reach": reach}
     cheapest = []
     for k, t in enumerate(targets):
-        costs = [(c["cost_to_reach"][k]["cpu_seconds"], label) for label, c in configs.items()
+        costs = [(c["cost_to_reach"][k]["cpu_seconds"], name) for name, c in configs.items()
                  if c["cost_to_reach"][k]["cpu_seconds"] is not None]
         cheapest.append({"target": t, "config": min(costs)[1] if costs else None,
                          "cpu_seconds": min(costs)[0] if costs else None})
@@ -96,15 +96,19 @@ def scene_summary(label, entries):
 
 
 def module_summary(entries):
-    """Relative costs per module and method: CPU per update over the module's first variant
-    (the reference: compiled out, 2D, or the cubic spline)."""
+    """Relative costs per module and method: CPU per fluid-particle update over the module's first
+    variant (the reference: compiled out, 2D, or the cubic spline); without walls every particle is
+    a fluid one. Entries from before the fluid rate was recorded use the rate of all updates."""
+    def rate(e):
+        return e.get("fluid_updates_per_cpu_second") or e["updates_per_cpu_second"]
+
     for e in entries:
         ref = next((r for r in entries if r["module"] == e["module"] and r["method"] == e["method"]), None)
-        ok = ref and ref["updates_per_cpu_second"] and e["updates_per_cpu_second"]
-        e["cost_relative"] = ref["updates_per_cpu_second"] / e["updates_per_cpu_second"] if ok else None
+        ok = ref and rate(ref) and rate(e)
+        e["cost_relative"] = rate(ref) / rate(e) if ok else None
     savings = []
     for method in sorted({e["method"] for e in entries}):
-        for module in ("surface tension", "viscosity"):
+        for module in ("surface tension", "viscosity", "walls"):
             rows = [e for e in entries if e["method"] == method and e["module"] == module]
             out = next((e for e in rows if e["variant"] == "compiled out"), None)
             idle = next((e for e in rows if e["variant"].startswith("compiled in")), None)

@@ -43,6 +43,10 @@ SCENES = {
     "oscillating_droplet": TradeScene("period_rel_error", "|period error| (sigma = 10)", (24, 32, 48),
                                       (16, 20, 24), tmax=_drop_tmax(2.5), quick_tmax=_drop_tmax(2.5),
                                       options={"sigma": 10.0}),
+    "poiseuille": TradeScene("profile_l2_error", "|velocity-profile error| at steady state (walls)", (16, 24, 32),
+                             (12, 16)),
+    "hydrostatic": TradeScene("pressure_profile_error", "|pressure-profile error| (walls, gravity)", (16, 24, 32),
+                              (12, 16), quick_tmax=1.0),
 }
 """The scenes with analytic answers, in report order."""
 QUICK_SCENES = ("sound_wave", "shear_wave")
@@ -66,7 +70,7 @@ def accuracy_setups(scene, quick, work, nranks=1, methods=("mfm", "sph")):
 @dataclass
 class ModuleCase:
     """One module-cost variant: module, variant name, scene, dims, N (default, --quick), kernel,
-    scene options, Config.sh flags taken out, parameter changes."""
+    scene options, Config.sh flags taken out, parameter changes, Config.sh flags added."""
 
     module: str
     variant: str
@@ -78,6 +82,7 @@ class ModuleCase:
     options: dict = field(default_factory=dict)
     drop_flags: tuple = ()
     set_params: dict = field(default_factory=dict)
+    add_flags: tuple = ()
 
 
 MODULE_CASES = (
@@ -89,12 +94,17 @@ MODULE_CASES = (
                set_params={"PhaseDynamicViscosity": None}),
     ModuleCase("viscosity", "compiled in, mu = 0", "shear_wave", 2, 48, 24, set_params={"PhaseDynamicViscosity": [0.0]}),
     ModuleCase("viscosity", "active, mu = 0.01", "shear_wave", 2, 48, 24),
+    ModuleCase("walls", "compiled out", "shear_wave", 2, 48, 24),
+    ModuleCase("walls", "compiled in, no wall particles", "shear_wave", 2, 48, 24, add_flags=("BOX_BND_PARTICLES",)),
+    ModuleCase("walls", "channel between walls", "poiseuille", 2, 48, 24),
     ModuleCase("dimension", "2D", "shear_wave", 2, 64, 32),
     ModuleCase("dimension", "3D", "shear_wave", 3, 16, 10),
 ) + tuple(ModuleCase("kernel", f"{k} {KERNEL_NAMES[k]}", "shear_wave", 2, 48, 24, kernel=k) for k in (3, 6, 7, 9))
 """The module-cost variants, in report order (the first of each module is its reference)."""
-SCENE_STEP = {"square_droplet": (2.0, 1.2, 20.0, 0.25), "shear_wave": (1.0, 1.0, 10.0, 0.25)}
-"""Per scene: box side in 2D, in 3D, sound speed and CourantFac, for the acoustic limit at rest."""
+SCENE_STEP = {"square_droplet": (2.0, 1.2, 20.0, 0.25), "shear_wave": (1.0, 1.0, 10.0, 0.25),
+              "poiseuille": (1.0, 1.0, 10.0, 0.25)}
+"""Per scene: the length N spacings span in 2D, in 3D (the box side; the channel's width), sound
+speed and CourantFac, for the acoustic limit at rest."""
 
 
 def module_setups(case, method, quick, work, repeat, nranks=1):
@@ -109,5 +119,6 @@ def module_setups(case, method, quick, work, repeat, nranks=1):
                                  nranks=nranks, tmax=tmax, run_dir=os.path.join(work, "modules", f"{method}_{slug}_r{r}"),
                                  surface_tension=case.options.get("surface_tension", True),
                                  options=dict(case.options), drop_flags=case.drop_flags,
-                                 set_params=dict(case.set_params), label=case.variant))
+                                 extra_flags=tuple(case.add_flags), set_params=dict(case.set_params),
+                                 label=case.variant))
     return setups

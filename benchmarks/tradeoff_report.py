@@ -52,13 +52,19 @@ def markdown(record):
     if record.get("modules"):
         lines += ["## Optional modules: built out, built in idle, active", "",
                   f"Short runs ({MODULE_STEPS} acoustic steps), median of {record['repeat']}; cost relative to the "
-                  "module's first row (CPU per particle update).", "",
-                  "| module | variant | method | particles | updates / CPU s | relative cost | record bytes | peak MB |",
-                  "|---|---|---|---|---|---|---|---|"]
+                  "module's first row (CPU per fluid-particle update: wall particles are neighbours that are "
+                  "never updated, so a walled scene pays for them per fluid update).", "",
+                  "| module | variant | method | particles | walls | updates / CPU s | fluid updates / CPU s "
+                  "| relative cost | record bytes | peak MB |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
         for e in record["modules"]:
             mb = e["max_rss_bytes"] / 2**20 if e["max_rss_bytes"] else None
-            rate = fmt(e["updates_per_cpu_second"]) if e["status"] == "ok" else f"{e['status']}: {(e['failure'] or '')[:50]}"
-            lines.append(f"| {e['module']} | {e['variant']} | {e['method']} | {e['n_particles'] or '-'} | {rate} | "
+            ok = e["status"] == "ok"
+            rate = fmt(e["updates_per_cpu_second"]) if ok else f"{e['status']}: {(e['failure'] or '')[:50]}"
+            fluid = fmt(e.get("fluid_updates_per_cpu_second") or e["updates_per_cpu_second"]) if ok else "-"
+            n, walls = e["n_particles"], e.get("n_wall_particles")
+            share = f"{100 * walls / n:.0f} %" if n and walls else ("0" if walls == 0 else "-")
+            lines.append(f"| {e['module']} | {e['variant']} | {e['method']} | {n or '-'} | {share} | {rate} | {fluid} | "
                          f"{fmt(e['cost_relative'], '.2f')} | {e['particle_record_bytes'] or '-'} | {fmt(mb, '.1f')} |")
         if record.get("module_savings"):
             lines += ["", "Saving from compiling an unused module out (against carrying it idle):", "",

@@ -47,6 +47,44 @@ def test_module_summary_saving():
     assert rows[1]["cost_relative"] == pytest.approx(4.0 / 3.0)
 
 
+
+def test_module_cost_is_per_fluid_update_with_walls():
+    """With walls the relative cost is per fluid-particle update: a channel whose 25 % wall
+    particles are updated at the reference's rate costs 1 / 0.75 of it per fluid update."""
+    rows = [{"module": "walls", "variant": "compiled out", "method": "mfm", "updates_per_cpu_second": 4.0,
+             "fluid_updates_per_cpu_second": 4.0, "particle_record_bytes": 100},
+            {"module": "walls", "variant": "channel between walls", "method": "mfm", "updates_per_cpu_second": 4.0,
+             "fluid_updates_per_cpu_second": 3.0, "particle_record_bytes": 104}]
+    assert tradeoff_fronts.module_summary(rows) == []  # no idle variant: no saving
+    assert rows[1]["cost_relative"] == pytest.approx(4.0 / 3.0)
+
+
+def test_scene_summary_keeps_the_scene_label():
+    """The summary's label is the scene's error metric, whatever configs it holds; the cheapest
+    config to reach a target is the one whose front gets there first."""
+    entries = [{"config": tradeoff_fronts.config_label(m, h), "N": n, "error": e, "cpu_seconds": c,
+                "max_rss_bytes": 1e7}
+               for (m, h), scale in ((("mfm", 1.5), 1.0), (("sph", 1.5), 3.0))
+               for n, e, c in ((16, 0.1 * scale, 1.0), (32, 0.025 * scale, 8.0))]
+    s = tradeoff_fronts.scene_summary("|profile error|", entries)
+    assert s["label"] == "|profile error|"
+    assert set(s["configs"]) >= {"MFM", "SPH h/dx=1.5"}
+    assert all(c["config"] == "MFM" for c in s["cheapest"] if c["config"])
+
+
+def test_tradeoff_gives_no_number_for_unstable_runs_or_failed_fits():
+    """A run the scene judged unstable, or whose fitted oscillation spans less than one of its own
+    periods, gets a status and a reason and no error; a good fit and a failed run keep theirs."""
+    from benchmarks.tradeoff import judged_status
+
+    assert judged_status("ok", {"period_rel_error": 0.01, "periods_fitted": 2.1}) == ("ok", None)
+    status, reason = judged_status("ok", {"unstable": True, "instability": "KE x40"})
+    assert status == "unstable" and "KE x40" in reason
+    status, reason = judged_status("ok", {"period_rel_error": 4.8, "periods_fitted": 0.34})
+    assert status == "fit failed" and "0.34" in reason
+    assert judged_status("ok", {"periods_fitted": float("nan")})[0] == "fit failed"
+    assert judged_status("failed", {"unstable": True}) == ("failed", None)
+
 # ---------------------------------------------------------------- stability: the checks
 
 def test_pair_statistics_and_intrusion_on_a_lattice():
