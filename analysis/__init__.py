@@ -1,5 +1,7 @@
-"""Readers and analyses of mfmsph output (snapshots and logs).
+"""Readers and analyses of mfmsph output (snapshots and logs): the generic analysis library.
 
-The scenes are those of the one registry, ics.SCENES; `python -m analysis SCENE RUN_DIR` maps each
-to its analysis module (analysis/__main__.py).
+Snapshots and logs (analysis/snapshot.py, analysis/params.py), conservation and blow-up checks,
+wall surfaces, liquid fragments, the energy budget, the drop's exact normal modes and the other
+pieces the scenes' analyses share. Each scene's own analysis lives with its scene
+(benchmarks/scenes/, the one registry); `python -m analysis SCENE RUN_DIR` runs it.
 """

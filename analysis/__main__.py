@@ -9,37 +9,13 @@ options.
 """
 
 import argparse
-import importlib
 import os
 import sys
 
+from benchmarks.scenes import SCENES, scene_module
+
 from .params import as_list, find_params, read_params
 from .snapshot import list_snapshots, read_snapshot
-
-SCENES = {
-    "shear_wave": ("shear_wave", []),
-    "sound_wave": ("sound_wave", []),
-    "kh_jet": ("kh_jet", []),
-    "square_droplet": ("droplet", ["square"]),
-    "oscillating_droplet": ("droplet", ["oscillating"]),
-    "poiseuille": ("poiseuille", []),
-    "hydrostatic": ("hydrostatic", []),
-    "wall_drop": ("wall_drop", []),
-}
-"""Scene -> (module of analysis with main(argv), the arguments before RUN_DIR)."""
-
-FROM_PARAMS = {
-    "shear_wave": (("--mu", "PhaseDynamicViscosity"), ("--rho0", "PhaseReferenceDensity")),
-    "sound_wave": (("--a", "PhaseSoundSpeed"),),
-    "poiseuille": (("--g", "GravityAcceleration_X"),),
-    "wall_drop": (("--sigma", "SurfaceTensionCoeff"), ("--mu", "PhaseDynamicViscosity")),
-    "square_droplet": (("--sigma", "SurfaceTensionCoeff"),),
-    "oscillating_droplet": (("--sigma", "SurfaceTensionCoeff"), ("--rho-drop", "PhaseReferenceDensity"),
-                            ("--rho-outer", "PhaseReferenceDensity:1")),
-}
-"""Scene -> (option, parameter tag[:entry]) defaults read from the run's params.txt."""
-DIMS_FROM_SNAPSHOT = ("square_droplet", "oscillating_droplet")
-"""Scenes whose --dims default comes from the snapshots' Spatial_Dimension."""
 
 
 def output_dir(run_dir):
@@ -78,11 +54,12 @@ def defaults(scene, outdir, options):
     """Return the options to add from the run's params.txt and snapshots (those not given)."""
     extra = []
     tags = run_params(outdir)
-    for flag, spec in FROM_PARAMS.get(scene, ()):
+    module = scene_module(scene)
+    for flag, spec in getattr(module, "ANALYSIS_PARAMS", ()):
         value = param_entry(tags, spec)
         if value is not None and not given(options, flag):
             extra += [flag, value]
-    if scene in DIMS_FROM_SNAPSHOT and not given(options, "--dims"):
+    if getattr(module, "ANALYSIS_DIMS_FROM_SNAPSHOT", False) and not given(options, "--dims"):
         header = read_snapshot(list_snapshots(outdir)[0])["header"]
         if "Spatial_Dimension" in header:
             extra += ["--dims", str(int(header["Spatial_Dimension"]))]
@@ -93,24 +70,29 @@ def parser():
     """The top-level parser (for --help and the usage line)."""
     p = argparse.ArgumentParser(prog="python -m analysis", description=__doc__.split("\n\n", 1)[1],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scene", choices=sorted(SCENES))
+    p.add_argument("scene", choices=SCENES)
     p.add_argument("run_dir", help="run folder (with output/) or OutputDir (with snapshot_NNN.hdf5)")
     p.add_argument("options", nargs=argparse.REMAINDER, help="the scene's options (SCENE --help lists them)")
     return p
 
 
 def main(argv=None):
-    """Dispatch to the scene's analysis with RUN_DIR resolved; exit 2 on bad arguments, 1 on a failed analysis."""
+    """Dispatch to the scene's analysis with RUN_DIR resolved; exit 2 on bad arguments, 1 on a failed analysis.
+
+    A scene's own subcommands (its ANALYSIS_COMMANDS, e.g. `oscillating_droplet windows
+    METRICS_JSON`) and its --help go to its main unchanged."""
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv and argv[0] in SCENES and any(a in ("-h", "--help") for a in argv[1:2]):
-        module, before = SCENES[argv[0]]
-        return importlib.import_module(f"{__package__}.{module}").main(before + ["--help"])
+    if argv and argv[0] in SCENES and len(argv) > 1:
+        module = scene_module(argv[0])
+        if argv[1] in ("-h", "--help"):
+            return module.main(["--help"])
+        if argv[1] in getattr(module, "ANALYSIS_COMMANDS", ()):
+            return module.main(argv[1:])
     args = parser().parse_args(argv)
     try:
         outdir = output_dir(args.run_dir)
-        module, before = SCENES[args.scene]
-        main_of = importlib.import_module(f"{__package__}.{module}").main
-        return main_of(before + [outdir] + args.options + defaults(args.scene, outdir, args.options))
+        module = scene_module(args.scene)
+        return module.main([outdir] + args.options + defaults(args.scene, outdir, args.options))
     except (ValueError, OSError, KeyError, IndexError) as err:
         print(f"python -m analysis {args.scene}: error: {err}", file=sys.stderr)
         return 1

@@ -13,10 +13,10 @@ import numpy as np
 
 from analysis.droplet import lamb_period
 from ics import oscillating_droplet as drop_ic
-from ics import sound_wave as sound_ic
 
 from . import timestep
 from .runner import make_setup
+from .scenes import sound_wave as sound_ic
 from .spec import RunSpec
 DT_FLOOR_FACTOR = 1e-3
 """MinSizeTimestep = this times the estimated initial step: below it the step has collapsed."""

@@ -1,20 +1,7 @@
-"""Initial conditions for mfmsph (GIZMO HDF5).
+"""Initial conditions for mfmsph (GIZMO HDF5): the IC library.
 
-Each scene is a module `ics/<scene>.py` with `make(N, dims, hdx, kernel)`
-returning `ics.particles.Particles` and a `DEFAULT_N`; list it in SCENES (the scene registry
-of every command line).
+Lattices (ics/lattice.py: Cartesian and hexagonal, mass calibration), wall lattices
+(ics/walls.py), the particle set (ics/particles.py), the kernels (ics/kernels.py) and the writer
+(ics/gizmo_hdf5.py). The scenes' IC builders live with their scenes (benchmarks/scenes/, the one
+registry); `python -m ics SCENE -o ic.hdf5` writes one.
 """
-
-import importlib
-
-SCENES = ("shear_wave", "sound_wave", "square_droplet", "oscillating_droplet", "kh_jet", "poiseuille", "hydrostatic", "wall_drop")
-"""The scenes: the one registry. Each has its IC module here (make, DEFAULT_N), its analysis in
-analysis/ and its benchmark definition in benchmarks/scenes/; `python -m ics`, `python -m analysis`
-and `python -m benchmarks` all take their scene list from this tuple (tests/test_scene_registry.py)."""
-
-
-def scene_module(name):
-    """Return the module of IC scene `name`, or raise ValueError listing the known ones."""
-    if name not in SCENES:
-        raise ValueError(f"unknown IC scene {name!r}; known: {', '.join(SCENES)}")
-    return importlib.import_module(f"{__name__}.{name}")

@@ -3,7 +3,8 @@
 import argparse
 import sys
 
-from . import SCENES, scene_module
+from benchmarks.scenes import SCENES, scene_module
+
 from .gizmo_hdf5 import write_particles
 from .kernels import DEFAULT_KERNEL, SUPPORT_OVER_H
 

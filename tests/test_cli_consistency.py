@@ -17,7 +17,7 @@ import analysis.__main__ as analysis_cli
 import benchmarks.__main__ as benchmarks_cli
 import ics.__main__ as ics_cli
 from ics.gizmo_hdf5 import write_ic, write_particles
-from ics import sound_wave
+from benchmarks.scenes import sound_wave
 from tests.cbuild import CONFIG_DIR, REPO, build_exec, mpirun
 from tests.engine_run import params_text
 
@@ -165,7 +165,7 @@ def test_analysis_errors_are_messages_not_tracebacks(tmp_path, capsys, scene):
 
 
 def test_droplet_scenes_dispatch_with_run_defaults(tmp_path):
-    """The droplet scenes reach analysis.droplet with sigma, densities and dims of the run."""
+    """The droplet scenes reach their analyses with sigma, densities and dims of the run."""
     run = tmp_path / "run"
     (run / "output").mkdir(parents=True)
     pos = np.zeros((4, 3))

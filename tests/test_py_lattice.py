@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ics import shear_wave
+from benchmarks.scenes import shear_wave
 from ics.kernels import support_over_h
 from ics.lattice import lattice
 

@@ -3,8 +3,7 @@
 import numpy as np
 import pytest
 
-from analysis import shear_wave
-from ics import shear_wave as ic
+from benchmarks.scenes import shear_wave
 from ics.gizmo_hdf5 import write_ic
 
 
@@ -12,7 +11,7 @@ def write_decaying_wave(outdir, rate, times, noise=0.0, seed=0):
     """Write snapshot_NNN.hdf5 of u_x = U exp(-rate t) (1 + noise_t) sin(k y), shuffled order."""
     outdir.mkdir(exist_ok=True)
     rng = np.random.default_rng(seed)
-    p = ic.make(16, 2, 1.5, 7)
+    p = shear_wave.make(16, 2, 1.5, 7)
     order = rng.permutation(p.n)
     for i, t in enumerate(times):
         vel = p.vel * np.exp(-rate * t) * (1 + noise * rng.normal())
@@ -31,7 +30,7 @@ def test_recovers_known_rate(tmp_path):
     write_decaying_wave(tmp_path / "out", 0.4, times)
     t, amps = shear_wave.amplitude_history(tmp_path / "out")
     assert np.allclose(t, times, rtol=0, atol=1e-15)
-    assert np.allclose(amps, ic.AMPLITUDE * np.exp(-0.4 * times), rtol=1e-12)
+    assert np.allclose(amps, shear_wave.AMPLITUDE * np.exp(-0.4 * times), rtol=1e-12)
     assert shear_wave.fit_decay_rate(t, amps) == pytest.approx(0.4, rel=1e-10)
 
 
@@ -49,6 +48,6 @@ def test_analyse_reports_theory(tmp_path):
     """decay_rate_theory = (mu / rho0) (2 pi / L)**2; rel error of a theory-rate wave ~ 0."""
     theory = 0.01 * (2 * np.pi) ** 2
     write_decaying_wave(tmp_path / "out", theory, np.linspace(0, 1, 5))
-    result = shear_wave.analyse(tmp_path / "out", mu=0.01, rho0=1.0)
+    result = shear_wave.measure(tmp_path / "out", mu=0.01, rho0=1.0)
     assert result["decay_rate_theory"] == pytest.approx(0.394784176, rel=1e-9)
     assert abs(result["decay_rate_rel_error"]) < 1e-10

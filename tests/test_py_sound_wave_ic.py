@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ics import sound_wave
+from benchmarks.scenes import sound_wave
 
 
 def row_density(x, mass_per_row_cell):

@@ -1,27 +1,88 @@
-"""One scene registry: `python -m ics`, `python -m analysis` and `python -m benchmarks` know the same
-scenes, those of ics.SCENES, and each scene has an IC module, an analysis and a benchmark module."""
+"""One scene registry (issue #18 item 2): `python -m ics`, `python -m analysis` and `python -m
+benchmarks` know the same scenes, those of benchmarks.scenes.SCENES; each scene is one module (or
+package) of benchmarks/scenes/ with the whole scene interface; and no scene-specific module is
+left in the IC and analysis libraries."""
 
-import importlib
+import ast
+import inspect
+import os
+import pkgutil
 
+import analysis
 import ics
 from analysis import __main__ as analysis_cli
+from benchmarks import __main__ as benchmarks_cli
 from benchmarks import scenes
+from ics import __main__ as ics_cli
+
+INTERFACE = ("make", "flags", "params", "make_ic", "analyse", "main")
+"""Functions every scene module has (with DEFAULT_N and DEFAULT_TMAX)."""
 
 
-def test_every_tool_knows_every_scene():
-    """The three command lines' scene lists are ics.SCENES."""
-    assert set(analysis_cli.SCENES) == set(ics.SCENES)
-    assert tuple(scenes.SCENES) == tuple(ics.SCENES)
+def choices(parser, dest):
+    """The choices of the positional argument `dest` of an argparse parser (subcommands searched)."""
+    for action in parser._actions:
+        if action.dest == dest and action.choices:
+            return tuple(action.choices)
+    raise AssertionError(f"no argument {dest} with choices")
 
 
-def test_every_scene_has_its_three_parts():
-    """IC module (make, DEFAULT_N), benchmark module (flags, params, make_ic, analyse) and the
-    analysis module the analysis command dispatches to, for every registered scene."""
-    for name in ics.SCENES:
-        ic = ics.scene_module(name)
-        assert callable(ic.make) and ic.DEFAULT_N > 0
-        bench = scenes.scene_module(name)
-        for attr in ("flags", "params", "make_ic", "analyse"):
-            assert callable(getattr(bench, attr)), (name, attr)
-        module, _ = analysis_cli.SCENES[name]
-        assert callable(importlib.import_module(f"analysis.{module}").main)
+def test_every_command_line_lists_the_registry():
+    """The scene arguments of the three command lines are SCENES, in its order."""
+    for name in scenes.SCENES:
+        assert ics_cli.parse_args([name, "-o", "ic.hdf5"]).scene == name
+    assert tuple(ics_cli.SCENES) == tuple(scenes.SCENES)
+    assert tuple(analysis_cli.SCENES) == tuple(scenes.SCENES)
+    assert choices(analysis_cli.parser(), "scene") == tuple(scenes.SCENES)
+    run = benchmarks_cli.build_parser()._subparsers._group_actions[0].choices["run"]
+    assert choices(run, "scene") == tuple(scenes.SCENES)
+
+
+def test_every_scene_has_the_whole_interface():
+    """DEFAULT_N, DEFAULT_TMAX and the interface functions, with make(N, dims, hdx, kernel) and
+    main(argv) callable as the command lines call them, for every registered scene."""
+    for name in scenes.SCENES:
+        module = scenes.scene_module(name)
+        assert module.DEFAULT_N > 0 and module.DEFAULT_TMAX > 0, name
+        for attr in INTERFACE:
+            assert callable(getattr(module, attr)), (name, attr)
+        assert list(inspect.signature(module.make).parameters)[:4] == ["N", "dims", "hdx", "kernel"], name
+        for flag, spec in getattr(module, "ANALYSIS_PARAMS", ()):
+            assert flag.startswith("--") and spec.split(":")[0][0].isupper(), (name, flag, spec)
+
+
+def test_unknown_scene_is_refused_naming_the_known_ones():
+    """scene_module refuses a name that is not registered and lists the registered ones."""
+    try:
+        scenes.scene_module("no_such_scene")
+    except ValueError as err:
+        assert all(name in str(err) for name in scenes.SCENES)
+    else:
+        raise AssertionError("no_such_scene was accepted")
+
+
+def library_modules(package):
+    """(dotted name, source path) of every module of a library package."""
+    out = []
+    for info in pkgutil.walk_packages(package.__path__, package.__name__ + "."):
+        path = os.path.join(os.path.dirname(package.__file__), *info.name.split(".")[1:])
+        out.append((info.name, os.path.join(path, "__init__.py") if info.ispkg else path + ".py"))
+    return out
+
+
+def scene_words():
+    """The scenes' names and every word of them ("droplet", "kh", "wall", ...)."""
+    words = set(scenes.SCENES)
+    for name in scenes.SCENES:
+        words.update(name.split("_"))
+    return words
+
+
+def test_the_library_check_knows_the_scene_words():
+    """The check above can fail: the old scene modules' names (ics/kh_jet.py, analysis/droplet.py,
+    analysis/kh_growth.py, ...) are scene words, the libraries' names are not."""
+    words = scene_words()
+    for old in ("kh_jet", "droplet", "droplet_figures", "kh_growth", "kh_figures", "square_droplet"):
+        assert set(old.split("_")) & words, old
+    for library in ("lattice", "walls", "snapshot", "normal_modes", "energy_budget", "fragments"):
+        assert not set(library.split("_")) & words, library

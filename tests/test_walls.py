@@ -10,7 +10,7 @@ import h5py
 import numpy as np
 import pytest
 
-from ics import poiseuille
+from benchmarks.scenes import poiseuille
 from ics.gizmo_hdf5 import write_ic, write_particles
 from tests.cbuild import mpirun
 from tests.engine_run import binary, params_text, read_sorted
@@ -237,10 +237,8 @@ def test_hydrostatic_tank_pressure_against_exact_profile(tmp_path, method, bound
     error against the exact hydrostatic profile of the Tait EOS, relative to the pressure
     difference (measured: MFM 1.2 %, SPH 2.7 %; at N = 32 0.50 % and 1.0 %), and both phases'
     largest speeds under 0.5 % of sqrt(g depth) (measured 0.1-0.2 %)."""
-    from analysis import hydrostatic as analysis
     from benchmarks.runner import make_setup
     from benchmarks.scenes import hydrostatic as scene
-    from ics import hydrostatic as tank
 
     setup = make_setup("hydrostatic", method, N=16, dims=2, run_dir=str(tmp_path), tmax=1.0)
     write_particles(tmp_path / "ic.hdf5", scene.make_ic(setup))
@@ -250,7 +248,7 @@ def test_hydrostatic_tank_pressure_against_exact_profile(tmp_path, method, bound
     (tmp_path / "params.txt").write_text("".join(f"{k} {v}\n" for k, v in tags.items()))
     proc = mpirun(1, binary(CONFIGS[method]), tmp_path / "params.txt", timeout=600)
     assert proc.returncode == 0, proc.stderr
-    m = analysis.analyse(str(tmp_path / "out"))
+    m = scene.measure(str(tmp_path / "out"))
     print(f"{method}: pressure error {m['pressure_profile_error']:.4f}, speeds {m['max_speed_liquid_rel']:.2e} "
           f"(liquid) {m['max_speed_gas_rel']:.2e} (gas) of sqrt(g depth)")
     assert m["pressure_profile_error"] < bound
@@ -258,9 +256,9 @@ def test_hydrostatic_tank_pressure_against_exact_profile(tmp_path, method, bound
 
 
 def test_exact_hydrostatic_profile_against_numerical_integration():
-    """ics.hydrostatic.pressure (closed form per phase) against RK4 of dp/dh = -rho(p) g from the
+    """benchmarks.scenes.hydrostatic.pressure (closed form per phase) against RK4 of dp/dh = -rho(p) g from the
     top down, with the phase switching at the liquid surface: to 1e-10 of the pressure difference."""
-    from ics import hydrostatic as tank
+    from benchmarks.scenes import hydrostatic as tank
 
     n = 4000
     dh = tank.FLUID_HEIGHT / n
@@ -378,7 +376,6 @@ def test_drop_on_a_wall_keeps_the_neutral_angle(tmp_path, method):
     within 10 degrees of 90 (measured from the fitted circle: MFM 82.3, SPH 81.5; walls left out of
     the colour sums let it spread to 77.7 by t = 1 at N = 32), its Laplace jump within 12 % of
     sigma / R (measured -5.7 %, -7.2 %), and spurious speeds under 1.5 % of sigma / mu."""
-    from analysis import wall_drop as analysis
     from benchmarks.runner import make_setup
     from benchmarks.scenes import wall_drop as scene
 
@@ -390,7 +387,7 @@ def test_drop_on_a_wall_keeps_the_neutral_angle(tmp_path, method):
     (tmp_path / "params.txt").write_text("".join(f"{k} {v}\n" for k, v in tags.items()))
     proc = mpirun(1, binary(f"st_{method}2d_walls"), tmp_path / "params.txt", timeout=600)
     assert proc.returncode == 0, proc.stderr
-    m = analysis.analyse(str(tmp_path / "out"), scene.SIGMA, scene.DYNAMIC_VISCOSITY)
+    m = scene.measure(str(tmp_path / "out"), scene.SIGMA, scene.DYNAMIC_VISCOSITY)
     print(f"{method}: contact angle {m['contact_angle']:.1f}, Laplace jump {m['pressure_jump_rel_error']:+.3f}, "
           f"speed {m['max_speed_capillary']:.2e} sigma/mu")
     assert abs(m["contact_angle_error_deg"]) < 10.0

@@ -1,16 +1,112 @@
-"""Hydrostatic tank: liquid under gas at rest in a closed tank with gravity (2D, code units): the
-pressure profile against the exact one of the Tait EOS, and the spurious speeds (docs/walls.md)."""
+"""Hydrostatic tank: liquid under gas at rest in a closed tank with gravity (2D, code units;
+BOX_BND_PARTICLES, GRAVITY_UNIFORM): the pressure profile against the exact one of the Tait EOS,
+and the spurious speeds (docs/walls.md).
 
-from analysis import hydrostatic as analysis
-from ics import hydrostatic as ic
+The tank is FLUID_HEIGHT high inside its walls, the liquid LIQUID_DEPTH deep. Each phase follows
+its Tait EOS p = p0 + B [(rho/rho0)^gamma - 1] (src/eos.h) and the exact hydrostatic balance
+dp/dy = -rho(p) g, integrated from p = p0 at the top of the gas and continuous across the liquid
+surface (`pressure`); the particles start in that state (masses m = rho(y) / omega). N is the
+number of particle rows between the bottom and the top wall.
 
-DEFAULT_N = ic.DEFAULT_N
+Analysis: python -m analysis hydrostatic RUN_DIR  (prints JSON). pressure_profile_error is the RMS
+of p - p_exact(y) over the fluid particles of the last snapshot, relative to the hydrostatic
+pressure difference p_exact(bottom) - p_exact(top), y from the bottom wall surface found in the
+first snapshot. The spurious speeds are the largest |u| of each phase in the last snapshot, also
+relative to sqrt(g depth).
+"""
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from analysis.snapshot import list_snapshots, read_snapshot
+from analysis.walls import wall_surfaces
+from ics.walls import lattice_particles, walled_hex_box
+
+FLUID_HEIGHT = 1.0
+"""Height of the fluid column, bottom wall surface to top wall surface (length)."""
+LIQUID_DEPTH = 0.5
+"""Depth of the liquid (length)."""
+GRAVITY = 1.0
+"""g, pointing down (-y) (length / time**2)."""
+RHO = (1.0, 0.1)
+"""Reference densities rho0 of liquid (phase 0) and gas (phase 1) (mass / length**2)."""
+SOUND_SPEED = (10.0, 10.0)
+"""Artificial sound speeds a of liquid and gas (length / time): 10 sqrt(g H)."""
+GAMMA = (7.0, 1.0)
+"""Polytropic exponents of liquid and gas."""
+P0 = 1.0
+"""Background pressure p0: the pressure at the top of the gas (pressure)."""
+DYNAMIC_VISCOSITY = (0.01, 0.001)
+"""mu of liquid and gas: the same kinematic viscosity 0.01 in both."""
+DEFAULT_N = 32
 """Default particle rows from the bottom to the top wall."""
 DEFAULT_TMAX = 5.0
 """Default end time: 50 sound crossings of the tank, 7 free-fall times sqrt(depth / g)."""
-DYNAMIC_VISCOSITY = (0.01, 0.001)
-"""mu of liquid and gas: the same kinematic viscosity 0.01 in both."""
 
+
+# ---------------------------------------------------------------- the exact state and the IC
+
+def shifted(phase, p):
+    """Return P = p - p0 + B = B (rho/rho0)^gamma of `phase` at pressure p."""
+    B = RHO[phase] * SOUND_SPEED[phase] ** 2 / GAMMA[phase]
+    return p - P0 + B
+
+
+def density(phase, p):
+    """Return rho(p) of the Tait EOS of `phase`."""
+    B = RHO[phase] * SOUND_SPEED[phase] ** 2 / GAMMA[phase]
+    return RHO[phase] * (shifted(phase, p) / B) ** (1.0 / GAMMA[phase])
+
+
+def _column(phase, p_top, depth):
+    """Pressure at `depth` below a point of pressure p_top in one phase: dP/dz = g rho0 (P/B)^(1/gamma)."""
+    rho0, gamma = RHO[phase], GAMMA[phase]
+    B = rho0 * SOUND_SPEED[phase] ** 2 / gamma
+    P_top = shifted(phase, p_top)
+    if gamma == 1.0:
+        P = P_top * np.exp(GRAVITY * rho0 * depth / B)
+    else:
+        e = 1.0 - 1.0 / gamma
+        P = (P_top**e + e * GRAVITY * rho0 * B ** (-1.0 / gamma) * depth) ** (1.0 / e)
+    return P - B + P0
+
+
+def pressure(h):
+    """Return the exact hydrostatic pressure at height h above the bottom wall surface (array)."""
+    h = np.asarray(h, dtype=float)
+    p_surface = _column(1, P0, FLUID_HEIGHT - LIQUID_DEPTH)
+    gas = _column(1, P0, np.clip(FLUID_HEIGHT - h, 0.0, None))
+    liquid = _column(0, p_surface, np.clip(LIQUID_DEPTH - h, 0.0, None))
+    return np.where(h >= LIQUID_DEPTH, gas, liquid)
+
+
+def tank_geometry(N, hdx, kernel):
+    """Return (pos, wall, geometry) of the tank's lattice."""
+    return walled_hex_box(N, None, FLUID_HEIGHT, hdx, kernel, wall_x=True)
+
+
+def make(N, dims, hdx, kernel):
+    """Return the tank `Particles`: liquid rows under gas rows, in hydrostatic balance, at rest."""
+    if dims != 2:
+        raise ValueError("hydrostatic: the tank is 2D (dims = 2)")
+    if int(round(N * LIQUID_DEPTH / FLUID_HEIGHT)) != N * LIQUID_DEPTH / FLUID_HEIGHT:
+        raise ValueError(f"hydrostatic: N = {N} rows do not put the liquid surface between two rows; use an even N")
+    pos, wall, geom = tank_geometry(N, hdx, kernel)
+    p = lattice_particles(pos, wall, geom, 1.0, kernel)  # masses 1 / omega: then times rho(y)
+    fluid = wall == 0
+    h = pos[:, 1] - geom["y_lo"]
+    p.phase[fluid & (h > LIQUID_DEPTH)] = 1
+    rho = np.where(p.phase == 0, density(0, pressure(h)), density(1, pressure(h)))
+    p.mass[fluid] *= rho[fluid]
+    p.mass[~fluid] *= RHO[0]
+    p.geometry = geom
+    return p
+
+
+# ---------------------------------------------------------------- the run
 
 def flags(setup):
     """Config.sh flags: viscosity, the body force and wall particles."""
@@ -19,7 +115,7 @@ def flags(setup):
 
 def params(setup):
     """Parameter-file tags of the tank."""
-    geom = ic.tank_geometry(setup.N, setup.hdx, setup.kernel)[2]
+    geom = tank_geometry(setup.N, setup.hdx, setup.kernel)[2]
     return {
         "TimeBegin": 0.0,
         "TimeMax": setup.tmax,
@@ -29,22 +125,57 @@ def params(setup):
         "MinSizeTimestep": 0.0,
         "BoxSize": geom["box_size"],
         "DesNumNgb": 0,
-        "BackgroundPressure": ic.P0,
-        "PhaseReferenceDensity": list(ic.RHO),
-        "PhaseSoundSpeed": list(ic.SOUND_SPEED),
-        "PhasePolytropicIndex": list(ic.GAMMA),
+        "BackgroundPressure": P0,
+        "PhaseReferenceDensity": list(RHO),
+        "PhaseSoundSpeed": list(SOUND_SPEED),
+        "PhasePolytropicIndex": list(GAMMA),
         "PhaseDynamicViscosity": list(DYNAMIC_VISCOSITY),
         "GravityAcceleration_X": 0.0,
-        "GravityAcceleration_Y": -ic.GRAVITY,
+        "GravityAcceleration_Y": -GRAVITY,
         "GravityAcceleration_Z": 0.0,
     }
 
 
 def make_ic(setup):
-    """The tank of ics.hydrostatic."""
-    return ic.make(setup.N, setup.dims, setup.hdx, setup.kernel)
+    """The tank of make()."""
+    return make(setup.N, setup.dims, setup.hdx, setup.kernel)
 
 
 def analyse(outdir, setup):
     """pressure_profile_error (all, liquid, gas) and the largest speed of each phase."""
-    return analysis.analyse(outdir)
+    return measure(outdir)
+
+
+# ---------------------------------------------------------------- analysis
+
+def measure(outdir):
+    """Return pressure_profile_error (per phase too) and the largest speeds of liquid and gas."""
+    paths = list_snapshots(outdir)
+    if len(paths) < 2:
+        raise ValueError(f"{outdir}: need at least 2 snapshots, found {len(paths)}")
+    y0 = wall_surfaces(read_snapshot(paths[0]), "hydrostatic")[0]
+    last = read_snapshot(paths[-1])
+    fluid = last["WallFlag"] == 0
+    h = last["Coordinates"][:, 1] - y0
+    exact = pressure(h)
+    scale = float(pressure(0.0) - pressure(FLUID_HEIGHT))
+    err = last["Pressure"] - exact
+    speed = np.sqrt((last["Velocities"] ** 2).sum(axis=1))
+    free = np.sqrt(GRAVITY * LIQUID_DEPTH)
+    out = {"pressure_profile_error": float(np.sqrt((err[fluid] ** 2).mean()) / scale), "time": last["time"],
+           "pressure_difference": scale}
+    for phase, name in ((0, "liquid"), (1, "gas")):
+        sel = fluid & (last["CompositionType"] == phase)
+        out[f"pressure_profile_error_{name}"] = float(np.sqrt((err[sel] ** 2).mean()) / scale)
+        out[f"max_speed_{name}"] = float(speed[sel].max())
+        out[f"max_speed_{name}_rel"] = float(speed[sel].max() / free)
+    return out
+
+
+def main(argv=None):
+    """Print the hydrostatic-tank metrics of OUTDIR as JSON."""
+    parser = argparse.ArgumentParser(prog="python -m analysis hydrostatic")
+    parser.add_argument("outdir", help="run OutputDir holding snapshot_NNN.hdf5")
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    print(json.dumps(measure(args.outdir), indent=2))
+    return 0

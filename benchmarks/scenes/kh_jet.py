@@ -299,3 +299,9 @@ def compare_tables(runs):
     if convergence:
         tables.append(convergence)
     return tables
+
+
+make = ic.make
+"""The IC `python -m ics kh_jet` writes (ics.kh_jet.make)."""
+main = analysis.main
+"""python -m analysis kh_jet RUN_DIR [options] (analysis.kh_jet.main)."""

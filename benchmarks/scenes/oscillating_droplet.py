@@ -247,3 +247,17 @@ def compare_figures(runs, fig_dir):
     path = fig_oscillation_compare([(label, m) for label, _, m in runs],
                                    os.path.join(fig_dir, "oscillation_signals.png"))
     return [("Oscillating drop: semi-axis signal and its damped-cosine fit per run", path)]
+
+
+make = ic.make
+"""The IC `python -m ics oscillating_droplet` writes (ics.oscillating_droplet.make)."""
+ANALYSIS_PARAMS = (("--sigma", "SurfaceTensionCoeff"), ("--rho-drop", "PhaseReferenceDensity"),
+                   ("--rho-outer", "PhaseReferenceDensity:1"))
+"""Options of `python -m analysis oscillating_droplet` that default to the run's params.txt."""
+ANALYSIS_DIMS_FROM_SNAPSHOT = True
+"""Its --dims defaults to the snapshots' Spatial_Dimension."""
+
+
+def main(argv=None):
+    """python -m analysis oscillating_droplet RUN_DIR [options]: analysis.droplet's oscillating case."""
+    return analysis.main(["oscillating"] + list(sys.argv[1:] if argv is None else argv))

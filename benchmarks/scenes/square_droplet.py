@@ -12,6 +12,7 @@ Options read from the setup when present (benchmarks.spec.RunSpec carries them):
 """
 
 import os
+import sys
 
 from analysis import droplet as analysis
 from analysis.droplet_figures import fig1_square_droplet
@@ -90,3 +91,15 @@ def compare_figures(runs, fig_dir):
     path = fig1_square_droplet([(label, outdir) for label, outdir, _ in runs],
                                os.path.join(fig_dir, "fig1_square_droplet.png"), dims=dims)
     return [("Fig. 1: the square droplet at t = 0 and at the end, particles by phase", path)]
+
+make = ic.make
+"""The IC `python -m ics square_droplet` writes (ics.square_droplet.make)."""
+ANALYSIS_PARAMS = (("--sigma", "SurfaceTensionCoeff"),)
+"""Options of `python -m analysis square_droplet` that default to the run's params.txt (option, tag)."""
+ANALYSIS_DIMS_FROM_SNAPSHOT = True
+"""Its --dims defaults to the snapshots' Spatial_Dimension."""
+
+
+def main(argv=None):
+    """python -m analysis square_droplet RUN_DIR [options]: analysis.droplet's square case."""
+    return analysis.main(["square"] + list(sys.argv[1:] if argv is None else argv))
