@@ -140,6 +140,13 @@ def lamb_omega(n, dims, R, sigma, rho_i, rho_o=0.0):
     return math.sqrt(w2)
 
 
+def lamb_period(sigma, radius, rho_drop, rho_outer, dims, mode=2):
+    """Return Lamb's period 2 pi / omega_n of a drop's mode n with both densities (time), omega_n
+    of lamb_omega: 2D omega**2 = (n**3 - n) sigma / ((rho_d + rho_o) R**3), 3D
+    omega**2 = n (n-1)(n+1)(n+2) sigma / (((n+1) rho_d + n rho_o) R**3)."""
+    return float(2.0 * math.pi / lamb_omega(mode, dims, radius, sigma, rho_drop, rho_outer))
+
+
 def free_drop_damping(n, dims, R, nu):
     """Small-nu amplitude decay rate of a free drop's mode n (1/time): the dissipation of the
     potential flow over twice its energy, 2 n (n-1) nu / R**2 (2D), (n-1)(2n+1) nu / R**2 (3D)."""

@@ -76,8 +76,6 @@ import shlex
 import sys
 
 from analysis.blowup import read_conservation_quietly
-from analysis.droplet import analyse_oscillating
-from ics import oscillating_droplet as drop_ic
 
 from . import cli
 from .failure import describe, outputs_intact
@@ -85,6 +83,8 @@ from .paths import RESULTS_DIR, command_work_dir, portable_json
 from .provenance import git_revision, machine
 from .records import load_cached, save
 from .runner import run
+from .scenes.oscillating_droplet import ic as drop_ic
+from .scenes.oscillating_droplet.metrics import analyse_oscillating
 from .stability_checks import classify, kinetic_energy_growth, snapshot_checks
 from .stability_plan import (AXES, DROP_BASE, QUICK_DROP_BASE, QUICK_SOUND_BASE, SOUND_BASE, WALL_CAP_FACTOR,
                              WALL_CAP_MIN, ASSUMED_RATE, drop_constants, drop_mach, drop_period, plan, run_key)

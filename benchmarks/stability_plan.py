@@ -11,12 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analysis.droplet import lamb_period
-from ics import oscillating_droplet as drop_ic
+from analysis.normal_modes import lamb_period
 
 from . import timestep
 from .runner import make_setup
 from .scenes import sound_wave as sound_ic
+from .scenes.oscillating_droplet import ic as drop_ic
 from .spec import RunSpec
 DT_FLOOR_FACTOR = 1e-3
 """MinSizeTimestep = this times the estimated initial step: below it the step has collapsed."""

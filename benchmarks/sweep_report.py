@@ -44,7 +44,7 @@ def table(scene, entries):
 
 def figure(scene, entries, out_dir, dims):
     """Draw the sweep's figure (Fig. 2 or Fig. 1) into out_dir; return its path (None if no run)."""
-    from analysis import droplet_figures
+    from .scenes.square_droplet.figures import fig1_square_droplet
 
     done = [e for e in entries if not e.get("error")]
     if not done:
@@ -52,12 +52,12 @@ def figure(scene, entries, out_dir, dims):
     if scene == "oscillating_droplet":
         return _drop_figures(done, out_dir, dims)
     panels = [(e["label"], e["output_dir"]) for e in done]
-    return droplet_figures.fig1_square_droplet(panels, os.path.join(out_dir, "fig1_square_droplet.png"), dims=dims)
+    return fig1_square_droplet(panels, os.path.join(out_dir, "fig1_square_droplet.png"), dims=dims)
 
 
 def _drop_figures(done, out_dir, dims):
     """Fig. 2 per density ratio of the oscillating-drop entries; return the (last) figure's path."""
-    from analysis import droplet_figures
+    from .scenes.oscillating_droplet import figures as droplet_figures
 
     module = scene_module("oscillating_droplet")
     if any("density_ratio" in e.get("options", {}) for e in done) or len({e.get("sigma") for e in done}) == 1:

@@ -20,7 +20,7 @@ phi by the arc length (d_l/2) phi on the jet surface, a dimensionally consistent
 A = 0.01 U_g, lambda_k = 2**k L/4 for k = 0, 1, 2 (eq. (27)); u_z = 0.
 
 Masses: m = rho0 dx**d / (omega dx**d), omega the kernel sum of the infinite lattice at
-the reference h/dx = CALIBRATION_HDX (ics.square_droplet.lattice_kernel_sum), so the
+the reference h/dx = CALIBRATION_HDX (ics.lattice.lattice_kernel_sum), so the
 number-density estimate gives each phase its rho0 (p = p0) on the lattice at h/dx = 1.5;
 the masses do not depend on the run's h/dx, so ICs at other h/dx differ only in
 SmoothingLength. In 3D the liquid starts at the density of its Laplace pressure
@@ -33,7 +33,7 @@ from .gizmo_hdf5 import SI_UNITS
 from .kernels import support_radius
 from .lattice import lattice_positions
 from .particles import Particles
-from .square_droplet import lattice_kernel_sum
+from .lattice import lattice_kernel_sum
 
 UNITS = SI_UNITS
 """The scene's unit system: metres, kilograms, seconds."""

@@ -1,8 +1,9 @@
-"""Cartesian lattice of particles in a periodic box."""
+"""Cartesian and hexagonal lattices of particles in a periodic box, and the masses that put the
+kernel-summed density of a lattice at its reference value."""
 
 import numpy as np
 
-from .kernels import kernel_value, support_radius
+from .kernels import NORMALISATION, kernel_value, support_over_h, support_radius
 from .particles import Particles
 
 
@@ -88,3 +89,49 @@ def hexagonal_lattice(n, box_size, rho, hdx, kernel):
     p = Particles(pos=pos, vel=np.zeros((count, 3)), mass=np.zeros(count), phase=np.zeros(count, dtype=np.int32),
                   H=np.full(count, support_radius(kernel, 2, hdx, dx)), box_size=float(box_size), dims=2)
     return calibrate_masses(p, rho, kernel)
+
+
+def kernel_shape(kernel, q):
+    """Return the dimensionless kernel shape w(q), q = r/H (zero for q >= 1).
+
+    The same polynomials as ics.kernels.shape, in the association the scenes' IC masses have
+    always been computed with (the two differ in the last bit for kernels 7 and 9; keeping this
+    form keeps every IC bitwise as committed runs and resumable runs wrote it)."""
+    q = np.asarray(q, dtype=float)
+    u = np.clip(1.0 - q, 0.0, None)
+    if kernel == 3:
+        return np.where(q < 0.5, 1.0 - 6.0 * q**2 + 6.0 * q**3, 2.0 * u**3)
+    if kernel == 6:
+        return u**4 * (1.0 + 4.0 * q)
+    if kernel == 7:
+        return u**6 * (1.0 + 6.0 * q + 35.0 / 3.0 * q**2)
+    if kernel == 9:
+        return u**8 * (1.0 + 8.0 * q + 25.0 * q**2 + 32.0 * q**3)
+    support_over_h(kernel, 2)  # raises the error naming the known kernels
+    raise ValueError(f"no shape for kernel {kernel!r}")
+
+
+def lattice_kernel_sum(dims, hdx, kernel):
+    """Return omega dx**dims = dx**dims sum_j W(x_j, H) over an infinite Cartesian lattice.
+
+    The sum includes the self term; H = gamma_K hdx dx. Dimensionless, 1 + O(eps).
+    """
+    H = support_over_h(kernel, dims) * hdx  # in units of dx
+    n = int(np.ceil(H))
+    axis = np.arange(-n, n + 1, dtype=float)
+    grids = np.meshgrid(*([axis] * dims), indexing="ij")
+    r = np.sqrt(sum(g**2 for g in grids))
+    return float(NORMALISATION[kernel][dims] / H**dims * np.sum(kernel_shape(kernel, r / H)))
+
+
+def phase_masses(phase, rho0, dx, dims, hdx, kernel, calibrate=True):
+    """Return per-particle masses rho0[phase] * dx**dims, divided by the lattice kernel sum if calibrate.
+
+    With m = rho0 / omega_lattice (omega the kernel sum of the infinite lattice, self included)
+    the number-density estimate rho = m omega of both methods gives exactly rho0, and the
+    pressure p0, on the initial lattice. With m = rho0 dx**d instead, SPH's zeroth-order error
+    (omega dx**d = 1 + eps) would start every phase off rho0 by eps; with equal B and gamma that
+    only shifts p, but with the oscillating drop's gamma = 7 / 1 it puts a spurious
+    (gamma_d - gamma_o) B eps jump across the interface."""
+    factor = lattice_kernel_sum(dims, hdx, kernel) if calibrate else 1.0
+    return np.asarray(rho0, dtype=float)[phase] * dx**dims / factor

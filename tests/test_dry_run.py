@@ -13,7 +13,7 @@ import pytest
 
 from ics.gizmo_hdf5 import write_ic
 from ics.kernels import support_radius
-from ics.square_droplet import lattice_kernel_sum
+from ics.lattice import lattice_kernel_sum
 from tests.cbuild import mpirun
 from tests.engine_run import binary, params_text
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from analysis import normal_modes as nm
-from ics import oscillating_droplet as ic
+from benchmarks.scenes.oscillating_droplet import ic
 
 R, SIGMA = 0.2, 10.0
 

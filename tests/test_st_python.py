@@ -7,9 +7,15 @@ import numpy as np
 import pytest
 
 import benchmarks.scenes as scenes
-from analysis import droplet
+from analysis import damped_fit, interface
+from analysis.normal_modes import lamb_period
+from analysis.params import read_params
 from benchmarks.runner import make_setup
-from ics import oscillating_droplet, square_droplet
+from benchmarks.scenes import oscillating_droplet as osc_scene
+from benchmarks.scenes.oscillating_droplet import ic as oscillating_droplet
+from benchmarks.scenes.oscillating_droplet.metrics import drop_theory
+from benchmarks.scenes.square_droplet import ic as square_droplet
+from ics import kernels, lattice
 from ics.kernels import support_radius
 
 
@@ -26,7 +32,7 @@ def periodic_kernel_sum(pos, i, H, box, dims, kernel=7):
     d = pos[:, :dims] - pos[i, :dims]
     d -= box * np.round(d / box)
     r = np.sqrt(np.sum(d**2, axis=1))
-    return square_droplet._KERNEL_NORM[kernel][dims] / H**dims * np.sum(square_droplet.kernel_shape(kernel, r / H))
+    return kernels.NORMALISATION[kernel][dims] / H**dims * np.sum(lattice.kernel_shape(kernel, r / H))
 
 
 def test_square_ic_geometry_and_calibrated_masses():
@@ -40,7 +46,7 @@ def test_square_ic_geometry_and_calibrated_masses():
         assert p.mass[i] * periodic_kernel_sum(p.pos, i, H, 2.0, 2) == pytest.approx(1.0, rel=1e-12)
     plain = square_droplet.make(60, 2, 1.5, 7, calibrate=False)
     assert plain.mass[0] == pytest.approx((2.0 / 60) ** 2, rel=1e-14)
-    assert square_droplet.lattice_kernel_sum(2, 1.5, 7) == pytest.approx(1.0015767, abs=1e-6)
+    assert lattice.lattice_kernel_sum(2, 1.5, 7) == pytest.approx(1.0015767, abs=1e-6)
 
 
 def test_square_ic_3d_cube():
@@ -69,17 +75,17 @@ def test_oscillating_ic():
     assert B[0] == pytest.approx(B[1], rel=3e-3)
     rho_d = oscillating_droplet.tait_density(100.0 + 2.0 / 0.2, 0)
     assert B[0] * ((rho_d / 1.0) ** 7 - 1.0) == pytest.approx(10.0, rel=1e-12)
-    omega = square_droplet.lattice_kernel_sum(2, 1.5, 7)
+    omega = lattice.lattice_kernel_sum(2, 1.5, 7)
     assert p.mass[drop][0] * omega == pytest.approx(rho_d * (1.0 / 60) ** 2, rel=1e-12)
     assert p.mass[~drop][0] * omega == pytest.approx(0.001 * (1.0 / 60) ** 2, rel=1e-12)
 
 
 def test_lamb_periods():
     """Lamb's 2D n = 2 period with both densities, its rho_o -> 0 limit (paper eq. 21), and 3D."""
-    assert droplet.lamb_period(1.0, 0.2, 1.0, 0.0, 2) == pytest.approx(0.22943, abs=1e-5)
-    assert droplet.lamb_period(1.0, 0.2, 1.0, 0.001, 2) == pytest.approx(
+    assert lamb_period(1.0, 0.2, 1.0, 0.0, 2) == pytest.approx(0.22943, abs=1e-5)
+    assert lamb_period(1.0, 0.2, 1.0, 0.001, 2) == pytest.approx(
         2 * np.pi * np.sqrt(1.001 * 0.008 / 6), rel=1e-12)
-    assert droplet.lamb_period(1.0, 0.2, 1.0, 0.001, 3) == pytest.approx(
+    assert lamb_period(1.0, 0.2, 1.0, 0.001, 3) == pytest.approx(
         2 * np.pi * np.sqrt((3 * 1.0 + 2 * 0.001) * 0.008 / 24), rel=1e-12)
 
 
@@ -112,7 +118,7 @@ def test_damped_fit_recovers_a_known_signal():
     t = np.linspace(0, 0.6, 120)
     s = 1e-4 + 2e-4 * t + 3e-3 * np.exp(-3.5 * t) * np.cos(2 * np.pi * t / 0.23 - 0.4)
     s += 3e-5 * rng.standard_normal(t.size)
-    fit = droplet.fit_damped_oscillation(t, s, 0.25)
+    fit = damped_fit.fit_damped_oscillation(t, s, 0.25)
     assert fit["period"] == pytest.approx(0.23, rel=2e-3)
     assert fit["damping"] == pytest.approx(3.5, rel=3e-2)
 
@@ -123,7 +129,7 @@ def test_fit_windows_agree_on_a_single_mode_and_the_cli_reads_metrics(tmp_path, 
     T = 0.07
     t = np.linspace(0, 5 * T, 201)
     s = 2e-5 + 1e-4 * t + 9e-4 * np.exp(-5.0 * t) * np.cos(2 * np.pi * t / (1.02 * T) + 0.3)
-    rows = droplet.fit_windows(t, s, T, [(0.25, 2.5), (0.25, 5), (1, 5), (2.5, 5)])
+    rows = damped_fit.fit_windows(t, s, T, [(0.25, 2.5), (0.25, 5), (1, 5), (2.5, 5)])
     for r in rows:
         assert r["period_rel_error"] == pytest.approx(0.02, abs=1e-6)
         assert r["damping"] == pytest.approx(5.0, rel=1e-4)
@@ -131,13 +137,13 @@ def test_fit_windows_agree_on_a_single_mode_and_the_cli_reads_metrics(tmp_path, 
     assert [r["samples"] for r in rows] == [91, 191, 161, 101]
     metrics = tmp_path / "metrics.json"
     metrics.write_text(json.dumps({"times": t.tolist(), "axes_signal": s.tolist(), "period_theory": T}))
-    assert droplet.main(["windows", str(metrics), "--windows", "0.25-2.5,2.5-5"]) == 0
+    assert osc_scene.main(["windows", str(metrics), "--windows", "0.25-2.5,2.5-5"]) == 0
     out = capsys.readouterr().out
     assert "| 0.25–2.5 | +2.00 % | 5.00 |" in out and "| 2.5–5 | +2.00 % | 5.00 |" in out
     with pytest.raises(SystemExit, match="'1-x' is not START-END"):
-        droplet.main(["windows", str(metrics), "--windows", "1-x"])
+        osc_scene.main(["windows", str(metrics), "--windows", "1-x"])
     with pytest.raises(SystemExit, match="window 4.9-5 .* holds 5 samples"):
-        droplet.main(["windows", str(metrics), "--windows", "4.9-5"])
+        osc_scene.main(["windows", str(metrics), "--windows", "4.9-5"])
 
 
 def synthetic_drop_snapshot(p_in, p_out, N=60):
@@ -153,10 +159,10 @@ def synthetic_drop_snapshot(p_in, p_out, N=60):
 def test_pressure_jump_and_radius_spread():
     """The jump between the two regions away from the interface; a square's spread ~0.1."""
     snap = synthetic_drop_snapshot(103.0, 100.0)
-    jump, n_in, n_out, margin = droplet.pressure_jump(snap, 2, 0.3385)
+    jump, n_in, n_out, margin = interface.pressure_jump(snap, 2, 0.3385)
     assert jump == pytest.approx(3.0) and n_in > 50 and margin == 1.5
-    assert 0.08 < droplet.radius_spread(snap, 2) < 0.12
-    assert droplet.equal_area_radius_of(snap, 2) == pytest.approx(0.6 / np.sqrt(np.pi), rel=1e-12)
+    assert 0.08 < interface.radius_spread(snap, 2) < 0.12
+    assert interface.equal_area_radius_of(snap, 2) == pytest.approx(0.6 / np.sqrt(np.pi), rel=1e-12)
 
 
 def test_scene_parameters():
@@ -175,7 +181,7 @@ def test_scene_parameters():
     o = obase.replace(options={"sigma": 4.0})
     assert osc.params(o)["TimeBetSnapshot"] == pytest.approx(osc.theory_period(4.0, 2) / 40)
     assert osc.params(o)["PhaseSoundSpeed"] == [30.0, 359.0]
-    assert obase.tmax == pytest.approx(2.5 * droplet.lamb_period(1.0, 0.2, 1.0, 0.001, 2))
+    assert obase.tmax == pytest.approx(2.5 * lamb_period(1.0, 0.2, 1.0, 0.001, 2))
 
 
 def osc_flags(setup):
@@ -197,7 +203,7 @@ def test_sweep_plan():
     out, setups = sweep.plan(args)
     assert out == "/tmp/st_sweep_plan"
     assert [(s.method, s.sigma) for s in setups] == [("mfm", 1.0), ("mfm", 4.0), ("sph", 1.0), ("sph", 4.0)]
-    assert setups[1].tmax == pytest.approx(2.5 * droplet.lamb_period(4.0, 0.2, 1.0, 0.001, 2))
+    assert setups[1].tmax == pytest.approx(2.5 * lamb_period(4.0, 0.2, 1.0, 0.001, 2))
     assert len({s.run_dir for s in setups}) == 4
     assert "SPH_TRANSPORT_VELOCITY" not in osc_flags(setups[0])  # an SPH option only
     args = parser.parse_args(["sweep", "square_droplet", "--method", "sph", "--no-surface-tension"])
@@ -233,7 +239,7 @@ def test_density_ratio_constants_and_params():
     assert tags["PhaseDynamicViscosity"] == [0.05, 0.0005]
     p = osc.make_ic(s)
     rho = oscillating_droplet.initial_densities(10.0, 2, c)
-    omega = square_droplet.lattice_kernel_sum(2, 1.5, 7)
+    omega = lattice.lattice_kernel_sum(2, 1.5, 7)
     assert p.mass[p.phase == 1][0] * omega == pytest.approx(0.1 * (1.0 / 40) ** 2, rel=1e-12)
     radius, rho_d = oscillating_droplet.drop_measures(p, rho)
     assert radius == pytest.approx(oscillating_droplet.area_radius(40, 2), rel=1e-12)
@@ -242,7 +248,7 @@ def test_density_ratio_constants_and_params():
     assert "SPH_TRANSPORT_VELOCITY" not in osc.flags(s)
     assert "SPH_TRANSPORT_VELOCITY" in osc.flags(base.replace(options={"sigma": 10.0}))
     assert osc.default_tmax({"sigma": 10.0, "density_ratio": 10.0}, 2) == pytest.approx(
-        2.5 * droplet.lamb_period(10.0, 0.2, 1.0, 0.1, 2))
+        2.5 * lamb_period(10.0, 0.2, 1.0, 0.1, 2))
 
 
 def test_drop_theory_from_params(tmp_path):
@@ -255,9 +261,9 @@ def test_drop_theory_from_params(tmp_path):
     base = make_setup("oscillating_droplet", "mfm", N=40, run_dir=str(tmp_path))
     s = base.replace(options={"sigma": 10.0})
     write_params(tmp_path / "params.txt", osc.params(s))
-    params = droplet.read_params(tmp_path / "params.txt")
-    th = droplet.drop_theory(params, 10.0, 2, 0.2, oscillating_droplet.tait_density(150.0, 0))
-    assert th["period_lamb"] == pytest.approx(droplet.lamb_period(10.0, 0.2, 1.0, 0.001, 2), rel=1e-12)
+    params = read_params(tmp_path / "params.txt")
+    th = drop_theory(params, 10.0, 2, 0.2, oscillating_droplet.tait_density(150.0, 0))
+    assert th["period_lamb"] == pytest.approx(lamb_period(10.0, 0.2, 1.0, 0.001, 2), rel=1e-12)
     assert 1.03 < th["period_theory"] / th["period_lamb"] < 1.05
     assert 0.8 * 5.0 < th["damping_theory"] < 5.0
     assert osc.theory(s)["theory_radius"] == pytest.approx(oscillating_droplet.area_radius(40, 2), rel=1e-12)
@@ -267,7 +273,8 @@ def test_blown_up_run_is_marked_unstable_everywhere(tmp_path):
     """A synthetic drop run whose kinetic energy grows 50-fold after its first quarter: the
     shared classifier (analysis.blowup, the stability benchmark's) calls it unstable, the sweep's
     table shows it as unstable without a period, and the figure leaves it out of the curves."""
-    from analysis import blowup, droplet_figures
+    from analysis import blowup
+    from benchmarks.scenes.oscillating_droplet import figures as droplet_figures
     from benchmarks import stability_checks, sweep_report
 
     assert stability_checks.kinetic_energy_growth is blowup.kinetic_energy_growth  # one classifier
@@ -324,5 +331,5 @@ def test_shape_start_and_density_ratio_sweep_plan():
     assert out.endswith("sweep_density_ratio_2d_N80_shape0.05")
     assert [s.slug for s in setups] == ["mfm_sigma10_ratio1_shape0.05", "mfm_sigma10_ratio1000_shape0.05",
                                         "sph_sigma10_ratio1_shape0.05", "sph_sigma10_ratio1000_shape0.05"]
-    assert setups[0].tmax == pytest.approx(2.5 * droplet.lamb_period(10.0, 0.2, 1.0, 1.0, 2))
+    assert setups[0].tmax == pytest.approx(2.5 * lamb_period(10.0, 0.2, 1.0, 1.0, 2))
     assert "SPH_TRANSPORT_VELOCITY" not in osc_flags(setups[2]) and "SPH_TRANSPORT_VELOCITY" in osc_flags(setups[3])

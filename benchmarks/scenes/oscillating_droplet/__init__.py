@@ -1,6 +1,10 @@
 """Oscillating drop (paper III-B): period and damping of the n = 2 mode against the exact linear theory.
 
-Metrics (analysis.droplet.oscillation_metrics): period (damped-cosine fit of the semi-axis
+The scene's parts: ic.py (the lattice drop and its constants, `make`), metrics.py (the
+deformation signal, its fit, the theory), figures.py (Fig. 2, the signals), cli.py (`main`, the
+analysis command line); this module is its interface (flags, params, make_ic, analyse).
+
+Metrics (metrics.oscillation_metrics): period (damped-cosine fit of the semi-axis
 signal from FIT_START to PERIODS Lamb periods), period_theory (the exact linear normal mode of
 analysis.normal_modes: both fluids viscous and compressible at their Tait sound speeds, with the
 drop's mean density and area radius measured from the run's IC and the constants read from its
@@ -25,7 +29,7 @@ ratio 1) and the KH jet keep the paper's SPH.
 Options read from the setup when present (benchmarks.spec.RunSpec carries them):
   sigma (default SIGMA), surface_tension (default True), density_ratio (rho_d / rho_o; default
   the paper's 1000 with its constants), outer_sound_speed (default: equal B), viscosity_ratio
-  (default 100); see ics.oscillating_droplet.constants_for_ratio; shape_amplitude (default 0:
+  (default 100); see ic.constants_for_ratio; shape_amplitude (default 0:
   the paper's velocity start; eps > 0: at rest, deformed by eps cos 2 phi), sph_transport_velocity
   (1 / 0: force SPH_TRANSPORT_VELOCITY on or off whatever the ratio, to measure its range). The end time the runner
   fills in is PERIODS Lamb periods of sigma = 1; benchmarks.sweep sets it per sigma.
@@ -36,15 +40,23 @@ import sys
 from types import SimpleNamespace
 
 from analysis import blowup
-from analysis import droplet as analysis
-from analysis.droplet_figures import fig_oscillation
-from ics import oscillating_droplet as ic
+from analysis.normal_modes import lamb_period
+from analysis.params import read_params
+from benchmarks.scenes import capillary
+from benchmarks.scenes.capillary import surface_tension_on
 
-from . import capillary
-from .capillary import surface_tension_on
+from . import ic
+from .cli import main  # noqa: F401 - the scene interface: python -m analysis oscillating_droplet
+from .ic import DEFAULT_N, make  # noqa: F401 - the scene interface
+from .metrics import deformation_series, drop_theory, oscillation_metrics
 
-DEFAULT_N = ic.DEFAULT_N
-"""Default particles per side (14400 particles in 2D)."""
+ANALYSIS_PARAMS = (("--sigma", "SurfaceTensionCoeff"), ("--rho-drop", "PhaseReferenceDensity"),
+                   ("--rho-outer", "PhaseReferenceDensity:1"))
+"""Options of `python -m analysis oscillating_droplet` that default to the run's params.txt."""
+ANALYSIS_DIMS_FROM_SNAPSHOT = True
+"""Its --dims defaults to the snapshots' Spatial_Dimension."""
+ANALYSIS_COMMANDS = ("windows",)
+"""`python -m analysis oscillating_droplet windows METRICS_JSON` refits a finished run (cli.py)."""
 SIGMA = 1.0
 """Default surface tension coefficient (force / length)."""
 PERIODS = 2.5
@@ -62,7 +74,7 @@ TV_MIN_DENSITY_RATIO = 1000.0
 
 
 def constants_of(setup):
-    """Return the run's ics.oscillating_droplet.Constants (the paper's unless density_ratio,
+    """Return the run's ic.Constants (the paper's unless density_ratio,
     outer_sound_speed or viscosity_ratio are set)."""
     ratio = getattr(setup, "density_ratio", None)
     a_o = getattr(setup, "outer_sound_speed", None)
@@ -108,7 +120,7 @@ def sigma_of(setup):
 def theory_period(sigma, dims, constants=ic.DEFAULT_CONSTANTS):
     """Return Lamb's n = 2 period with both reference densities and R = 0.2 (the nominal one:
     snapshot cadence, run length, fit window)."""
-    return analysis.lamb_period(sigma, ic.RADIUS, constants.density[0], constants.density[1], dims)
+    return lamb_period(sigma, ic.RADIUS, constants.density[0], constants.density[1], dims)
 
 
 def end_time(sigma, dims, periods=PERIODS, constants=ic.DEFAULT_CONSTANTS):
@@ -154,24 +166,24 @@ def ic_sigma(setup):
 
 
 def make_ic(setup):
-    """The lattice drop of ics.oscillating_droplet, pressurised to the run's Laplace jump."""
+    """The lattice drop of ic.make, pressurised to the run's Laplace jump."""
     return ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=ic_sigma(setup), constants=constants_of(setup),
                    shape_amplitude=shape_amplitude_of(setup))
 
 
 def shape_amplitude_of(setup):
-    """The run's shape_amplitude option (0: the paper's velocity start; see ics.oscillating_droplet.make)."""
+    """The run's shape_amplitude option (0: the paper's velocity start; see ic.make)."""
     return float(getattr(setup, "shape_amplitude", None) or 0.0)
 
 
 def run_params(setup):
     """The run's parameters: its params.txt when the run folder has one, else the scene's."""
     path = os.path.join(setup.run_dir, "params.txt")
-    return analysis.read_params(path) if os.path.exists(path) else params(setup)
+    return read_params(path) if os.path.exists(path) else params(setup)
 
 
 def theory(setup, sigma=None):
-    """Return analysis.droplet.drop_theory for the run: the drop's area radius and mean density
+    """Return drop_theory (metrics.py) for the run: the drop's area radius and mean density
     measured from its IC (rebuilt: the IC builder is deterministic), the constants from its
     params.txt. sigma: another surface tension for the same IC construction (the figure's curve)."""
     sigma = sigma_of(setup) if sigma is None else sigma
@@ -180,7 +192,7 @@ def theory(setup, sigma=None):
     particles = ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=ic_sig, constants=c,
                         shape_amplitude=shape_amplitude_of(setup))
     radius, rho_drop = ic.drop_measures(particles, ic.initial_densities(ic_sig, setup.dims, c))
-    return analysis.drop_theory(run_params(setup), sigma, setup.dims, radius, rho_drop, nominal_radius=ic.RADIUS)
+    return drop_theory(run_params(setup), sigma, setup.dims, radius, rho_drop, nominal_radius=ic.RADIUS)
 
 
 def analyse_series(metrics, setup, verdict=None):
@@ -189,8 +201,8 @@ def analyse_series(metrics, setup, verdict=None):
     snapshots are gone. verdict: analysis.blowup's (the metrics' own unstable / ke_growth kept if None)."""
     sigma = sigma_of(setup)
     th = theory(setup)
-    result = analysis.oscillation_metrics(metrics["times"], metrics["axes_signal"], metrics["quarter_signal"], th,
-                                          t_fit_start=FIT_START * th["period_lamb"])
+    result = oscillation_metrics(metrics["times"], metrics["axes_signal"], metrics["quarter_signal"], th,
+                                 t_fit_start=FIT_START * th["period_lamb"])
     result["sigma"] = sigma
     result["density_ratio"] = constants_of(setup).density_ratio
     result["sph_transport_velocity"] = transport_velocity(setup)
@@ -228,7 +240,9 @@ reanalysis drops: period_lamb and period_theory replace them."""
 def analyse(outdir, setup):
     """The oscillating-drop metrics against the exact theory (analyse_series of the run's
     deformation series), the blow-up verdict from its conservation.txt, and the signal's figure."""
-    times, axes, quarter = analysis.deformation_series(outdir, setup.dims)
+    from .figures import fig_oscillation
+
+    times, axes, quarter = deformation_series(outdir, setup.dims)
     series = {"times": times.tolist(), "axes_signal": axes.tolist(), "quarter_signal": quarter.tolist()}
     result = analyse_series(series, setup, verdict=blowup.run_verdict(outdir))
     figure = os.path.join(setup.run_dir, "oscillation.png")
@@ -242,22 +256,8 @@ def analyse(outdir, setup):
 
 def compare_figures(runs, fig_dir):
     """Every run's semi-axis signal in one figure (runs: list of (label, outdir, metrics)); [(caption, path)]."""
-    from analysis.droplet_figures import fig_oscillation_compare
+    from .figures import fig_oscillation_compare
 
     path = fig_oscillation_compare([(label, m) for label, _, m in runs],
                                    os.path.join(fig_dir, "oscillation_signals.png"))
     return [("Oscillating drop: semi-axis signal and its damped-cosine fit per run", path)]
-
-
-make = ic.make
-"""The IC `python -m ics oscillating_droplet` writes (ics.oscillating_droplet.make)."""
-ANALYSIS_PARAMS = (("--sigma", "SurfaceTensionCoeff"), ("--rho-drop", "PhaseReferenceDensity"),
-                   ("--rho-outer", "PhaseReferenceDensity:1"))
-"""Options of `python -m analysis oscillating_droplet` that default to the run's params.txt."""
-ANALYSIS_DIMS_FROM_SNAPSHOT = True
-"""Its --dims defaults to the snapshots' Spatial_Dimension."""
-
-
-def main(argv=None):
-    """python -m analysis oscillating_droplet RUN_DIR [options]: analysis.droplet's oscillating case."""
-    return analysis.main(["oscillating"] + list(sys.argv[1:] if argv is None else argv))

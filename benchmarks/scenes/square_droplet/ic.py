@@ -11,21 +11,16 @@ The square sits on the lattice so that its edges fall midway between particle ro
 box centre, or half a spacing off it where the parities of N and l/dx ask for it; l/dx is
 rounded to a whole number of spacings.
 
-Masses: each phase's particles carry m = rho0 / omega_lattice, with omega_lattice the
-kernel sum sum_j W(x_i - x_j, H) of the infinite lattice (self included), so that the
-number-density estimate rho = m omega of both methods gives exactly rho0, and the
-pressure p0, on the initial lattice. With m = rho0 dx**d instead, SPH's zeroth-order
-error (omega dx**d = 1 + eps) would start both phases off rho0 by eps; with equal B
-and gamma that only shifts p, but with the oscillating drop's gamma = 7 / 1 it puts a
-spurious (gamma_d - gamma_o) B eps jump across the interface. `calibrate=False`
-gives the plain rho0 dx**d.
+Masses: each phase's particles carry m = rho0 / omega_lattice (ics.lattice.phase_masses), so
+that the kernel-summed density gives exactly rho0, and the pressure p0, on the initial lattice;
+`calibrate=False` gives the plain rho0 dx**d.
 """
 
 import numpy as np
 
-from .kernels import support_over_h, support_radius
-from .lattice import lattice_positions
-from .particles import Particles
+from ics.kernels import support_radius
+from ics.lattice import lattice_positions, phase_masses
+from ics.particles import Particles
 
 BOX_SIZE = 2.0
 """Box side L in 2D (length)."""
@@ -39,49 +34,6 @@ DROP_PHASE, AMBIENT_PHASE = 0, 1
 """CompositionType of the drop and of the fluid around it."""
 DEFAULT_N = 60
 """Default particles per side: the paper's 3600 particles in 2D."""
-
-_KERNEL_NORM = {
-    3: {2: 40.0 / (7.0 * np.pi), 3: 8.0 / np.pi},
-    6: {2: 7.0 / np.pi, 3: 21.0 / (2.0 * np.pi)},
-    7: {2: 9.0 / np.pi, 3: 495.0 / (32.0 * np.pi)},
-    9: {2: 78.0 / (7.0 * np.pi), 3: 1365.0 / (64.0 * np.pi)},
-}
-"""Normalisation C_d of W = C_d / H**d w(r/H), per kernel and dimension (docs/physics.md)."""
-
-
-def kernel_shape(kernel, q):
-    """Return the dimensionless kernel shape w(q), q = r/H (zero for q >= 1)."""
-    q = np.asarray(q, dtype=float)
-    u = np.clip(1.0 - q, 0.0, None)
-    if kernel == 3:
-        return np.where(q < 0.5, 1.0 - 6.0 * q**2 + 6.0 * q**3, 2.0 * u**3)
-    if kernel == 6:
-        return u**4 * (1.0 + 4.0 * q)
-    if kernel == 7:
-        return u**6 * (1.0 + 6.0 * q + 35.0 / 3.0 * q**2)
-    if kernel == 9:
-        return u**8 * (1.0 + 8.0 * q + 25.0 * q**2 + 32.0 * q**3)
-    support_over_h(kernel, 2)  # raises the error naming the known kernels
-    raise ValueError(f"no shape for kernel {kernel!r}")
-
-
-def lattice_kernel_sum(dims, hdx, kernel):
-    """Return omega dx**dims = dx**dims sum_j W(x_j, H) over an infinite Cartesian lattice.
-
-    The sum includes the self term; H = gamma_K hdx dx. Dimensionless, 1 + O(eps).
-    """
-    H = support_over_h(kernel, dims) * hdx  # in units of dx
-    n = int(np.ceil(H))
-    axis = np.arange(-n, n + 1, dtype=float)
-    grids = np.meshgrid(*([axis] * dims), indexing="ij")
-    r = np.sqrt(sum(g**2 for g in grids))
-    return float(_KERNEL_NORM[kernel][dims] / H**dims * np.sum(kernel_shape(kernel, r / H)))
-
-
-def phase_masses(phase, rho0, dx, dims, hdx, kernel, calibrate=True):
-    """Return per-particle masses rho0[phase] * dx**dims, divided by the lattice kernel sum if calibrate."""
-    factor = lattice_kernel_sum(dims, hdx, kernel) if calibrate else 1.0
-    return np.asarray(rho0, dtype=float)[phase] * dx**dims / factor
 
 
 def box_size(dims):

@@ -9,7 +9,7 @@ the n = 2 mode in the x-y plane):
     u_y = -U0 (y / r0) (1 - x**2 / (r0 r)) exp(-r / r0)
 with U0 = 1, r0 = 0.05.
 
-Masses (see ics.square_droplet): m = rho dx**d / omega_lattice per phase, so the kernel sum
+Masses (ics.lattice.phase_masses): m = rho dx**d / omega_lattice per phase, so the kernel sum
 gives rho exactly on the lattice. The drop starts at the density of its Laplace pressure,
 rho_d(p0 + (d-1) sigma / R) from the inverse Tait EOS, the outer fluid at rho_o (p0), so the
 drop does not first ring with the compression that the Laplace jump would otherwise impose.
@@ -19,10 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kernels import support_radius
-from .lattice import lattice_positions
-from .particles import Particles
-from .square_droplet import phase_masses
+from ics.kernels import support_radius
+from ics.lattice import lattice_positions, phase_masses
+from ics.particles import Particles
 
 BOX_SIZE = 1.0
 """Box side L (length)."""

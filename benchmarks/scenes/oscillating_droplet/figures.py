@@ -1,17 +1,14 @@
-"""Figures of the droplet cases, one function per figure (PNG files).
+"""Figures of the oscillating drop, one function per figure (PNG files).
 
-  fig1_square_droplet(panels, path)     paper Fig. 1: particles coloured by phase at t = 0 and
-                                        at equilibrium, one row per method
   fig2_period_vs_sigma(results, path)   paper Fig. 2: oscillation period against sigma for each
                                         method with Lamb's and the exact theory's curves, and the
                                         errors against both (runs that blew up marked, no period)
+  fig_density_ratio(runs, path)         period and damping errors against the density ratio
   fig_oscillation(times, signal, path)  one run's semi-axis signal and its fit (diagnostic)
   fig_oscillation_compare(runs, path)   several runs' signals, time in Lamb periods
 
-Command line:
-  python -m analysis.droplet_figures fig1 OUT.png LABEL:OUTDIR [LABEL:OUTDIR ...] [--dims 2]
-  python -m analysis.droplet_figures fig2 OUT.png SWEEP.json
-(SWEEP.json as written by `python -m benchmarks sweep`.)
+Command line: python -m benchmarks.scenes.oscillating_droplet.figures OUT.png SWEEP.json
+(Fig. 2 from SWEEP.json as written by `python -m benchmarks sweep oscillating_droplet`).
 """
 
 import argparse
@@ -24,54 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend choice)
 import numpy as np  # noqa: E402
 
-from .droplet import DROP_PHASE, lamb_period  # noqa: E402
-from .snapshot import list_snapshots, read_snapshot  # noqa: E402
-
-PHASE_COLOURS = ("tab:blue", "lightgrey")
-"""Colour of the drop phase and of the fluid around it."""
-
-
-def _plane(snap, dims):
-    """Return (x, y, phase) of the particles in the plane z = centre (3D: a one-spacing slab)."""
-    pos = snap["Coordinates"]
-    phase = snap["CompositionType"]
-    if dims == 2:
-        return pos[:, 0], pos[:, 1], phase
-    dx = float(np.mean(snap["Masses"] / snap["Density"])) ** (1.0 / 3.0)
-    zc = np.mean(pos[phase == DROP_PHASE, 2])
-    sel = np.abs(pos[:, 2] - zc) < 0.5 * dx
-    return pos[sel, 0], pos[sel, 1], phase[sel]
-
-
-def fig1_square_droplet(panels, path, dims=2, zoom=0.45):
-    """Draw paper Fig. 1 to `path`.
-
-    panels: list of (label, outdir); for each, the first snapshot and the last one are shown
-    side by side. zoom: half-width of the window about the box centre, as a fraction of BoxSize
-    (0.5 shows the whole box)."""
-    fig, axes = plt.subplots(len(panels), 2, figsize=(7.0, 3.4 * len(panels)), squeeze=False)
-    for row, (label, outdir) in enumerate(panels):
-        paths = list_snapshots(outdir)
-        for col, snap_path in enumerate((paths[0], paths[-1])):
-            snap = read_snapshot(snap_path)
-            x, y, phase = _plane(snap, dims)
-            ax = axes[row, col]
-            box = snap["box_size"]
-            size = max(2.0, 4.0e4 / max(len(x), 1) * (2 * zoom) ** 2)
-            for ph, colour in ((1, PHASE_COLOURS[1]), (DROP_PHASE, PHASE_COLOURS[0])):
-                sel = phase == ph if ph == DROP_PHASE else phase != DROP_PHASE
-                ax.scatter(x[sel], y[sel], s=size, c=colour, linewidths=0)
-            lo, hi = box * (0.5 - zoom), box * (0.5 + zoom)
-            ax.set_xlim(lo, hi)
-            ax.set_ylim(lo, hi)
-            ax.set_aspect("equal")
-            ax.set_title(f"{label}, t = {snap['time']:.3g}", fontsize=10)
-            ax.set_xlabel("x")
-            ax.set_ylabel("y")
-    fig.tight_layout()
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path
+from analysis.normal_modes import lamb_period  # noqa: E402
 
 
 def fig2_period_vs_sigma(results, path, radius=0.2, rho_drop=1.0, rho_outer=0.001, dims=2, tolerance=0.03,
@@ -212,7 +162,7 @@ def fig_oscillation(times, signal, path, fit=None, title=None):
 def fig_oscillation_compare(runs, path):
     """Draw several runs' semi-axis signals (and fits) in one figure, time in Lamb periods.
 
-    runs: list of (label, metrics) with the metrics of analysis.droplet.analyse_oscillating."""
+    runs: list of (label, metrics) with the metrics of metrics.analyse_oscillating."""
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
     for label, m in runs:
         unit = m.get("period_lamb", m["period_theory"])
@@ -236,25 +186,16 @@ def fig_oscillation_compare(runs, path):
 
 
 def main(argv=None):
-    """Command line: draw fig1 from run folders or fig2 from a sweep's JSON."""
-    parser = argparse.ArgumentParser(prog="python -m analysis.droplet_figures")
-    sub = parser.add_subparsers(dest="figure", required=True)
-    f1 = sub.add_parser("fig1", help="square droplet at t = 0 and at equilibrium")
-    f1.add_argument("output")
-    f1.add_argument("runs", nargs="+", help="LABEL:OUTDIR")
-    f1.add_argument("--dims", type=int, choices=(2, 3), default=2)
-    f2 = sub.add_parser("fig2", help="period against sigma from a sweep's JSON")
-    f2.add_argument("output")
-    f2.add_argument("sweep_json")
+    """Command line: draw Fig. 2 from a sweep's JSON."""
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.scenes.oscillating_droplet.figures",
+                                     description="paper Fig. 2: period against sigma from a sweep's JSON")
+    parser.add_argument("output")
+    parser.add_argument("sweep_json")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
-    if args.figure == "fig1":
-        panels = [tuple(item.split(":", 1)) for item in args.runs]
-        fig1_square_droplet(panels, args.output, dims=args.dims)
-    else:
-        with open(args.sweep_json) as f:
-            sweep = json.load(f)
-        results, unstable = sweep_fig2_inputs(sweep["runs"])
-        fig2_period_vs_sigma(results, args.output, dims=sweep.get("dims", 2), unstable=unstable)
+    with open(args.sweep_json) as f:
+        sweep = json.load(f)
+    results, unstable = sweep_fig2_inputs(sweep["runs"])
+    fig2_period_vs_sigma(results, args.output, dims=sweep.get("dims", 2), unstable=unstable)
     print(args.output)
     return 0
 
