@@ -1,6 +1,7 @@
-"""The benchmarks package's shape (issue #18 item 4): every module imports, none imports another
-that imports it back (directly or through others), none is much over 300 lines, and the run
-specification of the long KH comparison still maps to the work folder it was started in."""
+"""The benchmarks package's shape (issue #18 items 2 and 4): every module imports, none imports
+another that imports it back (directly or through others), none is much over 300 lines, the scene
+packages' parts included, and the run specification of the long KH comparison still maps to the
+work folder it was started in."""
 
 import ast
 import importlib
@@ -97,6 +98,20 @@ def test_cycle_detector_finds_a_cycle():
 
     visit("a", [])
     assert seen == [["a", "b", "c", "a"]]
+
+
+def test_scene_packages_are_checked_part_by_part():
+    """The scenes too big for one module are packages (benchmarks/scenes/<scene>/): the walk above
+    reaches every part, and the parts import their siblings, never their package's interface (the
+    interface imports them: the other way round would be a cycle)."""
+    names = set(module_names())
+    for scene in ("square_droplet", "oscillating_droplet", "kh_jet"):
+        package = f"benchmarks.scenes.{scene}"
+        parts = {n for n in names if n.startswith(package + ".")}
+        assert {f"{package}.ic", f"{package}.metrics", f"{package}.figures"} <= parts, (scene, parts)
+        for part in parts:
+            assert package not in local_imports(part), f"{part} imports its package {package}"
+        assert f"{package}.ic" in local_imports(package)
 
 
 def test_no_module_over_about_300_lines():

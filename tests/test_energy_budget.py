@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from analysis import energy_budget as eb
-from analysis import kh_growth
+from benchmarks.scenes.kh_jet import growth as kh_growth
 from ics.kernels import support_over_h
 
 

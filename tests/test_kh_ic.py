@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ics import kh_jet as ic
+from benchmarks.scenes.kh_jet import ic
 from ics.kernels import support_radius
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from analysis import kh_jet as metrics
+from benchmarks.scenes.kh_jet import metrics
 from ics.lattice import lattice_positions
 
 
@@ -66,7 +66,7 @@ def test_dominant_wave_of_a_sinusoidal_sheet():
 
 def test_metrics_of_the_initial_jet():
     """On the kh_jet IC: one cluster, interface 2 L, the noise of the smooth seed is small."""
-    from ics import kh_jet as ic
+    from benchmarks.scenes.kh_jet import ic
 
     p = ic.make(48, 2, 1.5, 7)
     snap = {"Coordinates": p.pos, "Velocities": p.vel, "Masses": p.mass, "CompositionType": p.phase,

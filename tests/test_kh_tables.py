@@ -1,6 +1,6 @@
 """The KH comparison's convergence table: the apparent order of f(N) = f_inf + C / N^p is p."""
 
-from benchmarks.scenes import kh_jet
+from benchmarks.scenes.kh_jet import tables as kh_jet
 
 
 def runs_of(values, Ns=(100, 200, 400), method="mfm"):
@@ -25,7 +25,7 @@ def test_two_resolutions_give_the_change_and_one_gives_no_table():
 
 
 def jet_metrics(method, N, hdx, noise, dissipated, interface, rate):
-    """Metrics of one run at 2.0 ms as analysis.kh_jet.analyse returns them (the verdict's keys)."""
+    """Metrics of one run at 2.0 ms as benchmarks.scenes.kh_jet.metrics.measure returns them (the verdict's keys)."""
     return {"method": method, "N": N, "hdx": hdx, "interface_initial": 1.0, "growth_rate_mode0": rate,
             "at_times": {"2 ms": {"uy_noise_gas": noise, "energy_dissipated_fraction": dissipated,
                                   "interface": interface}}}
@@ -52,7 +52,7 @@ def test_verdict_judges_each_claim_by_its_number():
 def test_figure_times_are_snapshot_times():
     """A run short of the paper's times: the panels' times are snapshots of the run, so the captions
     (which print these times) say what the panels show."""
-    from analysis.kh_figures import figure_times
+    from benchmarks.scenes.kh_jet.snapshot_figures import figure_times
 
     times = [k * 0.0125e-3 for k in range(9)]  # 0.1 ms in 8 intervals, as make compare writes them
     chosen = figure_times([("run", None, {"series": {"time": times}})])

@@ -78,6 +78,30 @@ def scene_words():
     return words
 
 
+def test_no_scene_specific_module_is_left_in_the_libraries():
+    """ics/ and analysis/ hold the shared libraries only: no module named after a scene (or a word
+    of one, such as droplet), none that defines a scene's make(N, dims, hdx, kernel) or
+    DEFAULT_N, and none that imports a scene module (the command lines' __main__ excepted,
+    which take the registry)."""
+    words = scene_words()
+    for package in (ics, analysis):
+        for name, path in library_modules(package):
+            leaf = name.rsplit(".", 1)[1]
+            assert leaf not in words and not set(leaf.split("_")) & words, f"{name}: named after a scene"
+            tree = ast.parse(open(path).read())
+            defined = {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+            assigned = {t.id for n in tree.body if isinstance(n, ast.Assign) for t in n.targets
+                        if isinstance(t, ast.Name)}
+            assert "DEFAULT_N" not in assigned and not ("make" in defined and "flags" in defined), name
+            if leaf == "__main__":
+                continue
+            for node in ast.walk(tree):
+                if isinstance(node, ast.ImportFrom) and node.module:
+                    assert not node.module.startswith("benchmarks"), f"{name} imports {node.module}"
+                elif isinstance(node, ast.Import):
+                    assert not any(a.name.startswith("benchmarks") for a in node.names), name
+
+
 def test_the_library_check_knows_the_scene_words():
     """The check above can fail: the old scene modules' names (ics/kh_jet.py, analysis/droplet.py,
     analysis/kh_growth.py, ...) are scene words, the libraries' names are not."""

@@ -29,11 +29,10 @@ p0 + sigma / (d_l/2) (inverse Tait EOS); the flat 2D sheet has no Laplace jump.
 
 import numpy as np
 
-from .gizmo_hdf5 import SI_UNITS
-from .kernels import support_radius
-from .lattice import lattice_positions
-from .particles import Particles
-from .lattice import lattice_kernel_sum
+from ics.gizmo_hdf5 import SI_UNITS
+from ics.kernels import support_radius
+from ics.lattice import lattice_kernel_sum, lattice_positions
+from ics.particles import Particles
 
 UNITS = SI_UNITS
 """The scene's unit system: metres, kilograms, seconds."""

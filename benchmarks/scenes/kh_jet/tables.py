@@ -1,108 +1,11 @@
-"""Kelvin-Helmholtz liquid jet (paper IV): a liquid sheet (2D) or jet (3D) in fast gas, SI units.
-
-Metrics (analysis.kh_jet): per snapshot the gas u_y noise about its kernel-smoothed field,
-the gas kinetic energy, the kinetic energy dissipated (also per step from
-conservation.txt), the interface length (2D) or area (3D), the amplitude and wavelength
-of the dominant surface wave, and the liquid fragments (friends-of-friends); scalars at
-each of the paper's output times that the run reaches, and the final time.
-
-Options read from the setup when present (benchmarks.spec.RunSpec carries them):
-  surface_tension (default True; False builds without SURFACE_TENSION, for developing
-  while the module does not build), perturbation_3d ("printed" (default) or "arc", see
-  ics.kh_jet), snapshot_interval (s; default SNAPSHOT_INTERVAL, or tmax/8 when shorter).
-"""
+"""Tables of the Kelvin-Helmholtz jet comparison: the verdict on the paper's claims (section IV),
+the jet metrics at each paper output time and at the end, the energy budget and the seeded modes'
+growth, and the convergence with N. `runs` is a list of (label, outdir, metrics) with metrics as
+metrics.measure returns them; each table is (title, header, rows)."""
 
 import numpy as np
 
-from analysis import kh_jet as analysis
-from ics import kh_jet as ic
-
-from .. import timestep
-from .capillary import flags, surface_tension_on  # noqa: F401 - flags is the scene interface
-
-DEFAULT_N = ic.DEFAULT_N
-"""Default particles per side."""
-DEFAULT_TMAX = 0.6e-3
-"""Default end time (s): the paper's second output time."""
-COURANT = 0.25
-"""Acoustic Courant factor C of the engine's criterion (benchmarks.timestep)."""
-SNAPSHOT_INTERVAL = 0.05e-3
-"""Time between snapshots (s): every paper output time (0.3, 0.6, 1.0, 2.0 ms) is a multiple."""
-SNAPSHOTS_SHORT_RUN = 8
-"""Snapshots over a run shorter than a few SNAPSHOT_INTERVALs."""
-MIN_STEP_FRACTION = 1e-2
-"""MinSizeTimestep as a fraction of the initial acoustic step: a run whose step collapses stops."""
-
-
-def snapshot_interval(setup):
-    """Return the run's TimeBetSnapshot (s)."""
-    chosen = getattr(setup, "snapshot_interval", None)
-    if chosen:
-        return float(chosen)
-    if setup.tmax >= 3 * SNAPSHOT_INTERVAL:
-        return SNAPSHOT_INTERVAL
-    return setup.tmax / SNAPSHOTS_SHORT_RUN
-
-
-def acoustic_step(N, dims):
-    """Return the engine's initial acoustic limit on the IC lattice (s), an underestimate: the
-    fastest signal a + U_gas/2 + 3 A bounds every phase's sound speed plus its IC speed."""
-    speed = max(a + ic.U_GAS * 0.5 + ic.AMPLITUDE * 3 for a in ic.SOUND_SPEED)
-    return timestep.acoustic(COURANT, ic.BOX_SIZE / N, speed)
-
-
-def params(setup):
-    """Parameter-file tags of the jet (paper IV-A constants)."""
-    tags = {
-        "TimeBegin": 0.0,
-        "TimeMax": setup.tmax,
-        "TimeBetSnapshot": snapshot_interval(setup),
-        "CourantFac": COURANT,
-        "MaxSizeTimestep": 1e-6,
-        "MinSizeTimestep": MIN_STEP_FRACTION * acoustic_step(setup.N, setup.dims),
-        "BoxSize": ic.BOX_SIZE,
-        "DesNumNgb": 0,
-        "BackgroundPressure": ic.BACKGROUND_PRESSURE,
-        "PhaseReferenceDensity": list(ic.DENSITY),
-        "PhaseSoundSpeed": list(ic.SOUND_SPEED),
-        "PhasePolytropicIndex": list(ic.POLYTROPIC_INDEX),
-        "PhaseDynamicViscosity": list(ic.VISCOSITY),
-    }
-    if surface_tension_on(setup):
-        tags["SurfaceTensionCoeff"] = ic.SIGMA
-    return tags
-
-
-def make_ic(setup):
-    """The lattice jet of ics.kh_jet (sigma 0 without surface tension: no Laplace pressure)."""
-    sigma = ic.SIGMA if surface_tension_on(setup) else 0.0
-    return ic.make(setup.N, setup.dims, setup.hdx, setup.kernel, sigma=sigma,
-                   perturbation_3d_reading=getattr(setup, "perturbation_3d", "printed"))
-
-
-def analyse(outdir, setup):
-    """The kh_jet metrics of analysis.kh_jet.analyse."""
-    result = analysis.analyse(outdir, setup.dims, setup.N)
-    result["surface_tension"] = surface_tension_on(setup)
-    if setup.dims == 3:
-        result["perturbation_3d"] = getattr(setup, "perturbation_3d", "printed")
-    return result
-
-
-def compare_figures(runs, fig_dir):
-    """Draw the comparison figures (analysis.kh_figures) of `runs` into fig_dir.
-
-    runs: list of (label, outdir, metrics) with metrics as analyse returned them.
-    Returns a list of (caption, png path)."""
-    from analysis import kh_figures
-
-    return kh_figures.all_figures(runs, fig_dir)
-
-
-def estimated_steps(N, dims, tmax):
-    """Return the number of steps the shared time-step criterion takes to tmax (acoustic limit)."""
-    return int(np.ceil(tmax / acoustic_step(N, dims)))
-
+from analysis.fragments import MIN_DISPLAY_SIZE
 
 TABLE_ROWS = (
     ("uy_noise_gas", "gas u_y noise RMS (m/s)"),
@@ -115,7 +18,7 @@ TABLE_ROWS = (
     ("wave_amplitude", "dominant wave amplitude (m)"),
     ("wave_wavelength", "dominant wavelength (m)"),
     ("fragments", "liquid clusters"),
-    ("fragments_displayed", f"liquid clusters of >= {analysis.MIN_DISPLAY_SIZE} particles"),
+    ("fragments_displayed", f"liquid clusters of >= {MIN_DISPLAY_SIZE} particles"),
     ("solitary_particles", "solitary liquid particles"),
     ("largest_cluster_fraction", "share of liquid in the largest cluster"),
 )
@@ -136,7 +39,7 @@ BUDGET_ROWS = (
     ("growth_rate_mode1", "growth rate of lambda_1 = L/2 (1/s)"),
     ("growth_rate_mode2", "growth rate of lambda_2 = L (1/s)"),
 )
-"""Rows of the energy-budget and growth table (analysis.energy_budget, analysis.kh_growth)."""
+"""Rows of the energy-budget and growth table (analysis.energy_budget, growth.py)."""
 
 CONVERGENCE_KEYS = ("uy_noise_gas_final", "energy_dissipated_fraction_final", "interface_growth_final",
                     "numerical_dissipation_fraction_final", "viscous_dissipation_fraction_final",
@@ -299,9 +202,3 @@ def compare_tables(runs):
     if convergence:
         tables.append(convergence)
     return tables
-
-
-make = ic.make
-"""The IC `python -m ics kh_jet` writes (ics.kh_jet.make)."""
-main = analysis.main
-"""python -m analysis kh_jet RUN_DIR [options] (analysis.kh_jet.main)."""

@@ -16,6 +16,7 @@ Per snapshot:
   wave_amplitude, wave_wavelength  amplitude (m) and wavelength (m) of the dominant
                    Fourier mode along x of the jet's equivalent radius (below);
   fragments        friends-of-friends clusters of liquid particles (analysis.fragments).
+The smoothing, the liquid-fraction grid and its contour are analysis.fields'.
 From conservation.txt, per step: the total kinetic energy E(t) and the energy dissipated
 E(0) - E(t) (isothermal flow: kinetic energy is what viscosity and the scheme remove).
 resolved_energy_lost_fraction = 1 - E_r(t) / E_r(0), E_r = E - ke_small_scale the kinetic
@@ -30,22 +31,20 @@ turned into the radius of a full sector (2D: the height) of that volume, minus d
 the interface displacement while the jet holds together, and where liquid is stripped off
 it still measures the liquid's lateral spread.
 
-Command line: python -m analysis kh_jet OUTDIR [--dims 2] [--N 100]  (prints JSON)
+Command line: python -m analysis kh_jet RUN_DIR [--dims 2] [--N 100]  (prints JSON; the scene's main)
 """
-
-import argparse
-import json
-import sys
 
 import numpy as np
 
-from ics.kernels import kernel_value, support_over_h
-from ics.kh_jet import BOX_SIZE, GAS_PHASE, JET_DIAMETER, LIQUID_PHASE, OUTPUT_TIMES
+from analysis import energy_budget
+from analysis.fields import coarea_measure, contour_length, liquid_fraction_grid, smoothed_at_particles
+from analysis.fragments import LINK_DX, MIN_DISPLAY_SIZE, snapshot_fragments
+from analysis.params import find_params, read_params
+from analysis.snapshot import list_snapshots, read_conservation, read_snapshot
+from ics.kernels import support_over_h
 
-from . import energy_budget, kh_growth
-from .params import find_params, read_params
-from .fragments import LINK_DX, MIN_DISPLAY_SIZE, pairs_within, snapshot_fragments
-from .snapshot import list_snapshots, read_conservation, read_snapshot
+from . import growth
+from .ic import BOX_SIZE, GAS_PHASE, JET_DIAMETER, LIQUID_PHASE, OUTPUT_TIMES
 
 KERNEL = 7
 """Wendland C4, the kernel of the analysis' smoothing."""
@@ -59,42 +58,18 @@ GRID_MAX_NODES = 128
 """At most this many grid nodes per side in 3D (the gridding costs nodes x stencil)."""
 SECTORS = {2: 2, 3: 8}
 """Azimuthal sectors of the equivalent radius, by dimension."""
-SCATTER_CHUNK = 4_000_000
-"""Particle-node contributions gridded at once."""
 SERIES_POINTS = 400
 """Points kept of the per-step conservation series."""
 
 
 # ---------------------------------------------------------------- kernel smoothing
 
-def smoothed_at_particles(pos, values, volume, box_size, H, dims):
-    """Return sum_j V_j W_ij f_j / sum_j V_j W_ij at every particle (self included).
-
-    pos: (n, dims); values: (n,) or (n, k) f, every column smoothed with one pair search;
-    volume: (n,) V; H: kernel support radius (length)."""
-    i, j, d = pairs_within(pos, box_size, H)
-    w = kernel_value(KERNEL, dims, np.sqrt(np.einsum("ij,ij->i", d, d)), H)
-    w0 = float(kernel_value(KERNEL, dims, 0.0, H))
-    n = len(pos)
-    den = volume * w0 + np.bincount(i, weights=volume[j] * w, minlength=n) \
-        + np.bincount(j, weights=volume[i] * w, minlength=n)
-    columns = values.reshape(n, -1)
-    out = np.empty(columns.shape)
-    for c in range(columns.shape[1]):
-        f = columns[:, c]
-        num = volume * w0 * f
-        num += np.bincount(i, weights=volume[j] * w * f[j], minlength=n)
-        num += np.bincount(j, weights=volume[i] * w * f[i], minlength=n)
-        out[:, c] = num / den
-    return out.reshape(values.shape)
-
-
 def smoothed_velocity(snap, dims, N, hdx=NOISE_HDX):
     """Return (u, u~): the velocities (n, dims) and their kernel-smoothed field (h = hdx L/N)."""
     u = snap["Velocities"][:, :dims]
     H = support_over_h(KERNEL, dims) * hdx * BOX_SIZE / N
     volume = snap["Masses"] / snap["Density"]
-    return u, smoothed_at_particles(snap["Coordinates"][:, :dims], u, volume, snap["box_size"], H, dims)
+    return u, smoothed_at_particles(snap["Coordinates"][:, :dims], u, volume, snap["box_size"], H, dims, KERNEL)
 
 
 def velocity_noise(snap, dims, N, hdx=NOISE_HDX, smoothed=None):
@@ -130,102 +105,15 @@ def grid_nodes(N, dims):
     return min(nodes, GRID_MAX_NODES) if dims == 3 else nodes
 
 
-def liquid_fraction_grid(pos, is_liquid, volume, box_size, nodes, H, dims):
-    """Return the periodic grid (nodes**dims) of f = sum V_j c_j W / sum V_j W, c = 1 for liquid.
-
-    Node k sits at (k + 0.5) box_size / nodes along each axis; W is Wendland C4 with support H."""
-    g = box_size / nodes
-    reach = int(np.ceil(H / g)) + 1
-    axis = np.arange(-reach, reach + 1)
-    stencil = np.stack(np.meshgrid(*([axis] * dims), indexing="ij"), -1).reshape(-1, dims)
-    # a particle lies within half a node spacing per axis of its base node: keep the offsets
-    # that can reach within H of it
-    stencil = stencil[np.sqrt(np.sum(stencil**2, axis=1)) <= H / g + 0.5 * np.sqrt(dims)]
-    base = np.round(pos / g - 0.5).astype(np.int64)
-    strides = nodes ** np.arange(dims)
-    num = np.zeros(nodes**dims)
-    den = np.zeros(nodes**dims)
-    chunk = max(1, SCATTER_CHUNK // len(stencil))
-    for start in range(0, len(pos), chunk):
-        sl = slice(start, start + chunk)
-        node = base[sl, None, :] + stencil[None, :, :]
-        d = (node + 0.5) * g - pos[sl, None, :]
-        d -= box_size * np.round(d / box_size)
-        w = kernel_value(KERNEL, dims, np.sqrt(np.sum(d * d, axis=2)), H) * volume[sl, None]
-        flat = (np.mod(node, nodes) @ strides).ravel()
-        den += np.bincount(flat, weights=w.ravel(), minlength=nodes**dims)
-        num += np.bincount(flat, weights=(w * is_liquid[sl, None]).ravel(), minlength=nodes**dims)
-    f = np.where(den > 0, num / np.where(den > 0, den, 1.0), 0.0)
-    return f.reshape((nodes,) * dims, order="F")
-
-
 def snapshot_fraction_grid(snap, dims, N):
     """Return (f, grid spacing) of the liquid fraction of a snapshot (kernel h = FRACTION_HDX dx)."""
     nodes = grid_nodes(N, dims)
     H = support_over_h(KERNEL, dims) * FRACTION_HDX * BOX_SIZE / N
     volume = snap["Masses"] / snap["Density"]
     liquid = (snap["CompositionType"] == LIQUID_PHASE).astype(float)
-    f = liquid_fraction_grid(snap["Coordinates"][:, :dims], liquid, volume, snap["box_size"], nodes, H, dims)
+    f = liquid_fraction_grid(snap["Coordinates"][:, :dims], liquid, volume, snap["box_size"], nodes, H, dims,
+                             KERNEL)
     return f, snap["box_size"] / nodes
-
-
-def contour_length(f, spacing, level=0.5):
-    """Return the length of the `level` contour of the periodic 2D grid f (marching squares).
-
-    f[i, j] is the value at node (i, j), spacing the node distance (length). In each grid
-    square the contour crosses an edge where the corner values straddle `level`, at the
-    linear-interpolation point; two crossings make one segment, four (a saddle) make two,
-    paired by the value at the square's centre."""
-    a00 = f - level
-    a10 = np.roll(f, -1, axis=0) - level
-    a01 = np.roll(f, -1, axis=1) - level
-    a11 = np.roll(np.roll(f, -1, axis=0), -1, axis=1) - level
-
-    def cross(a, b):
-        """Crossing fraction t along an edge from corner a to b, and whether it crosses."""
-        hit = (a < 0) != (b < 0)
-        t = np.where(hit, a / np.where(hit, a - b, 1.0), 0.0)
-        return hit, t
-
-    hb, tb = cross(a00, a10)  # bottom edge, point (tb, 0)
-    hr, tr = cross(a10, a11)  # right edge, point (1, tr)
-    ht, tt = cross(a01, a11)  # top edge, point (tt, 1)
-    hl, tl = cross(a00, a01)  # left edge, point (0, tl)
-    zeros, ones = np.zeros_like(f), np.ones_like(f)
-    px = np.stack([tb, ones, tt, zeros])
-    py = np.stack([zeros, tr, ones, tl])
-    hits = np.stack([hb, hr, ht, hl])
-    count = hits.sum(axis=0)
-
-    def seg(e1, e2):
-        """Length of the segment between the crossing points on edges e1 and e2 (grid units)."""
-        return np.hypot(px[e1] - px[e2], py[e1] - py[e2])
-
-    two = count == 2
-    order = np.argsort(~hits, axis=0, kind="stable")[:2]  # the two crossed edges first
-    p1x = np.take_along_axis(px, order[:1], 0)[0]
-    p1y = np.take_along_axis(py, order[:1], 0)[0]
-    p2x = np.take_along_axis(px, order[1:2], 0)[0]
-    p2y = np.take_along_axis(py, order[1:2], 0)[0]
-    length = np.sum(np.hypot(p1x - p2x, p1y - p2y)[two])
-    four = count == 4
-    if np.any(four):
-        centre = 0.25 * (a00 + a10 + a01 + a11)
-        joined = (centre < 0) == (a00 < 0)  # a00 and a11 connect through the centre
-        cut_10_01 = seg(0, 1) + seg(3, 2)   # segments cutting off corners a10 and a01
-        cut_00_11 = seg(0, 3) + seg(1, 2)   # segments cutting off corners a00 and a11
-        length += np.sum(np.where(joined, cut_10_01, cut_00_11)[four])
-    return float(length * spacing)
-
-
-def coarea_measure(f, spacing):
-    """Return sum |grad f| dV over a periodic grid (central differences): the area (3D) or
-    length (2D) of the layer in which f changes by one (co-area formula)."""
-    grad2 = np.zeros_like(f)
-    for axis in range(f.ndim):
-        df = (np.roll(f, -1, axis=axis) - np.roll(f, 1, axis=axis)) / (2.0 * spacing)
-        grad2 += df * df
-    return float(np.sum(np.sqrt(grad2)) * spacing**f.ndim)
 
 
 def interface_measure(snap, dims, N):
@@ -296,7 +184,7 @@ def snapshot_metrics(snap, dims, N):
         "wave_amplitude": amp,
         "wave_wavelength": wavelength,
         "wave_modes": modes,
-        "seeded_mode_amplitudes": kh_growth.mode_amplitudes(eta, snap["box_size"]),
+        "seeded_mode_amplitudes": growth.mode_amplitudes(eta, snap["box_size"]),
         "fragments": frag["count"],
         "fragments_displayed": frag["count_displayed"],
         "solitary_particles": frag["solitary"],
@@ -330,14 +218,14 @@ SCALAR_KEYS = ("uy_noise_gas", "uy_rms_gas", "ke_gas", "ke_gas_transverse", "ke_
 """Per-snapshot numbers that also appear as scalars (final, and at the paper's times)."""
 
 
-def analyse(outdir, dims, N, params=None):
+def measure(outdir, dims, N, params=None):
     """Return the jet metrics: per-snapshot series, scalars at the end and at the paper's times.
 
     Top-level scalars: <key>_final for SCALAR_KEYS, energy_dissipated_fraction_final,
     resolved_energy_lost_fraction_final, interface_initial. "at_times" maps each paper output time the run reached ("0.3 ms") to
     that snapshot's scalars; "series" holds the per-snapshot lists; "energy" the per-step
     kinetic energy of conservation.txt; "growth" the seeded modes' amplitudes and growth rates
-    (analysis.kh_growth; also growth_rate_mode<k> at the top level); "budget" the energy budget
+    (growth.py; also growth_rate_mode<k> at the top level); "budget" the energy budget
     (analysis.energy_budget; its *_fraction_final numbers also at the top level) when the run's
     parameters are known (params: a dict of params.txt tags, or None to read the params.txt
     beside OUTDIR; without one the budget is left out with the reason)."""
@@ -379,7 +267,7 @@ def analyse(outdir, dims, N, params=None):
                 np.interp(times[k], energy["times"], energy["dissipated_fraction"]))
             at[f"{target * 1e3:g} ms"]["resolved_energy_lost_fraction"] = series["resolved_energy_lost_fraction"][k]
     result["at_times"] = at
-    result["growth"] = kh_growth.growth_metrics(times, series["seeded_mode_amplitudes"])
+    result["growth"] = growth.growth_metrics(times, series["seeded_mode_amplitudes"])
     result.update({key: value for key, value in result["growth"].items() if key.startswith("growth_rate_mode")})
     if len(budget_rows) >= 2:
         budget = energy_budget.budget(budget_rows)
@@ -394,19 +282,6 @@ def analyse(outdir, dims, N, params=None):
     return result
 
 
-def main(argv=None):
-    """Print the kh_jet metrics of OUTDIR as JSON."""
-    parser = argparse.ArgumentParser(prog="python -m analysis.kh_jet")
-    parser.add_argument("outdir", help="run OutputDir holding snapshot_NNN.hdf5 and conservation.txt")
-    parser.add_argument("--dims", type=int, choices=(2, 3), default=None, help="(default: from the snapshot)")
-    parser.add_argument("--N", type=int, default=None, help="particles per side of the IC lattice (default: "
-                        "the snapshot's particle count ** (1/dims))")
-    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
-    dims, N = lattice_of(args.outdir, args.dims, args.N)
-    print(json.dumps(analyse(args.outdir, dims, N), indent=2))
-    return 0
-
-
 def lattice_of(outdir, dims=None, N=None):
     """Return (dims, N) of a run: as given, else from its first snapshot (Spatial_Dimension, count)."""
     snap = read_snapshot(list_snapshots(outdir)[0])
@@ -415,7 +290,3 @@ def lattice_of(outdir, dims=None, N=None):
     if N is None:
         N = int(round(len(snap["Masses"]) ** (1.0 / dims)))
     return dims, N
-
-
-if __name__ == "__main__":
-    sys.exit(main())

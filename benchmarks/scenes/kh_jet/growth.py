@@ -1,7 +1,7 @@
 """Growth of the KH jet's seeded interface modes (paper eq. (25): lambda_k = 2**k L/4, k = 0, 1, 2).
 
 Per snapshot the amplitude of each seeded wavelength is the Fourier amplitude 2 |FFT_m| / N of
-the jet's equivalent radius (analysis.kh_jet.equivalent_radius: the interface displacement per
+the jet's equivalent radius (metrics.equivalent_radius: the interface displacement per
 lattice column, averaged over the sectors), m = L / lambda_k.
 
 The growth rate of mode k is the least-squares slope of ln A_k(t) over its linear phase, the
@@ -20,7 +20,7 @@ displacement, so the early amplitude is not yet exponential.
 
 import numpy as np
 
-from ics.kh_jet import ALPHA, BOX_SIZE, DENSITY, SIGMA, U_GAS, WAVELENGTHS
+from .ic import ALPHA, BOX_SIZE, DENSITY, SIGMA, U_GAS, WAVELENGTHS
 
 LINEAR_STEEPNESS = 0.1
 """Largest k A of the linear phase."""
