@@ -19,7 +19,8 @@ import numpy as np  # noqa: E402
 
 from analysis.fragments import MIN_DISPLAY_SIZE  # noqa: E402
 
-from .snapshot_figures import MM, MS, fig4_fluid_distribution, fig5_velocity_y, fig6_liquid_3d, figure_times  # noqa: E402
+from .snapshot_figures import (MM, MS, fig4_fluid_distribution, fig5_velocity_y, fig6_liquid_3d,  # noqa: E402
+                               figure_times)
 
 
 def _series_plot(runs, path, panels, title):

@@ -106,7 +106,7 @@ def flags(setup):
     elif setup.method == "sph" and not transport_velocity(setup) and getattr(setup, "sph_transport_velocity", None) is None:
         print(f"oscillating_droplet: density ratio {constants_of(setup).density_ratio:g} < "
               f"{TV_MIN_DENSITY_RATIO:g}: SPH without SPH_TRANSPORT_VELOCITY (the transport velocity "
-              "blows up or misses the period by 20 % there; see benchmarks/scenes/oscillating_droplet.py)",
+              "blows up or misses the period by 20 % there; see benchmarks/scenes/oscillating_droplet/__init__.py)",
               file=sys.stderr)
     extra = ["SPH_TRANSPORT_VELOCITY"] if transport_velocity(setup) else []
     return capillary.flags(setup) + extra
