@@ -8,6 +8,8 @@ import inspect
 import os
 import pkgutil
 
+import pytest
+
 import analysis
 import ics
 from analysis import __main__ as analysis_cli
@@ -20,7 +22,7 @@ INTERFACE = ("make", "flags", "params", "make_ic", "analyse", "main")
 
 
 def choices(parser, dest):
-    """The choices of the positional argument `dest` of an argparse parser (subcommands searched)."""
+    """The choices of the argument `dest` of an argparse parser."""
     for action in parser._actions:
         if action.dest == dest and action.choices:
             return tuple(action.choices)
@@ -38,9 +40,10 @@ def test_every_command_line_lists_the_registry():
     assert choices(run, "scene") == tuple(scenes.SCENES)
 
 
-def test_every_scene_has_the_whole_interface():
-    """DEFAULT_N, DEFAULT_TMAX and the interface functions, with make(N, dims, hdx, kernel) and
-    main(argv) callable as the command lines call them, for every registered scene."""
+def test_every_scene_has_the_whole_interface(capsys):
+    """DEFAULT_N, DEFAULT_TMAX and the interface functions, with make(N, dims, hdx, kernel) as
+    python -m ics calls it, and main(argv) the analysis command line of that scene (its --help
+    names it), for every registered scene."""
     for name in scenes.SCENES:
         module = scenes.scene_module(name)
         assert module.DEFAULT_N > 0 and module.DEFAULT_TMAX > 0, name
@@ -49,6 +52,9 @@ def test_every_scene_has_the_whole_interface():
         assert list(inspect.signature(module.make).parameters)[:4] == ["N", "dims", "hdx", "kernel"], name
         for flag, spec in getattr(module, "ANALYSIS_PARAMS", ()):
             assert flag.startswith("--") and spec.split(":")[0][0].isupper(), (name, flag, spec)
+        with pytest.raises(SystemExit) as stop:
+            analysis_cli.main([name, "--help"])
+        assert stop.value.code == 0 and f"usage: python -m analysis {name}" in capsys.readouterr().out
 
 
 def test_unknown_scene_is_refused_naming_the_known_ones():
