@@ -11,7 +11,7 @@ import h5py
 import numpy as np
 import pytest
 
-from ics import poiseuille
+from benchmarks.scenes import poiseuille
 from ics.gizmo_hdf5 import write_particles
 from ics.kernels import support_radius
 from ics.lattice import kernel_sum
