@@ -28,7 +28,8 @@ from ics.kernels import DEFAULT_KERNEL
 from .build import build, config_text
 from .failure import failure_record, read_failure
 from .launch import MPI_ENV, log_tail, mpirun_command, run_watched
-from .params import params_text
+from .params import params_text, same_params
+from .run_folder import read_text as _read, refuse_earlier_run, refuse_other_run, summary_status
 from .paths import checkout_roots, default_run_dir, portable_json
 from .scenes import scene_module
 from .spec import METHOD_FLAGS, RunSpec
@@ -104,52 +105,20 @@ def prepare(spec, executable=None, write_ic=True):
     return executable, os.path.join(spec.run_dir, "params.txt")
 
 
-def _read(path):
-    """The text of a file, or None when it cannot be read."""
-    try:
-        with open(path) as f:
-            return f.read()
-    except OSError:
-        return None
-
-
-def _status(spec):
-    """run_summary.json's status, or None when there is none."""
-    try:
-        return read_summary(spec.output_dir).get("status")
-    except (OSError, ValueError):
-        return None
-
-
 def state(spec, params=None):
     """Return "finished", "resumable" or "fresh": what the run folder holds of the run whose
     parameter file is `params` (default: the text this spec writes)."""
     params = params_text(run_params(spec)) if params is None else params
     folder = spec.run_dir
     marker_done, marker_started = _read(os.path.join(folder, "params.done")), _read(os.path.join(folder, "params.started"))
-    legacy = marker_done is None and marker_started is None and _read(os.path.join(folder, "params.txt")) == params
-    status = _status(spec)
-    if status == "ok" and (marker_done == params or legacy):
+    legacy = marker_done is None and marker_started is None and same_params(_read(os.path.join(folder, "params.txt")), params)
+    status = summary_status(spec.output_dir)
+    if status == "ok" and (same_params(marker_done, params) or legacy):
         return "finished"
     restart = os.path.exists(os.path.join(spec.output_dir, "restartfiles", "restart.0"))
-    if restart and status != "ok" and (marker_started == params or legacy):
+    if restart and status != "ok" and (same_params(marker_started, params) or legacy):
         return "resumable"
     return "fresh"
-
-
-def earlier_run(run_dir):
-    """What of an earlier run the run folder holds: a non-empty output/, params.txt, metrics.json, run.log."""
-    output = os.path.join(run_dir, "output")
-    held = ["output/"] if os.path.isdir(output) and os.listdir(output) else []
-    return held + [n for n in ("params.txt", "metrics.json", "run.log") if os.path.exists(os.path.join(run_dir, n))]
-
-
-def refuse_earlier_run(run_dir):
-    """Raise RuntimeError when run_dir holds an earlier run (the tools' --reuse or --force decide)."""
-    held = earlier_run(run_dir)
-    if held:
-        raise RuntimeError(f"run folder {run_dir} holds an earlier run ({', '.join(held)}); pass --reuse to keep "
-                           "or resume it, or --force to replace it")
 
 
 @dataclass
@@ -195,7 +164,7 @@ def launch(spec, executable, resume=False, timeout=None, params=None):
     rc = run_watched(cmd, log, cwd=spec.run_dir, env=env, timeout=timeout)
     outcome = RunOutcome(status="ok", exit=rc, command=cmd, resumed=resume, log=log,
                          log_tail=log_tail(log, LOG_TAIL_LINES))
-    outcome.summary = read_summary(spec.output_dir) if _status(spec) is not None else None
+    outcome.summary = read_summary(spec.output_dir) if summary_status(spec.output_dir) is not None else None
     ok = rc == 0 and (outcome.summary or {}).get("status") == "ok"
     try:
         outcome.failure = read_failure(spec.output_dir, failed=not ok, log_tail=outcome.log_tail)
@@ -265,6 +234,11 @@ def run(spec, executable=None, reuse=False, force=True, timeout=None, analyse=Tr
     held = state(spec, params) if reuse else "fresh"
     if held == "fresh" and not (force or reuse):
         refuse_earlier_run(spec.run_dir)
+    if held == "fresh" and reuse:
+        try:
+            refuse_other_run(spec, params)
+        except RuntimeError as err:
+            return RunOutcome(status="failed", failure={"kind": "error", "message": str(err)}, log_tail=str(err))
     try:
         if held == "fresh":
             executable, _ = prepare(spec, executable, write_ic=write_ic)

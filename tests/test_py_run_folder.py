@@ -31,3 +31,40 @@ def test_compare_refuses_earlier_runs_in_its_work_folder(tmp_path):
                     "--work", str(tmp_path / "work"), "--no-estimate")
     assert proc.returncode == 1 and "--force" in proc.stderr and "--reuse" in proc.stderr, proc.stderr
     assert (held / "snapshot_000.hdf5").read_text() == "earlier"
+
+
+def test_reuse_never_replaces_a_run_of_other_parameters(tmp_path):
+    """--reuse keeps runs: a run folder holding a run cut short (restart files) whose parameters
+    differ from this invocation's is refused with the differing tags named, its restart files,
+    snapshots and parameters untouched (it used to be wiped and started afresh)."""
+    run_dir = tmp_path / "run"
+    proc = run_tool("run", "shear_wave", "--method", "sph", "--N", "8", "--tmax", "0.01", "--out", str(run_dir))
+    assert proc.returncode == 0, proc.stderr
+    (run_dir / "params.done").unlink()  # as if cut short: restart files and params.started stay
+    restart = run_dir / "output" / "restartfiles" / "restart.0"
+    restart.parent.mkdir(exist_ok=True)
+    restart.write_bytes(b"a long run's restart file")
+    before = {p: p.read_bytes() for p in run_dir.rglob("*") if p.is_file()}
+    proc = run_tool("run", "shear_wave", "--method", "sph", "--N", "8", "--tmax", "0.02", "--out", str(run_dir),
+                    "--reuse")
+    assert proc.returncode == 1
+    assert "other parameters" in proc.stderr and "TimeMax: 0.01 -> 0.02" in proc.stderr and "--force" in proc.stderr
+    assert {p: p.read_bytes() for p in run_dir.rglob("*") if p.is_file()} == before
+
+
+def test_same_run_through_another_path_is_the_same_run(tmp_path):
+    """The parameter files of one run written through two paths of the same folder (a symbolic
+    link) are the same run; a changed value or a different folder is not."""
+    from benchmarks.params import params_differences, same_params
+
+    real = tmp_path / "main" / "runs"
+    real.mkdir(parents=True)
+    link = tmp_path / "link"
+    link.symlink_to(real)
+    a = f"InitCondFile {real}/ic.hdf5\nOutputDir    {real}/output\nTimeMax 0.002\n"
+    b = f"InitCondFile {link}/ic.hdf5\nOutputDir {link}/output\nTimeMax      0.002\n"
+    assert same_params(a, b) and params_differences(a, b) == []
+    assert not same_params(a, b.replace("0.002", "0.003"))
+    other = f"InitCondFile {tmp_path}/ic.hdf5\nOutputDir {real}/output\nTimeMax 0.002\n"
+    assert params_differences(a, other) == [f"InitCondFile: {real}/ic.hdf5 -> {tmp_path}/ic.hdf5"]
+    assert not same_params(None, a)
