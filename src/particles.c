@@ -43,8 +43,10 @@ void particles_init(struct particles *P, size_t hydro_size, size_t surften_size)
 void particles_reserve(struct particles *P, size_t n)
 {
     if (n <= P->capacity) return;
-    size_t cap = P->capacity ? P->capacity : 64;
-    while (cap < n) cap += cap / 2;
+    /* n and a spare of 1/PARTICLES_SPARE: a slot costs every field's bytes, so growing by 1.5
+     * would leave up to a third of the largest allocation unused (and touched: new slots are
+     * zeroed); the ghost count changes by far less than the spare from one step to the next */
+    const size_t cap = n + n / PARTICLES_SPARE + 64;
     for (int f = 0; f < P->nfields; f++) {
         void *p = realloc(*P->field[f].array, cap * P->field[f].elem_size);
         if (!p) {
@@ -103,17 +105,41 @@ void particles_permute(struct particles *P, size_t first, size_t n, const size_t
     while (lo < n && order[lo] == lo) lo++;
     if (lo == n) return;
     while (hi > lo && order[hi - 1] == hi - 1) hi--;
+    /* In place, one cycle of the permutation at a time, so that the scratch is one element of
+     * a field, not a copy of the stretch (the ghosts' stretch is all of them, and the method's
+     * block the largest field). The cycles are found once: their first slots, lead[]. */
     const size_t m = hi - lo;
-    size_t maxs = 0;
-    for (int f = 0; f < P->nfields; f++)
-        if (P->field[f].elem_size > maxs) maxs = P->field[f].elem_size;
-    char *tmp = malloc(m * maxs + 1);
+    unsigned char *seen = calloc(m, 1);
+    size_t *lead = malloc((m / 2 + 1) * sizeof *lead), nlead = 0;
+    if (!seen || !lead) {
+        fprintf(stderr, "particles: out of memory for a permutation of %zu slots\n", m);
+        exit(1);
+    }
+    for (size_t k = lo; k < hi; k++) {
+        if (seen[k - lo] || order[k] == k) continue;
+        lead[nlead++] = k;
+        for (size_t j = k; !seen[j - lo]; j = order[j]) seen[j - lo] = 1;
+    }
+    free(seen);
+PARALLEL_FOR
     for (int f = 0; f < P->nfields; f++) {
         const size_t s = P->field[f].elem_size;
         char *a = (char *)*P->field[f].array + first * s;
-PARALLEL_FOR
-        for (size_t k = lo; k < hi; k++) memcpy(tmp + (k - lo) * s, a + order[k] * s, s);
-        memcpy(a + lo * s, tmp, m * s);
+        char *tmp = malloc(s);
+        if (!tmp) {
+            fprintf(stderr, "particles: out of memory for a permutation\n");
+            exit(1);
+        }
+        /* slot j receives old slot order[j]: walk the cycle from its first slot, whose old
+         * content (in tmp) goes to the slot that names it */
+        for (size_t c = 0; c < nlead; c++) {
+            const size_t k = lead[c];
+            memcpy(tmp, a + k * s, s);
+            size_t j = k;
+            for (size_t from = order[j]; from != k; j = from, from = order[j]) memcpy(a + j * s, a + from * s, s);
+            memcpy(a + j * s, tmp, s);
+        }
+        free(tmp);
     }
-    free(tmp);
+    free(lead);
 }

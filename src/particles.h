@@ -14,6 +14,8 @@
 #include "common.h"
 
 #define PARTICLES_MAX_FIELDS 32
+/* particles_reserve allocates n + n / PARTICLES_SPARE slots for n (a spare of 3 %). */
+#define PARTICLES_SPARE 32
 
 /* One registered field: the address of its array pointer and the bytes per particle. */
 struct particle_field {
@@ -54,7 +56,8 @@ struct particles {
  * the module's blocks per particle (0 for none). */
 void particles_init(struct particles *P, size_t hydro_size, size_t surften_size);
 
-/* Make room for at least n slots in every field (keeps contents). */
+/* Make room for at least n slots in every field (keeps contents; when it grows, to n and a
+ * spare of n / PARTICLES_SPARE). */
 void particles_reserve(struct particles *P, size_t n);
 
 /* Free every array. */

@@ -1,6 +1,7 @@
 /* particles_permute moves every registered field by the permutation, whether it moves
  * every slot, a stretch in the middle, or none (the stretch-only path must give what a
- * full reordering gives). Checked against the permutation applied by hand. */
+ * full reordering gives), and whatever cycles the permutation has (it moves them in place).
+ * Checked against the permutation applied by hand. */
 #include <mpi.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,6 +51,15 @@ int main(int argc, char **argv)
     for (size_t k = 0; k < M; k++) order[k] = k;
     order[0] = M - 1, order[M - 1] = 0; /* the ends swap: the stretch is everything */
     check_true("the two ends swapped", mismatches(N, FIRST, order) == 0);
+    /* a shuffle (Fisher-Yates, a fixed LCG): cycles of many lengths, each moved in place */
+    unsigned long long seed = 12345;
+    for (size_t k = 0; k < M; k++) order[k] = k;
+    for (size_t k = M - 1; k > 0; k--) {
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        const size_t j = (size_t)(seed >> 33) % (k + 1), t = order[k];
+        order[k] = order[j], order[j] = t;
+    }
+    check_true("a shuffle", mismatches(N, FIRST, order) == 0);
     MPI_Finalize();
     return check_status();
 }
