@@ -251,7 +251,7 @@ static void reserve_send(struct domain *D, size_t n)
 void domain_migrate(struct domain *D, struct particles *P)
 {
     P->n_ghost = 0;
-    D->nsend = 0;
+    D->nsend = D->nself = 0;
     int *dest = xrealloc(NULL, sizeof(int) * (P->n_local + 1));
     memset(D->send_count, 0, sizeof(int) * (size_t)D->nranks);
     size_t nleave = 0;
@@ -336,17 +336,38 @@ static void query_ranks(const struct domain *D, int n, const double y[3], double
     gl->v[gl->n++] = (struct ghost_req){idx, nd->r0, {shift[0], shift[1], shift[2]}};
 }
 
-/* Pack the ghost records listed in D->send_idx with their shifts applied. */
+/* 1 when send_idx entry s is one of this rank's records for itself. */
+static int is_self_record(const struct domain *D, size_t s) { return s >= D->self_send && s - D->self_send < D->nself; }
+
+/* Pack the ghost records listed in D->send_idx for other ranks with their shifts applied
+ * (this rank's own are copied by fill_ghost instead). */
 static void pack_ghosts(struct domain *D, const struct particles *P)
 {
-    reserve_send(D, D->nsend);
+    reserve_send(D, D->nsend - D->nself);
+    size_t b = 0;
     for (size_t s = 0; s < D->nsend; s++) {
-        char *rec = D->sendbuf + s * D->record_size;
+        if (is_self_record(D, s)) continue;
+        char *rec = D->sendbuf + (b++) * D->record_size;
         particles_pack(P, D->send_idx[s], rec);
         double x[3]; /* the position is the first field of a record */
         memcpy(x, rec, sizeof x);
         for (int k = 0; k < 3; k++) x[k] += D->send_shift[s][k];
         memcpy(rec, x, sizeof x);
+    }
+}
+
+/* Ghost slot `slot` from record k in received order (the lower ranks' records, this rank's
+ * own, the higher ranks'): this rank's own straight from its local slot with the shift applied
+ * (the same sum a packed record gets), the others' from the receive buffer. */
+static void fill_ghost(const struct domain *D, struct particles *P, size_t slot, size_t k)
+{
+    if (k >= D->self_recv && k - D->self_recv < D->nself) {
+        const size_t s = D->self_send + (k - D->self_recv);
+        particles_copy(P, slot, D->send_idx[s]);
+        for (int c = 0; c < 3; c++) P->pos[slot][c] += D->send_shift[s][c];
+    } else {
+        const size_t r = k < D->self_recv ? k : k - D->nself;
+        particles_unpack(P, slot, D->recvbuf + r * D->record_size);
     }
 }
 
@@ -395,6 +416,9 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
         o += (size_t)D->send_count[r];
     }
     D->nsend = gl.n;
+    D->nself = (size_t)D->send_count[D->rank];
+    D->self_send = offset[D->rank];
+    D->send_count[D->rank] = 0; /* copied, not exchanged */
     D->send_idx = xrealloc(D->send_idx, (gl.n + 1) * sizeof *D->send_idx);
     D->send_shift = xrealloc(D->send_shift, (gl.n + 1) * sizeof *D->send_shift);
     for (size_t g = 0; g < gl.n; g++) {
@@ -405,11 +429,13 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
     free(offset);
     free(gl.v);
     pack_ghosts(D, P);
-    const size_t nrecv = exchange(D);
+    const size_t nrecv = exchange(D) + D->nself;
+    D->self_recv = 0;
+    for (int r = 0; r < D->rank; r++) D->self_recv += (size_t)D->recv_count[r];
     particles_reserve(P, P->n_local + nrecv);
     D->ghost_order = xrealloc(D->ghost_order, (nrecv + 1) * sizeof *D->ghost_order);
     for (size_t k = 0; k < nrecv; k++) {
-        particles_unpack(P, P->n_local + k, D->recvbuf + k * D->record_size);
+        fill_ghost(D, P, P->n_local + k, k);
         D->ghost_order[k] = k;
     }
     P->n_ghost = nrecv;
@@ -418,11 +444,10 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
 void domain_refresh_ghosts(struct domain *D, struct particles *P)
 {
     pack_ghosts(D, P);
-    const size_t nrecv = exchange(D);
+    const size_t nrecv = exchange(D) + D->nself;
     if (nrecv != P->n_ghost) {
         fprintf(stderr, "domain: ghost refresh received %zu records for %zu ghosts\n", nrecv, P->n_ghost);
         MPI_Abort(D->comm, 1);
     }
-    for (size_t k = 0; k < nrecv; k++)
-        particles_unpack(P, P->n_local + k, D->recvbuf + D->ghost_order[k] * D->record_size);
+    for (size_t k = 0; k < nrecv; k++) fill_ghost(D, P, P->n_local + k, D->ghost_order[k]);
 }

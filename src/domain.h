@@ -37,8 +37,12 @@ struct domain {
     size_t *send_idx;      /* local slot of each record sent, grouped by destination */
     double (*send_shift)[3]; /* periodic shift added to its position */
     int *send_count, *recv_count; /* records per rank */
+    size_t nself;          /* of them, records for this rank itself (periodic images): copied from
+                              their local slots, never packed (no buffer holds them) */
+    size_t self_send;      /* index in send_idx of the first of them */
+    size_t self_recv;      /* received-order index of the first of them (after the lower ranks' records) */
     size_t *ghost_order;   /* ghost slot k holds received record ghost_order[k] */
-    char *sendbuf, *recvbuf; /* packing buffers */
+    char *sendbuf, *recvbuf; /* packing buffers, for the records of other ranks only */
     size_t sendcap, recvcap; /* their sizes [bytes] */
 
     /* communication counters of this rank, for the scaling model */
