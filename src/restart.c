@@ -14,7 +14,9 @@
 #include "mpiutil.h"
 #include "timeline.h"
 
-#define RESTART_MAGIC "MFMSPH-RESTART-3" /* 3: checksum, run identity, range checks */
+/* Format 3: checksum, run identity, range checks; 4: MFM's block is 40 B (3D) shorter, its
+ * limiter factors sharing their bytes with the gradient loop's scratch. */
+#define RESTART_MAGIC "MFMSPH-RESTART-4"
 enum { FORMAT_AT = sizeof RESTART_MAGIC - 2 }; /* index of the format digit, the magic's last character */
 #define PATHLEN 4200
 #define FNV_OFFSET 1469598103934665603ull

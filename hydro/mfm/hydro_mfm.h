@@ -81,8 +81,10 @@
 /* Pairwise limiter widening psi (mfm_limiter.h), every scene alike. */
 #define MFM_PAIR_PSI 0.5
 
-/* MFM's data per particle: first what the force loop reads, then the gradient loop's
- * scratch and the diagnostics. */
+/* MFM's data per particle: first what the force loop reads, then the limiter factors, whose
+ * bytes the gradient loop's scratch shares (the scratch lives from hydro_init_gradient to
+ * hydro_end_gradient, which turns it into the factors; the factors from there to the force
+ * loop), so that every slot, ghosts included, carries 5 doubles (3D) less. */
 struct hydro_part {
     double B[MFM_NSYM];  /* density loop: sum_j dx dx^T W_ij [length^2/length^d]; then B = (E/omega)^-1
                             [1/length^2], 0 under the condition-number guard */
@@ -94,12 +96,19 @@ struct hydro_part {
     double zeta2;        /* (1 - gamma) / (2 (gamma + 1)): second-order coefficient of Z(p) (mfm_riemann.h) [-] */
     double grad_p[DIM];  /* pressure gradient [pressure/length], unlimited */
     double grad_v[DIM][DIM]; /* grad_v[k][a] = d u_k / d x_a [1/time], unlimited */
-    double alpha_p;      /* per-particle limiter factor of grad_p [-] */
-    double alpha_v[DIM]; /* per-particle limiter factor of each row of grad_v [-] */
-    double p_min, p_max; /* gradient loop: range of p over i and its neighbours */
-    double v_min[DIM], v_max[DIM]; /* gradient loop: range of each velocity component */
-    double r_face;       /* gradient loop: largest distance from x_i to one of its faces [length] */
-    double cond;         /* condition number of E [-] (a diagnostic) */
+    union {
+        struct {
+            double alpha_p;      /* per-particle limiter factor of grad_p [-] */
+            double alpha_v[DIM]; /* per-particle limiter factor of each row of grad_v [-] */
+            double cond;         /* condition number of E [-] (a diagnostic: from the density loop
+                                    until the gradient loop starts) */
+        };
+        struct {                           /* the gradient loop's scratch */
+            double p_min, p_max;           /* range of p over i and its neighbours */
+            double v_min[DIM], v_max[DIM]; /* range of each velocity component */
+            double r_face;                 /* largest distance from x_i to one of its faces [length] */
+        };
+    };
 };
 
 /* ------------------------------------------------------------- density loop */
@@ -219,18 +228,28 @@ static inline void hydro_end_gradient(struct particles *P, const struct run_para
 {
     (void)rp;
     struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
+    /* the ranges first: the factors take their bytes */
+    const double p_min = hp->p_min, p_max = hp->p_max, r_face = hp->r_face;
+    double v_min[DIM], v_max[DIM], alpha_v[DIM];
+    for (int k = 0; k < DIM; k++) {
+        v_min[k] = hp->v_min[k];
+        v_max[k] = hp->v_max[k];
+    }
     double raw[3] = {0.0, 0.0, 0.0}, out[DIM];
     for (int k = 0; k < DIM; k++) raw[k] = hp->grad_p[k] * hp->V;
     mfm_sym_mult(hp->B, raw, out);
     for (int k = 0; k < DIM; k++) hp->grad_p[k] = out[k];
-    hp->alpha_p = mfm_limiter_factor(P->pressure[i], hp->p_min, hp->p_max, mfm_norm(hp->grad_p) * hp->r_face,
-                                     MFM_LIMITER_BETA);
+    const double alpha_p = mfm_limiter_factor(P->pressure[i], p_min, p_max, mfm_norm(hp->grad_p) * r_face,
+                                              MFM_LIMITER_BETA);
     for (int k = 0; k < DIM; k++) {
         for (int c = 0; c < DIM; c++) raw[c] = hp->grad_v[k][c] * hp->V;
         mfm_sym_mult(hp->B, raw, hp->grad_v[k]);
-        hp->alpha_v[k] = mfm_limiter_factor(P->vel_pred[i][k], hp->v_min[k], hp->v_max[k],
-                                            mfm_norm(hp->grad_v[k]) * hp->r_face, MFM_LIMITER_BETA);
+        alpha_v[k] = mfm_limiter_factor(P->vel_pred[i][k], v_min[k], v_max[k], mfm_norm(hp->grad_v[k]) * r_face,
+                                        MFM_LIMITER_BETA);
     }
+    hp->alpha_p = alpha_p;
+    for (int k = 0; k < DIM; k++) hp->alpha_v[k] = alpha_v[k];
+    hp->cond = NAN; /* its bytes held the scratch: no longer the density loop's value */
 }
 
 /* ------------------------------------------------------------- force loop */
