@@ -57,7 +57,7 @@ void domain_free(struct domain *D)
     free(D->send_count);
     free(D->recv_count);
     free(D->send_idx);
-    free(D->send_shift);
+    free(D->send_image);
     free(D->ghost_order);
     free(D->sendbuf);
     free(D->recvbuf);
@@ -294,6 +294,9 @@ double domain_imbalance(const struct domain *D, const struct particles *P)
     return nsum > 0 ? (double)nmax * D->nranks / (double)nsum : 1.0;
 }
 
+/* The periodic shift of image n (-1, 0 or 1 box sides) along one axis [length]. */
+static inline double image_shift(const struct domain *D, int n) { return n * D->box; }
+
 /* Squared distance from point y to the box [lo, hi]. */
 static double box_dist2(const double y[3], const double lo[3], const double hi[3])
 {
@@ -305,11 +308,11 @@ static double box_dist2(const double y[3], const double lo[3], const double hi[3
     return d2;
 }
 
-/* One pending ghost: local slot, destination rank and periodic shift. */
+/* One pending ghost: local slot, destination rank and periodic image (box sides per axis). */
 struct ghost_req {
     size_t idx;
     int rank;
-    double shift[3];
+    signed char image[3];
 };
 
 struct ghost_list {
@@ -319,13 +322,13 @@ struct ghost_list {
 
 /* Append every rank whose region lies within sqrt(w2) of y (except `skip`) to the list. */
 static void query_ranks(const struct domain *D, int n, const double y[3], double w2, int skip, size_t idx,
-                        const double shift[3], struct ghost_list *gl)
+                        const signed char image[3], struct ghost_list *gl)
 {
     const struct orb_node *nd = &D->node[n];
     if (box_dist2(y, nd->lo, nd->hi) >= w2) return;
     if (nd->left >= 0) {
-        query_ranks(D, nd->left, y, w2, skip, idx, shift, gl);
-        query_ranks(D, nd->right, y, w2, skip, idx, shift, gl);
+        query_ranks(D, nd->left, y, w2, skip, idx, image, gl);
+        query_ranks(D, nd->right, y, w2, skip, idx, image, gl);
         return;
     }
     if (nd->r0 == skip) return;
@@ -333,7 +336,7 @@ static void query_ranks(const struct domain *D, int n, const double y[3], double
         gl->cap = gl->cap ? 2 * gl->cap : 1024;
         gl->v = xrealloc(gl->v, gl->cap * sizeof *gl->v);
     }
-    gl->v[gl->n++] = (struct ghost_req){idx, nd->r0, {shift[0], shift[1], shift[2]}};
+    gl->v[gl->n++] = (struct ghost_req){idx, nd->r0, {image[0], image[1], image[2]}};
 }
 
 /* 1 when send_idx entry s is one of this rank's records for itself. */
@@ -351,7 +354,7 @@ static void pack_ghosts(struct domain *D, const struct particles *P)
         particles_pack(P, D->send_idx[s], rec);
         double x[3]; /* the position is the first field of a record */
         memcpy(x, rec, sizeof x);
-        for (int k = 0; k < 3; k++) x[k] += D->send_shift[s][k];
+        for (int k = 0; k < 3; k++) x[k] += image_shift(D, D->send_image[s][k]);
         memcpy(rec, x, sizeof x);
     }
 }
@@ -364,7 +367,7 @@ static void fill_ghost(const struct domain *D, struct particles *P, size_t slot,
     if (k >= D->self_recv && k - D->self_recv < D->nself) {
         const size_t s = D->self_send + (k - D->self_recv);
         particles_copy(P, slot, D->send_idx[s]);
-        for (int c = 0; c < 3; c++) P->pos[slot][c] += D->send_shift[s][c];
+        for (int c = 0; c < 3; c++) P->pos[slot][c] += image_shift(D, D->send_image[s][c]);
     } else {
         const size_t r = k < D->self_recv ? k : k - D->nself;
         particles_unpack(P, slot, D->recvbuf + r * D->record_size);
@@ -400,10 +403,11 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
         for (int sx = smin[0]; sx <= smax[0]; sx++)
             for (int sy = smin[1]; sy <= smax[1]; sy++)
                 for (int sz = smin[2]; sz <= smax[2]; sz++) {
-                    const double shift[3] = {sx * D->box, sy * D->box, sz * D->box};
+                    const signed char image[3] = {(signed char)sx, (signed char)sy, (signed char)sz};
+                    const double shift[3] = {image_shift(D, sx), image_shift(D, sy), image_shift(D, sz)};
                     const double y[3] = {x[0] + shift[0], x[1] + shift[1], x[2] + shift[2]};
                     const int self = (sx == 0 && sy == 0 && sz == 0) ? D->rank : -1;
-                    query_ranks(D, 0, y, w2, self, i, shift, &gl);
+                    query_ranks(D, 0, y, w2, self, i, image, &gl);
                 }
     }
     /* group by destination rank, keeping the order within each */
@@ -420,11 +424,11 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
     D->self_send = offset[D->rank];
     D->send_count[D->rank] = 0; /* copied, not exchanged */
     D->send_idx = xrealloc(D->send_idx, (gl.n + 1) * sizeof *D->send_idx);
-    D->send_shift = xrealloc(D->send_shift, (gl.n + 1) * sizeof *D->send_shift);
+    D->send_image = xrealloc(D->send_image, (gl.n + 1) * sizeof *D->send_image);
     for (size_t g = 0; g < gl.n; g++) {
         const size_t s = offset[gl.v[g].rank]++;
         D->send_idx[s] = gl.v[g].idx;
-        memcpy(D->send_shift[s], gl.v[g].shift, sizeof gl.v[g].shift);
+        memcpy(D->send_image[s], gl.v[g].image, sizeof gl.v[g].image);
     }
     free(offset);
     free(gl.v);

@@ -35,7 +35,8 @@ struct domain {
     /* ghost bookkeeping, valid from domain_build_ghosts until the next migration */
     size_t nsend;          /* ghost records sent */
     size_t *send_idx;      /* local slot of each record sent, grouped by destination */
-    double (*send_shift)[3]; /* periodic shift added to its position */
+    signed char (*send_image)[3]; /* periodic image of each (-1, 0 or 1 box sides per axis): the
+                                     shift added to its position, image x box */
     int *send_count, *recv_count; /* records per rank */
     size_t nself;          /* of them, records for this rank itself (periodic images): copied from
                               their local slots, never packed (no buffer holds them) */
