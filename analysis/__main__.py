@@ -25,6 +25,7 @@ SCENES = {
     "poiseuille": ("poiseuille", []),
     "hydrostatic": ("hydrostatic", []),
     "wall_drop": ("wall_drop", []),
+    "dam_break": ("dam_break", []),
 }
 """Scene -> (module of analysis with main(argv), the arguments before RUN_DIR)."""
 

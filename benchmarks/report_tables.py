@@ -15,6 +15,8 @@ VERDICT_METRICS = {
                     "to the tank's pressure difference", True),
     "wall_drop": ("contact_angle_error_deg", "contact-angle error against the neutral 90 degrees, in degrees "
                   "(lower is better)", False),
+    "dam_break": ("front_position_error", "largest relative error of the surge front against Martin & Moyce "
+                  "(1952), T <= 3", True),
     "kh_jet": ("uy_noise_gas_final", "gas u_y noise about its smoothed field at the end, m/s (no analytic "
                "reference: lower is cleaner)", False),
 }

@@ -7,7 +7,8 @@ of every command line).
 
 import importlib
 
-SCENES = ("shear_wave", "sound_wave", "square_droplet", "oscillating_droplet", "kh_jet", "poiseuille", "hydrostatic", "wall_drop")
+SCENES = ("shear_wave", "sound_wave", "square_droplet", "oscillating_droplet", "kh_jet", "poiseuille", "hydrostatic", "wall_drop",
+          "dam_break")
 """The scenes: the one registry. Each has its IC module here (make, DEFAULT_N), its analysis in
 analysis/ and its benchmark definition in benchmarks/scenes/; `python -m ics`, `python -m analysis`
 and `python -m benchmarks` all take their scene list from this tuple (tests/test_scene_registry.py)."""

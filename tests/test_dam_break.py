@@ -1,0 +1,147 @@
+"""The dam-break scene (benchmarks/scenes/dam_break.py) on a tiny tank, both methods, with walls,
+gravity, two phases (density ratio 833) and surface tension: no fluid particle leaves the tank,
+the fluid's momentum changes by M g t less the impulse given to the walls (to round-off), the
+water keeps its area, the front runs between the gate and the Ritter bound 1 + 2T and near the
+experiment's; and the scene's pieces (hydrostatic IC, the front and height measures) against
+exact answers."""
+
+import math
+
+import numpy as np
+import pytest
+
+from benchmarks.runner import make_setup
+from benchmarks.scenes import dam_break as scene
+from ics.gizmo_hdf5 import write_particles
+from tests.cbuild import mpirun
+from tests.engine_run import binary
+
+N_TINY = 6
+"""Particles across the column: 1512 particles in all, a few seconds per run."""
+T_TINY = 1.0
+"""End of the tiny runs in T = t sqrt(2 g / a)."""
+
+
+def run_tiny(tmp_path, method, surface_tension):
+    """Run the scene at N_TINY to T_TINY; return (outdir, IC particles)."""
+    setup = make_setup("dam_break", method, N=N_TINY, dims=2, run_dir=str(tmp_path), tmax=T_TINY * scene.time_scale(),
+                       surface_tension=surface_tension)
+    p = scene.make_ic(setup)
+    write_particles(tmp_path / "ic.hdf5", p)
+    tags = {k: ",".join(str(x) for x in v) if isinstance(v, list) else v for k, v in scene.params(setup).items()}
+    tags.update(InitCondFile=tmp_path / "ic.hdf5", OutputDir=tmp_path / "out", TimeLimitCPU=0, CpuTimeBetRestartFile=0)
+    (tmp_path / "params.txt").write_text("".join(f"{k} {v}\n" for k, v in tags.items()))
+    config = f"st_{method}2d_walls" if surface_tension else f"{method}2d_walls"
+    proc = mpirun(1, binary(config), tmp_path / "params.txt", timeout=600)
+    assert proc.returncode == 0, proc.stderr + proc.stdout[-2000:]
+    return tmp_path / "out", p
+
+
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_tiny_dam_break(tmp_path, method):
+    """N = 6 to T = 1: no fluid particle's centre passes a wall surface by a quarter spacing (the
+    first wall sites lie a quarter to a half spacing beyond it) in any snapshot; the
+    momentum balance against the wall force holds to 1e-12 of sum m|u|; the water's area
+    sum m / rho stays within 2 % (Mach 0.1: density changes ~1 %); the front has left the gate
+    (Z > 1.1) and is behind the shallow-water (Ritter) front 1 + 2T and within 15 % of Martin &
+    Moyce's 1.22 at T = 0.84 (measured: SPH 1.333, MFM 1.167, the presence front moving in
+    steps of dx = a/6; momentum 3.6e-15 and 6.1e-15 of sum m|u|). Without surface tension: with it,
+    SPH blows up at T = 0.15 here, and MFM's fluid gains momentum that neither gravity nor the
+    walls gave it, 3.3 times sum m|u| by T = 1 (the surface-tension force at the contact lines
+    with the walls is not balanced by a wall force; docs/walls.md, benchmarks/results/dam_break_2d)."""
+    from analysis.snapshot import list_snapshots, read_snapshot
+
+    out, p = run_tiny(tmp_path, method, surface_tension=False)
+    g = p.geometry
+    x_wall, y_wall = (g["x_lo"] - 0.25 * g["dx"], g["x_hi"] - 0.25 * g["dx"]), (g["y_lo"], g["y_hi"])
+    area0 = None
+    for path in list_snapshots(out):
+        s = read_snapshot(path)
+        fluid = s["WallFlag"] == 0
+        x, y = s["Coordinates"][fluid, 0], s["Coordinates"][fluid, 1]
+        qx, qy = 0.25 * g["dx"], 0.25 * g["dy"]  # a quarter spacing: the first wall sites are 0.25-0.5 beyond
+        assert x.min() > x_wall[0] - qx and x.max() < x_wall[1] + qx, path
+        assert y.min() > y_wall[0] - qy and y.max() < y_wall[1] + qy, path
+        water = fluid & (s["CompositionType"] == scene.WATER)
+        area = float((s["Masses"][water] / s["Density"][water]).sum())
+        area0 = area0 or area
+        assert abs(area / area0 - 1.0) < 0.02, (path, area / area0)
+    assert abs(area0 / (2 * scene.A**2) - 1.0) < 0.02  # the column is a x 2a
+    cons = np.loadtxt(out / "conservation.txt")
+    dt, mass, mom, force = cons[1:, 2], cons[0, 3], cons[:, 4:6], cons[:, 9:11]
+    gvec = np.array([0.0, -scene.GRAVITY])
+    predicted = mom[0] + np.cumsum(dt[:, None] * (mass * gvec - 0.5 * (force[1:] + force[:-1])), axis=0)
+    err = np.abs(predicted - mom[1:]).max() / cons[:, 8].max()
+    m = scene.analyse(str(out))
+    T, Z = np.array(m["series"]["T"]), np.array(m["series"]["Z"])
+    z_exp = scene.FRONT_Z[1]
+    z_sim = float(np.interp(scene.FRONT_T[1], T, Z))
+    print(f"{method}: {len(dt)} steps, momentum balance {err:.2e} of sum m|u|; front Z = {z_sim:.3f} at T = 0.84 "
+          f"(experiment {z_exp}), {Z[-1]:.3f} at T = {T[-1]:.2f}; largest air speed {m['max_speed_air']:.2f} m/s")
+    assert err < 1e-12
+    assert 1.1 < Z[-1] < 1.0 + 2.0 * T[-1]
+    assert abs(z_sim / z_exp - 1.0) < 0.15
+
+
+def test_ic_is_the_exact_hydrostatic_column():
+    """The IC's densities give the hydrostatic pressures: in the water column p(y) against an RK4
+    integration of dp/dz = rho(p) g down from the column's top to 1e-9 of the head, and against
+    the incompressible p_top + rho0 g (2a - y) within the Tait EOS's compressibility (measured
+    1.3e-3 of the head at the bottom); the air's pressure at the column's top p0 + rho_air g depth."""
+    p = scene.make(10, 2, 1.5, 7)
+    g = p.geometry
+    fluid = p.wall == 0
+    water = fluid & (p.phase == scene.WATER)
+    assert water.sum() == 10 * scene.water_rows(10)
+    rho = p.mass * scene.RHO[0] / p.mass[p.wall == 1][0]  # masses rho / omega, the walls' rho_water / omega
+    B = scene.RHO[0] * scene.SOUND_SPEED[0] ** 2 / scene.GAMMA[0]
+    pressure = scene.P0 + B * ((rho[water] / scene.RHO[0]) ** scene.GAMMA[0] - 1.0)
+    h = p.pos[water, 1] - g["y_lo"]
+    p_top = scene.tait_column(scene.AIR, scene.P0, g["y_hi"] - g["y_lo"] - 2 * scene.A)
+    head = scene.RHO[0] * scene.GRAVITY * 2 * scene.A
+    assert np.abs(pressure - (p_top + scene.RHO[0] * scene.GRAVITY * (2 * scene.A - h))).max() < 2e-3 * head
+    for hk, pk in zip(h, pressure):  # RK4 from the top, 400 steps
+        depth, q = 2 * scene.A - hk, p_top
+        dz = depth / 400
+        for _ in range(400):
+            k1 = scene.GRAVITY * scene.tait_density(scene.WATER, q)
+            k2 = scene.GRAVITY * scene.tait_density(scene.WATER, q + 0.5 * dz * k1)
+            k3 = scene.GRAVITY * scene.tait_density(scene.WATER, q + 0.5 * dz * k2)
+            k4 = scene.GRAVITY * scene.tait_density(scene.WATER, q + dz * k3)
+            q += dz * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0
+        assert abs(pk - q) < 1e-9 * head
+    assert abs(p_top - scene.P0 - scene.RHO[1] * scene.GRAVITY * (g["y_hi"] - g["y_lo"] - 2 * scene.A)) < 1e-2
+
+
+def test_front_and_height_of_the_ic_are_the_column():
+    """On the IC the measures give Z = 1 and H = 1 exactly (the column presence), and the
+    extremes the outermost sites (a - dx/4 and 2a - dy/2); a water particle moved ahead of the
+    front, alone, does not move the presence front but moves the largest x."""
+    N = 10
+    p = scene.make(N, 2, 1.5, 7)
+    g = p.geometry
+    # the area m / rho of a lattice site is dx dy
+    snap = {"Coordinates": p.pos, "WallFlag": p.wall, "CompositionType": p.phase, "Masses": p.mass,
+            "Density": p.mass / (g["dx"] * g["dy"])}
+    walls = scene.tank_walls(snap)
+    assert abs(walls[0] - (g["x_lo"] - 0.25 * g["dx"])) < 1e-12 and abs(walls[1] - g["y_lo"]) < 1e-12
+    front, height, front_max, height_max = scene.front_and_height(snap, walls)
+    assert abs(front / scene.A - 1.0) < 1e-12 and abs(height / (2 * scene.A) - 1.0) < 1e-12
+    assert abs(front_max - (scene.A - 0.25 * g["dx"])) < 1e-12
+    assert abs(height_max - (2 * scene.A - 0.5 * g["dy"])) < 1e-12
+    water = np.flatnonzero((p.wall == 0) & (p.phase == scene.WATER))
+    snap["Coordinates"] = p.pos.copy()
+    snap["Coordinates"][water[0]] = [walls[0] + 3 * scene.A, walls[1] + 0.5 * g["dy"], 0.0]
+    front2, _, front_max2, _ = scene.front_and_height(snap, walls)
+    assert front2 == front and abs(front_max2 - 3 * scene.A) < 1e-12
+
+
+def test_errors_against_the_data_points():
+    """errors(): a simulated series equal to the data 5 % high gives a largest and RMS error of
+    5 % over the points up to t_max, and None for points beyond the run's end."""
+    t = np.array(scene.FRONT_T)
+    z = 1.05 * np.array(scene.FRONT_Z)
+    largest, rms, per_point = scene.errors(t[:10], z[:10], scene.FRONT_T, scene.FRONT_Z, scene.FRONT_T_MAX)
+    assert abs(largest - 0.05) < 1e-12 and abs(rms - 0.05) < 1e-12
+    assert per_point[10:] == [None] * 5
+    assert math.isclose(scene.time_scale() ** 2 * 2 * scene.GRAVITY, scene.A)
