@@ -51,6 +51,14 @@ static inline int walls_pair_has_wall(const struct particles *P, size_t i, size_
     return (P->wall[i] | P->wall[j]) != 0;
 }
 
+/* Volume of particle i [length^d]: m / rho for the fluid, 1 / omega for a wall, whose rho is
+ * its extrapolated pressure's by the EOS of its mirrored phase and so need not be m omega
+ * (a wall with the water's masses mirroring air would be 833 times too large at m / rho). */
+static inline double walls_volume(const struct particles *P, size_t i)
+{
+    return P->wall[i] ? 1.0 / P->wsum[i] : P->mass[i] / P->rho[i];
+}
+
 /* Add fluid particle f's terms to wall w's sums; W = W(r, H_w), rw = x_w - x_f. */
 static inline void walls_add_fluid(struct walls *Wl, const struct particles *P, size_t w, size_t f, double W,
                                    const double rw[3])
@@ -111,6 +119,9 @@ static inline int walls_pair_has_wall(const struct particles *P, size_t i, size_
     (void)P, (void)i, (void)j;
     return 0;
 }
+
+/* Volume m / rho of particle i [length^d]. */
+static inline double walls_volume(const struct particles *P, size_t i) { return P->mass[i] / P->rho[i]; }
 
 #endif
 

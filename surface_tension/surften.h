@@ -42,7 +42,8 @@
  *
  * grad_i W_ij is the mean of the gradients with H_i and H_j, as in the SPH force,
  * so a pair's two contributions use the same kernel gradient. V = m / rho holds for
- * both methods (MFM: V = 1/omega, rho = m omega).
+ * both methods (MFM: V = 1/omega, rho = m omega); a wall particle's is 1/omega too
+ * (walls_volume), its rho being the EOS's at its extrapolated pressure.
  *
  * More than two phases: each pair term of the colour gradient is also summed with
  * its pair's sigma_ab (sgradc), and the force is -kappa * sgradc; for two phases this
@@ -60,6 +61,7 @@
 #include "runparams.h"
 #include "surface_tension/surften_params.h"
 #include "timestep.h"
+#include "walls.h"
 
 #define SURFTEN_HAS_GRADIENT_LOOP 1
 /* A particle has a normal where the density-independent colour gradient exceeds this
@@ -115,7 +117,7 @@ static inline void surften_gradient_pair(struct particles *P, const struct run_p
     (void)rp;
     const int a = P->phase[i], b = P->phase[j];
     if (a == b) return;
-    const double Vi = P->mass[i] / P->rho[i], Vj = P->mass[j] / P->rho[j];
+    const double Vi = walls_volume(P, i), Vj = walls_volume(P, j);
     /* grad_i W_ij = gbar (x_i - x_j) */
     const double gbar = 0.5 * (g->dWi + g->dWj) * g->r_inv;
     /* (V_i^2 + V_j^2) grad_i W_ij per unit dx; the 1/V and c~ factors differ for i and j */
@@ -177,7 +179,7 @@ static inline void surften_force_pair(struct particles *P, const struct run_para
     const double phi = P->phase[i] == P->phase[j] ? 1.0 : -1.0;
     /* grad_i W_ij = gbar (x_i - x_j), gbar < 0 */
     const double gbar = 0.5 * (g->dWi + g->dWj) * g->r_inv;
-    const double Vi = P->mass[i] / P->rho[i], Vj = P->mass[j] / P->rho[j];
+    const double Vi = walls_volume(P, i), Vj = walls_volume(P, j);
     double dn[DIM]; /* n_i - phi n_j */
     for (int a = 0; a < DIM; a++) dn[a] = si->normal[a] - phi * sj->normal[a];
     for (int a = 0; a < DIM; a++)

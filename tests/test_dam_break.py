@@ -37,21 +37,22 @@ def run_tiny(tmp_path, method, surface_tension):
     return tmp_path / "out", p
 
 
-@pytest.mark.parametrize("method", ["sph", "mfm"])
-def test_tiny_dam_break(tmp_path, method):
+@pytest.mark.parametrize("method, surface_tension", [("sph", False), ("mfm", False), ("sph", True), ("mfm", True)])
+def test_tiny_dam_break(tmp_path, method, surface_tension):
     """N = 6 to T = 1: no fluid particle's centre passes a wall surface by a quarter spacing (the
     first wall sites lie a quarter to a half spacing beyond it) in any snapshot; the
     momentum balance against the wall force holds to 1e-12 of sum m|u|; the water's area
     sum m / rho stays within 2 % (Mach 0.1: density changes ~1 %); the front has left the gate
     (Z > 1.1) and is behind the shallow-water (Ritter) front 1 + 2T and within 15 % of Martin &
     Moyce's 1.22 at T = 0.84 (measured: SPH 1.333, MFM 1.167, the presence front moving in
-    steps of dx = a/6; momentum 3.6e-15 and 6.1e-15 of sum m|u|). Without surface tension: with it,
-    SPH blows up at T = 0.15 here, and MFM's fluid gains momentum that neither gravity nor the
-    walls gave it, 3.3 times sum m|u| by T = 1 (the surface-tension force at the contact lines
-    with the walls is not balanced by a wall force; docs/walls.md, benchmarks/results/dam_break_2d)."""
+    steps of dx = a/6; momentum 3.6e-15 and 6.1e-15 of sum m|u|). With surface tension the
+    CSF force is not pairwise, so the balance holds to its discretisation error only: under 1e-2
+    of sum m|u| (measured 1.9e-3 SPH, 2.8e-3 MFM). Before the walls' colour-gradient volume was
+    1/omega (walls_volume; m / rho made a wall mirroring air 833 times too large) SPH blew up at
+    T = 0.15 and MFM's fluid gained 3.3 sum m|u| of momentum, its water climbing the walls."""
     from analysis.snapshot import list_snapshots, read_snapshot
 
-    out, p = run_tiny(tmp_path, method, surface_tension=False)
+    out, p = run_tiny(tmp_path, method, surface_tension)
     g = p.geometry
     x_wall, y_wall = (g["x_lo"] - 0.25 * g["dx"], g["x_hi"] - 0.25 * g["dx"]), (g["y_lo"], g["y_hi"])
     area0 = None
@@ -78,7 +79,7 @@ def test_tiny_dam_break(tmp_path, method):
     z_sim = float(np.interp(scene.FRONT_T[1], T, Z))
     print(f"{method}: {len(dt)} steps, momentum balance {err:.2e} of sum m|u|; front Z = {z_sim:.3f} at T = 0.84 "
           f"(experiment {z_exp}), {Z[-1]:.3f} at T = {T[-1]:.2f}; largest air speed {m['max_speed_air']:.2f} m/s")
-    assert err < 1e-12
+    assert err < (1e-2 if surface_tension else 1e-12)
     assert 1.1 < Z[-1] < 1.0 + 2.0 * T[-1]
     assert abs(z_sim / z_exp - 1.0) < 0.15
 

@@ -375,9 +375,9 @@ def test_threads_with_walls_match_serial_and_repeat(tmp_path):
 @pytest.mark.parametrize("method", ["sph", "mfm"])
 def test_drop_on_a_wall_keeps_the_neutral_angle(tmp_path, method):
     """wall_drop at N = 24 to t = 1: the half-disc drop on the lower wall keeps a contact angle
-    within 10 degrees of 90 (measured from the fitted circle: MFM 82.3, SPH 81.5; walls left out of
+    within 10 degrees of 90 (measured from the fitted circle: MFM 83.6, SPH 81.3; walls left out of
     the colour sums let it spread to 77.7 by t = 1 at N = 32), its Laplace jump within 12 % of
-    sigma / R (measured -5.7 %, -7.2 %), and spurious speeds under 1.5 % of sigma / mu."""
+    sigma / R (measured -5.3 %, -7.0 %), and spurious speeds under 1.5 % of sigma / mu."""
     from analysis import wall_drop as analysis
     from benchmarks.runner import make_setup
     from benchmarks.scenes import wall_drop as scene
