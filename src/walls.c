@@ -37,8 +37,14 @@ void walls_end_extrapolation(const struct walls *Wl, struct particles *P, const 
         double head = 0.0;
         for (int k = 0; k < DIM; k++) head += Wl->g[k] * s[2 + k];
         p = (s[1] + head) / s[0];
+#ifdef BOX_BND_FREE_SLIP
+        /* free slip: the fluid's own mean velocity u~_w, so that the gradients see no shear at the wall;
+         * the normal velocity is held by the pressure (SPH) and the reflecting faces (MFM) */
+        for (int k = 0; k < DIM; k++) P->vel_pred[i][k] = s[5 + k] / s[0];
+#else
         /* eq. (23): the velocity mirrored about the wall's, so that it is u_w on the wall face */
         for (int k = 0; k < DIM; k++) P->vel_pred[i][k] = 2.0 * P->vel[i][k] - s[5 + k] / s[0];
+#endif
 #ifdef SURFACE_TENSION
         /* the colour of the fluid nearest in weight: the interface continues into the wall as its mirror */
         int best = P->phase[i];

@@ -126,14 +126,15 @@ def test_front_and_height_of_the_ic_are_the_column():
             "Density": p.mass / (g["dx"] * g["dy"])}
     walls = scene.tank_walls(snap)
     assert abs(walls[0] - (g["x_lo"] - 0.25 * g["dx"])) < 1e-12 and abs(walls[1] - g["y_lo"]) < 1e-12
-    front, height, front_max, height_max = scene.front_and_height(snap, walls)
+    front, height, front_max, height_max, second = scene.front_and_height(snap, walls)
     assert abs(front / scene.A - 1.0) < 1e-12 and abs(height / (2 * scene.A) - 1.0) < 1e-12
+    assert abs(second / (2 * scene.A) - 1.0) < 1e-12
     assert abs(front_max - (scene.A - 0.25 * g["dx"])) < 1e-12
     assert abs(height_max - (2 * scene.A - 0.5 * g["dy"])) < 1e-12
     water = np.flatnonzero((p.wall == 0) & (p.phase == scene.WATER))
     snap["Coordinates"] = p.pos.copy()
     snap["Coordinates"][water[0]] = [walls[0] + 3 * scene.A, walls[1] + 0.5 * g["dy"], 0.0]
-    front2, _, front_max2, _ = scene.front_and_height(snap, walls)
+    front2, _, front_max2, _, _ = scene.front_and_height(snap, walls)
     assert front2 == front and abs(front_max2 - 3 * scene.A) < 1e-12
 
 
@@ -146,3 +147,29 @@ def test_errors_against_the_data_points():
     assert abs(largest - 0.05) < 1e-12 and abs(rms - 0.05) < 1e-12
     assert per_point[10:] == [None] * 5
     assert math.isclose(scene.time_scale() ** 2 * 2 * scene.GRAVITY, scene.A)
+
+
+def test_free_slip_walls_let_a_uniform_stream_slide(tmp_path):
+    """BOX_BND_FREE_SLIP (SPH): the channel's fluid streaming along its walls at U = 0.1 a keeps its
+    momentum by t = 0.5 (the walls take no shear: measured loss 4e-6) where the no-slip build
+    loses 14 %. (MFM refuses the flag: its reflecting wall faces drag the stream, 37 %.)"""
+    from ics import poiseuille
+    from tests.engine_run import params_text
+
+    losses = {}
+    for config in ("sph2d_walls_slip", "sph2d_walls"):
+        run = tmp_path / config
+        run.mkdir()
+        p = poiseuille.make(16, 2, 1.5, 7)
+        p.vel[p.wall == 0, 0] = 1.0
+        write_particles(run / "ic.hdf5", p)
+        text = params_text(run / "out", run / "ic.hdf5", 0.5, 0.5, [(1.0, 10.0, 1.0, 0.01)], BoxSize=p.box_size,
+                           GravityAcceleration_X=0.0, GravityAcceleration_Y=0.0, GravityAcceleration_Z=0.0,
+                           MaxSizeTimestep=0.1)
+        (run / "params.txt").write_text(text)
+        proc = mpirun(1, binary(config), run / "params.txt", timeout=600)
+        assert proc.returncode == 0, proc.stderr
+        cons = np.loadtxt(run / "out" / "conservation.txt")
+        losses[config] = 1.0 - cons[-1, 4] / cons[0, 4]
+    print(f"sph: momentum lost by t = 0.5: {losses}")
+    assert abs(losses["sph2d_walls_slip"]) < 1e-4 and losses["sph2d_walls"] > 0.05

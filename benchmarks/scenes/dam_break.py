@@ -36,7 +36,9 @@ Metrics (analyse): per snapshot the front Z and the wall height H, measured two 
     area each (one empty column inside the run is bridged), the height is the first column's
     water area over dx;
   * extremes (reported): the largest x of any water particle's centre, the largest y of the
-    water's centres in the first column.
+    water's centres in the first column;
+  * the second column's water area over dx (reported, height_error_second_column): a film one
+    particle thick that stays on the wall (see docs/walls.md) fills the first column only.
 front_position_error = max |Z_sim(T) - Z_exp| / Z_exp over the points with T <= 3 (Z_sim linear
 between snapshots), height_error likewise over the points with tau <= 3.1 (the 3.06 point
 included); the RMS of each too; the largest air speed over the run (relative to 2 sqrt(g 2a)).
@@ -187,8 +189,10 @@ def make(N, dims, hdx, kernel):
 def flags(setup):
     """Config.sh flags: viscosity, surface tension (unless switched off), gravity, walls. SPH keeps the
     paper's pressure force (16): with SPH_DENSITY_WEIGHTED_PRESSURE the run blows up by T = 0.3
-    (N = 10, with and without surface tension; air at 120 m/s)."""
-    return capillary.flags(setup) + ["GRAVITY_UNIFORM", "BOX_BND_PARTICLES"]
+    (N = 10, with and without surface tension; air at 120 m/s). Option free_slip (--set free_slip=true):
+    free-slip walls, SPH only."""
+    slip = ["BOX_BND_FREE_SLIP"] if getattr(setup, "free_slip", False) else []  # SPH only (hydro/mfm/mfm_wall.h)
+    return capillary.flags(setup) + ["GRAVITY_UNIFORM", "BOX_BND_PARTICLES"] + slip
 
 
 def acoustic_step(N):
@@ -247,7 +251,8 @@ def tank_walls(snap):
 
 
 def front_and_height(snap, walls):
-    """Return the snapshot's (front, height, front_max_x, height_max_y) in m (module docstring)."""
+    """Return the snapshot's (front, height, front_max_x, height_max_y, height_second) in m (module
+    docstring; height_second: the water's area in the second column [dx, 2dx) over dx)."""
     x_lo, y_lo, dx, dy = walls
     water = (snap["WallFlag"] == 0) & (snap["CompositionType"] == WATER)
     x = snap["Coordinates"][water, 0] - x_lo
@@ -260,7 +265,8 @@ def front_and_height(snap, walls):
     while k < n_bins and (full[k] or (k + 1 < n_bins and full[k + 1])):
         k += 1
     first = x < dx
-    return k * dx, float(column[0]), float(x.max()), float(y[first].max()) if first.any() else 0.0
+    return (k * dx, float(column[0]), float(x.max()), float(y[first].max()) if first.any() else 0.0,
+            float(column[1]))
 
 
 def series(outdir):
@@ -279,7 +285,7 @@ def series(outdir):
         air = (snap["WallFlag"] == 0) & (snap["CompositionType"] == AIR)
         speed_air = float(np.sqrt((snap["Velocities"][air] ** 2).sum(axis=1)).max())
         rows.append((snap["time"],) + front_and_height(snap, walls) + (speed_air,))
-    names = ("t", "front", "height", "front_max_x", "height_max_y", "max_speed_air")
+    names = ("t", "front", "height", "front_max_x", "height_max_y", "height_second", "max_speed_air")
     return {n: np.array(col) for n, col in zip(names, zip(*rows))}, walls
 
 
@@ -310,12 +316,14 @@ def analyse(outdir, setup=None):
                                                                           HEIGHT_TAU_MAX)
     out["front_position_error_max_x"], _, _ = errors(T, Z_max, FRONT_T, FRONT_Z, FRONT_T_MAX)
     out["height_error_max_y"], _, _ = errors(tau, H_max, HEIGHT_TAU, HEIGHT_H, HEIGHT_TAU_MAX)
+    H_second = s["height_second"] / (2.0 * A)
+    out["height_error_second_column"], _, _ = errors(tau, H_second, HEIGHT_TAU, HEIGHT_H, HEIGHT_TAU_MAX)
     out["front_final"] = float(Z[-1])
     ritter = 2.0 * math.sqrt(GRAVITY * 2.0 * A)
     out["max_speed_air"] = float(s["max_speed_air"].max())
     out["max_speed_air_rel"] = out["max_speed_air"] / ritter
     out["series"] = {"T": T.tolist(), "Z": Z.tolist(), "H": H.tolist(), "Z_max_x": Z_max.tolist(),
-                     "H_max_y": H_max.tolist(), "max_speed_air": s["max_speed_air"].tolist()}
+                     "H_max_y": H_max.tolist(), "H_second_column": H_second.tolist(), "max_speed_air": s["max_speed_air"].tolist()}
     out["wall_surfaces"] = {"x_lo": walls[0], "y_lo": walls[1], "dx": walls[2], "dy": walls[3]}
     return out
 
@@ -337,7 +345,8 @@ def figure(runs, path):
         tau = np.array(s["T"]) / math.sqrt(2.0)
         line = ax1.plot(s["T"], s["Z"], "-", label=f"{label} (column presence)")[0]
         ax1.plot(s["T"], s["Z_max_x"], ":", color=line.get_color(), label=f"{label} (largest x)")
-        ax2.plot(tau, s["H"], "-", color=line.get_color(), label=label)
+        ax2.plot(tau, s["H"], "-", color=line.get_color(), label=f"{label} (first column)")
+        ax2.plot(tau, s["H_second_column"], "--", color=line.get_color(), label=f"{label} (second column)")
     ax1.axvline(FRONT_T_MAX, color="0.7", lw=0.8)
     ax2.axvline(HEIGHT_TAU_MAX, color="0.7", lw=0.8)
     ax1.set(xlabel=r"$T = t\sqrt{2g/a}$", ylabel=r"$Z = x_{front}/a$", title="surge front")

@@ -30,6 +30,14 @@
 #ifndef MFMSPH_MFM_WALL_H
 #define MFMSPH_MFM_WALL_H
 
+#ifdef BOX_BND_FREE_SLIP
+/* A wall face reflects the fluid's state along the pair's direction, not the wall's normal, so a
+ * stream along the wall meets the diagonal faces head-on: measured on the channel at U = 0.1 a,
+ * the fluid loses 37 % of its momentum by t = 0.5 with the wall's mean velocity and no viscous
+ * face (25 % no-slip). Free slip needs the wall's normal, which wall particles do not carry. */
+#error "BOX_BND_FREE_SLIP is not available with HYDRO_MESHLESS_FINITE_MASS (hydro/mfm/mfm_wall.h)"
+#endif
+
 #include <math.h>
 #include "common.h"
 #include "eos.h"

@@ -60,7 +60,7 @@ static inline void hydro_wall_force_pair(struct particles *P, const struct run_p
 #endif
     /* acceleration of f per unit dx */
     double af = fp * hp[f].m_inv;
-#ifdef VISCOSITY
+#if defined(VISCOSITY) && !defined(BOX_BND_FREE_SLIP) /* free slip: no viscous wall term (Adami et al. 2012) */
     double udotr = 0.0;
     for (int k = 0; k < DIM; k++) udotr += (P->vel_pred[f][k] - P->vel_pred[w][k]) * dx[k];
     const double h_fw = 0.5 * (P->H[f] + P->H[w]) / kernel_gamma(KERNEL_FUNCTION, DIM);

@@ -1,0 +1,9 @@
+# test configuration sph2d_walls_slip: free-slip walls (tests/test_dam_break.py)
+HYDRO_SPH
+BOX_SPATIAL_DIMENSION=2
+BOX_PERIODIC
+KERNEL_FUNCTION=7
+VISCOSITY
+GRAVITY_UNIFORM
+BOX_BND_PARTICLES
+BOX_BND_FREE_SLIP
