@@ -143,7 +143,9 @@ def runs_section(paths):
             value = "–" if not isinstance(v, (int, float)) else (f"{100 * v:.2f} %" if relative else f"{v:.3g}")
             if d.get("unstable"):  # no number from a run that went unstable
                 value = "unstable: " + str(d.get("unstable_reason", "see the folder's README"))
-            rows.append([d["scene"], str(d.get("method", "")).upper(), d.get("N"), d.get("n_particles"),
+            switched = [k for k, v in (d.get("options") or {}).items() if v is True and k != "surface_tension"]
+            method = str(d.get("method", "")).upper() + (f" ({', '.join(switched)})" if switched else "")
+            rows.append([d["scene"], method, d.get("N"), d.get("n_particles"),
                          f"{key}: {value}", cell("", d.get("cpu_seconds"))])
         lines += [f"### Runs in `{rel(folder)}`", "", markdown_table(["scene", "method", "N", "particles",
                                                                       "key metric", "CPU s"], rows), ""]
