@@ -24,7 +24,7 @@ Adding a scene is adding its module here and its name to SCENES (docs/architectu
 import importlib
 
 SCENES = ("shear_wave", "sound_wave", "square_droplet", "oscillating_droplet", "kh_jet", "poiseuille",
-          "hydrostatic", "wall_drop")
+          "hydrostatic", "wall_drop", "dam_break")
 """The registered scenes, in the order the command lines list them."""
 
 
