@@ -84,6 +84,21 @@ def tait_density(p, rho0, a, gamma, p0):
     return rho0 * (1.0 + (p - p0) * gamma / (rho0 * a**2)) ** (1.0 / gamma)
 
 
+def tait_column(p_top, depth, rho0, a, gamma, p0, g):
+    """Pressure at `depth` (array) below a point of pressure p_top in a fluid at rest under gravity g,
+    exact for the Tait EOS: with P = p - p0 + B, dP/dz = g rho0 (P / B)^(1/gamma) (gamma = 1: an
+    exponential; else P^(1-1/gamma) grows linearly with depth)."""
+    B = rho0 * a**2 / gamma
+    P_top = p_top - p0 + B
+    depth = np.asarray(depth, float)
+    if gamma == 1.0:
+        P = P_top * np.exp(g * rho0 * depth / B)
+    else:
+        e = 1.0 - 1.0 / gamma
+        P = (P_top**e + e * g * rho0 * B ** (-1.0 / gamma) * depth) ** (1.0 / e)
+    return P - B + p0
+
+
 def _listed(params, tag):
     """A parameter's values as a float array (a single value as one entry)."""
     value = params[tag]

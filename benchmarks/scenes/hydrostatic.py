@@ -25,6 +25,8 @@ from analysis.snapshot import list_snapshots, read_snapshot
 from analysis.walls import wall_surfaces
 from ics.walls import lattice_particles, walled_hex_box
 
+from .. import timestep
+
 FLUID_HEIGHT = 1.0
 """Height of the fluid column, bottom wall surface to top wall surface (length)."""
 LIQUID_DEPTH = 0.5
@@ -49,29 +51,14 @@ DEFAULT_TMAX = 5.0
 
 # ---------------------------------------------------------------- the exact state and the IC
 
-def shifted(phase, p):
-    """Return P = p - p0 + B = B (rho/rho0)^gamma of `phase` at pressure p."""
-    B = RHO[phase] * SOUND_SPEED[phase] ** 2 / GAMMA[phase]
-    return p - P0 + B
-
-
 def density(phase, p):
     """Return rho(p) of the Tait EOS of `phase`."""
-    B = RHO[phase] * SOUND_SPEED[phase] ** 2 / GAMMA[phase]
-    return RHO[phase] * (shifted(phase, p) / B) ** (1.0 / GAMMA[phase])
+    return timestep.tait_density(p, RHO[phase], SOUND_SPEED[phase], GAMMA[phase], P0)
 
 
 def _column(phase, p_top, depth):
-    """Pressure at `depth` below a point of pressure p_top in one phase: dP/dz = g rho0 (P/B)^(1/gamma)."""
-    rho0, gamma = RHO[phase], GAMMA[phase]
-    B = rho0 * SOUND_SPEED[phase] ** 2 / gamma
-    P_top = shifted(phase, p_top)
-    if gamma == 1.0:
-        P = P_top * np.exp(GRAVITY * rho0 * depth / B)
-    else:
-        e = 1.0 - 1.0 / gamma
-        P = (P_top**e + e * GRAVITY * rho0 * B ** (-1.0 / gamma) * depth) ** (1.0 / e)
-    return P - B + P0
+    """Pressure at `depth` below a point of pressure p_top in one phase (benchmarks.timestep.tait_column)."""
+    return timestep.tait_column(p_top, depth, RHO[phase], SOUND_SPEED[phase], GAMMA[phase], P0, GRAVITY)
 
 
 def pressure(h):

@@ -9,6 +9,8 @@ from ics.gizmo_hdf5 import SI_UNITS
 from ics.kernels import support_radius
 from ics.walls import lattice_particles, wall_layers, walled_hex_box
 
+from ... import timestep
+
 # ---- the experiment --------------------------------------------------------------------------
 A = 0.05715
 """Column width a (m): 2.25 in, Martin & Moyce's n^2 = 2 case (height 2a)."""
@@ -95,19 +97,13 @@ def geometry(N, hdx, kernel):
 
 def tait_column(phase, p_top, depth):
     """Return the pressure at `depth` (m, array) below a point of pressure p_top in one phase, exact
-    for the Tait EOS: d(p - p0 + B)/dz = g rho0 ((p - p0 + B) / B)^(1/gamma)."""
-    rho0, gamma = RHO[phase], GAMMA[phase]
-    B = rho0 * SOUND_SPEED[phase] ** 2 / gamma
-    P_top = p_top - P0 + B
-    e = 1.0 - 1.0 / gamma
-    P = (P_top**e + e * GRAVITY * rho0 * B ** (-1.0 / gamma) * np.asarray(depth, float)) ** (1.0 / e)
-    return P - B + P0
+    for the Tait EOS (benchmarks.timestep.tait_column)."""
+    return timestep.tait_column(p_top, depth, RHO[phase], SOUND_SPEED[phase], GAMMA[phase], P0, GRAVITY)
 
 
 def tait_density(phase, p):
     """Return rho(p) of the phase's Tait EOS."""
-    B = RHO[phase] * SOUND_SPEED[phase] ** 2 / GAMMA[phase]
-    return RHO[phase] * ((np.asarray(p, float) - P0 + B) / B) ** (1.0 / GAMMA[phase])
+    return timestep.tait_density(np.asarray(p, float), RHO[phase], SOUND_SPEED[phase], GAMMA[phase], P0)
 
 
 def make(N, dims, hdx, kernel):
