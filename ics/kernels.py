@@ -53,7 +53,9 @@ NORMALISATION = {
 
 
 def shape(kernel, q):
-    """Dimensionless kernel shape w(q), zero for q >= 1 (same formulas as src/kernel.h)."""
+    """Dimensionless kernel shape w(q), zero for q >= 1 (the polynomials of src/kernel.h; the
+    products associated as the lattice masses of every committed IC were computed, which for
+    kernels 7 and 9 differs from the C code's in the last bit)."""
     q = np.minimum(np.asarray(q, dtype=float), 1.0)
     u = 1.0 - q
     if kernel == 3:
@@ -61,9 +63,9 @@ def shape(kernel, q):
     if kernel == 6:
         return u**4 * (1.0 + 4.0 * q)
     if kernel == 7:
-        return u**6 * (1.0 + 6.0 * q + 35.0 / 3.0 * q * q)
+        return u**6 * (1.0 + 6.0 * q + 35.0 / 3.0 * q**2)
     if kernel == 9:
-        return u**8 * (1.0 + 8.0 * q + 25.0 * q * q + 32.0 * q**3)
+        return u**8 * (1.0 + 8.0 * q + 25.0 * q**2 + 32.0 * q**3)
     support_over_h(kernel, 2)  # raises the unknown-kernel error
     return None
 

@@ -3,7 +3,7 @@ kernel-summed density of a lattice at its reference value."""
 
 import numpy as np
 
-from .kernels import NORMALISATION, kernel_value, support_over_h, support_radius
+from .kernels import NORMALISATION, kernel_value, shape, support_over_h, support_radius
 from .particles import Particles
 
 
@@ -91,26 +91,6 @@ def hexagonal_lattice(n, box_size, rho, hdx, kernel):
     return calibrate_masses(p, rho, kernel)
 
 
-def kernel_shape(kernel, q):
-    """Return the dimensionless kernel shape w(q), q = r/H (zero for q >= 1).
-
-    The same polynomials as ics.kernels.shape, in the association the scenes' IC masses have
-    always been computed with (the two differ in the last bit for kernels 7 and 9; keeping this
-    form keeps every IC bitwise as committed runs and resumable runs wrote it)."""
-    q = np.asarray(q, dtype=float)
-    u = np.clip(1.0 - q, 0.0, None)
-    if kernel == 3:
-        return np.where(q < 0.5, 1.0 - 6.0 * q**2 + 6.0 * q**3, 2.0 * u**3)
-    if kernel == 6:
-        return u**4 * (1.0 + 4.0 * q)
-    if kernel == 7:
-        return u**6 * (1.0 + 6.0 * q + 35.0 / 3.0 * q**2)
-    if kernel == 9:
-        return u**8 * (1.0 + 8.0 * q + 25.0 * q**2 + 32.0 * q**3)
-    support_over_h(kernel, 2)  # raises the error naming the known kernels
-    raise ValueError(f"no shape for kernel {kernel!r}")
-
-
 def lattice_kernel_sum(dims, hdx, kernel):
     """Return omega dx**dims = dx**dims sum_j W(x_j, H) over an infinite Cartesian lattice.
 
@@ -121,7 +101,7 @@ def lattice_kernel_sum(dims, hdx, kernel):
     axis = np.arange(-n, n + 1, dtype=float)
     grids = np.meshgrid(*([axis] * dims), indexing="ij")
     r = np.sqrt(sum(g**2 for g in grids))
-    return float(NORMALISATION[kernel][dims] / H**dims * np.sum(kernel_shape(kernel, r / H)))
+    return float(NORMALISATION[kernel][dims] / H**dims * np.sum(shape(kernel, r / H)))
 
 
 def phase_masses(phase, rho0, dx, dims, hdx, kernel, calibrate=True):

@@ -32,7 +32,7 @@ def periodic_kernel_sum(pos, i, H, box, dims, kernel=7):
     d = pos[:, :dims] - pos[i, :dims]
     d -= box * np.round(d / box)
     r = np.sqrt(np.sum(d**2, axis=1))
-    return kernels.NORMALISATION[kernel][dims] / H**dims * np.sum(lattice.kernel_shape(kernel, r / H))
+    return kernels.NORMALISATION[kernel][dims] / H**dims * np.sum(kernels.shape(kernel, r / H))
 
 
 def test_square_ic_geometry_and_calibrated_masses():
