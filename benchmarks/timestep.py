@@ -80,8 +80,10 @@ def capillary(dx, coefficient):
 
 
 def tait_density(p, rho0, a, gamma, p0):
-    """Density at pressure p of the Tait EOS p = p0 + B ((rho/rho0)^gamma - 1), B = rho0 a^2 / gamma (src/eos.h)."""
-    return rho0 * (1.0 + (p - p0) * gamma / (rho0 * a**2)) ** (1.0 / gamma)
+    """Density at pressure p of the Tait EOS p = p0 + B ((rho/rho0)^gamma - 1), B = rho0 a^2 / gamma
+    (src/eos.h); the scenes' ICs take their densities from here."""
+    B = rho0 * a**2 / gamma
+    return rho0 * (1.0 + (p - p0) / B) ** (1.0 / gamma)
 
 
 def tait_column(p_top, depth, rho0, a, gamma, p0, g):

@@ -32,6 +32,7 @@ import numpy as np
 from ics.gizmo_hdf5 import SI_UNITS
 from ics.kernels import support_radius
 from ics.lattice import lattice_kernel_sum, lattice_positions
+from benchmarks import timestep
 from ics.particles import Particles
 
 UNITS = SI_UNITS
@@ -140,9 +141,7 @@ def perturbation_3d(x, r, phi, reading="printed"):
 
 def tait_density(p, phase):
     """Return the density of `phase` at pressure p (inverse of eq. (8)) (kg/m^3)."""
-    rho0, a, gamma = DENSITY[phase], SOUND_SPEED[phase], POLYTROPIC_INDEX[phase]
-    B = rho0 * a**2 / gamma
-    return rho0 * (1.0 + (p - BACKGROUND_PRESSURE) / B) ** (1.0 / gamma)
+    return timestep.tait_density(p, DENSITY[phase], SOUND_SPEED[phase], POLYTROPIC_INDEX[phase], BACKGROUND_PRESSURE)
 
 
 def phase_densities(dims, sigma=SIGMA):

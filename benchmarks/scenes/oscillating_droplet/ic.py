@@ -21,6 +21,7 @@ import numpy as np
 
 from ics.kernels import support_radius
 from ics.lattice import lattice_positions, phase_masses
+from benchmarks import timestep
 from ics.particles import Particles
 
 BOX_SIZE = 1.0
@@ -107,8 +108,8 @@ def initial_velocity(x, y, r):
 
 def tait_density(p, phase, constants=DEFAULT_CONSTANTS):
     """Return the density of `phase` at pressure p (inverse of eq. (8))."""
-    rho0, gamma = constants.density[phase], constants.gamma[phase]
-    return rho0 * (1.0 + (p - BACKGROUND_PRESSURE) / constants.stiffness(phase)) ** (1.0 / gamma)
+    return timestep.tait_density(p, constants.density[phase], constants.sound_speed[phase], constants.gamma[phase],
+                                 BACKGROUND_PRESSURE)
 
 
 def initial_densities(sigma, dims, constants=DEFAULT_CONSTANTS, laplace_start=True):
