@@ -82,15 +82,21 @@ int main(void)
     check_small("wall density is the EOS's at that pressure (relative)",
                 P.rho[0] / eos_density_from_pressure(&rp.eos[0], p_exact) - 1.0, 1e-14);
 
-    /* a uniform flow past a moving wall, no gravity: p_w is the fluid's, u_pred = 2 u_w - u_f */
+    /* a uniform flow past a moving wall, no gravity: p_w is the fluid's, u_pred = 2 u_w - u_f
+     * (no-slip), or the fluid's own u_f (BOX_BND_FREE_SLIP) */
     const double none[3] = {0.0, 0.0, 0.0}, uf[3] = {0.7, -0.2, DIM == 3 ? 0.1 : 0.0}, uw[3] = {-0.4, 0.0, 0.0};
     setup(&P, none, rho, p_top, y_top);
     for (int i = 0; i < NPART; i++)
         for (int k = 0; k < 3; k++) P.vel[i][k] = P.vel_pred[i][k] = i ? uf[k] : uw[k];
     wall_state(&Wl, &P, none);
     double dv = 0.0;
+#ifdef BOX_BND_FREE_SLIP
+    for (int k = 0; k < DIM; k++) dv = fmax(dv, fabs(P.vel_pred[0][k] - uf[k]));
+    check_small("wall velocity u_f (free slip)", dv, 1e-15);
+#else
     for (int k = 0; k < DIM; k++) dv = fmax(dv, fabs(P.vel_pred[0][k] - (2.0 * uw[k] - uf[k])));
     check_small("wall velocity 2 u_w - u_f (no-slip)", dv, 1e-15);
+#endif
     check_small("wall pressure of a uniform fluid (relative)", P.pressure[0] / p_top - 1.0, 1e-15);
     check_true("the wall keeps its own velocity", P.vel[0][0] == uw[0] && P.vel[0][1] == uw[1]);
 
