@@ -116,14 +116,17 @@ def time_step(setup):
     """Return (dt, limiting criterion, particles) of the engine's first step on the setup's IC
     (time units): benchmarks.timestep's criterion on the IC's speeds and phases, built at
     min(N, ESTIMATE_IC_N) (speeds do not depend on N), at the reference densities and the spacing
-    dx = L/N of the full N; the acceleration limit needs the forces and is left out."""
+    of the full N: the small IC's mean spacing (box^d / particles)^(1/d), which is L/N for a
+    scene whose N counts particles per box side and the right one for those whose N counts them
+    across a feature (the dam break's column); the acceleration limit needs the forces and is left out."""
     module = scene_module(setup.scene)
     params = run_params(setup)
     small = setup.replace(N=min(setup.N, ESTIMATE_IC_N))
     particles = module.make_ic(small)
     n_particles = int(round(particles.n * (setup.N / small.N) ** setup.dims))
     rho = np.asarray(params["PhaseReferenceDensity"], float)[particles.phase]
-    mass = rho * (particles.box_size / setup.N) ** setup.dims
+    dx = (particles.box_size**setup.dims / particles.n) ** (1.0 / setup.dims) * small.N / setup.N
+    mass = rho * dx**setup.dims
     limits = timestep.particle_limits(params, setup.dims, mass, rho, particles.vel, particles.phase)
     dt, which = timestep.smallest(limits, params["MaxSizeTimestep"])
     return dt, which, n_particles

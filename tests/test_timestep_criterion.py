@@ -79,3 +79,30 @@ def test_capillary_coefficients_pair_the_phases_as_the_engine_reads_them():
     assert c[1] == pytest.approx(0.25 * (250.5 / (2 * 3.141592653589793 * 8.0)) ** 0.5)
     assert c[2] == c[1]  # its only interface is the 1-2 one
     assert timestep.capillary_coefficients([1.0], 1.0)[0] == float("inf")
+
+
+@pytest.mark.parametrize("scene,N", [("dam_break", 72), ("poiseuille", 96), ("kh_jet", 96)])
+def test_estimate_step_matches_the_full_ic(scene, N):
+    """The cost estimate builds a small IC and scales its spacing to the full N: its first step is
+    the criterion's on the full IC's own particles (N counts particles per box side for the KH jet,
+    rows across the channel for poiseuille, particles across the column for the dam break: the
+    estimate took the spacing as box / N, 3.6 times too coarse for the dam break, before)."""
+    import numpy as np
+
+    from benchmarks import timestep
+    from benchmarks.presets import ESTIMATE_IC_N, time_step
+    from benchmarks.runner import make_setup, run_params
+    from benchmarks.scenes import scene_module
+
+    setup = make_setup(scene, "mfm", N=N, run_dir="/tmp/estimate_check")
+    assert N > ESTIMATE_IC_N  # the estimate scales a smaller IC
+    dt, which, n = time_step(setup)
+    full = scene_module(scene).make_ic(setup)
+    params = run_params(setup)
+    rho = np.asarray(params["PhaseReferenceDensity"], float)[full.phase]
+    mass = rho * full.box_size**2 / full.n
+    limits = timestep.particle_limits(params, 2, mass, rho, full.vel, full.phase)
+    dt_full, which_full = timestep.smallest(limits, params["MaxSizeTimestep"])
+    print(f"{scene} N = {N}: estimate {dt:.5g} ({which}, {n} particles), full IC {dt_full:.5g} ({full.n})")
+    assert which == which_full and abs(dt / dt_full - 1.0) < 0.01
+    assert abs(n / full.n - 1.0) < 0.1  # the walls' layers do not scale with N (measured 0.3 %, 7 %)
