@@ -70,7 +70,7 @@ def walled_hex_box(n_rows, n_wall_rows, height, hdx, kernel, n_fluid_cols=None, 
     return pos, wall.astype(np.int32), geom
 
 
-def lattice_particles(pos, wall, geom, rho, kernel):
+def lattice_particles(pos, wall, geom, rho, kernel, dims=2):
     """Return resting one-phase `Particles` on the lattice, masses calibrated so that m omega = rho.
 
     Every site of the lattice, wall or fluid, has the same kernel sum omega (the walls complete
@@ -78,6 +78,6 @@ def lattice_particles(pos, wall, geom, rho, kernel):
     """
     n = len(pos)
     H = np.full(n, geom["H"])
-    omega = kernel_sum(pos, 0, H[0], geom["box_size"], 2, kernel)
+    omega = kernel_sum(pos, 0, H[0], geom["box_size"], dims, kernel)
     return Particles(pos=pos, vel=np.zeros((n, 3)), mass=np.full(n, rho / omega), phase=np.zeros(n, dtype=np.int32),
-                     H=H, box_size=float(geom["box_size"]), dims=2, wall=wall)
+                     H=H, box_size=float(geom["box_size"]), dims=dims, wall=wall)

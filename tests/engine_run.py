@@ -57,3 +57,14 @@ def read_sorted(path):
         g = f["PartType0"]
         order = np.argsort(g["ParticleIDs"][:])
         return {k: g[k][:][order] for k in g.keys()}
+
+
+def wall_momentum_error(cons, g):
+    """The fluid's momentum against the body force and the force on the walls, step by step
+    (leapfrog: the mean of the wall force at a step's two ends), from a BOX_BND_PARTICLES run's
+    conservation.txt rows `cons` and the body force g (one entry per dimension). Returns (steps,
+    the largest deviation relative to the run's largest sum m|u|)."""
+    d = len(g)
+    dt, mass, mom, force = cons[1:, 2], cons[0, 3], cons[:, 4:4 + d], cons[:, 9:9 + d]
+    predicted = mom[0] + np.cumsum(dt[:, None] * (mass * np.asarray(g, float) - 0.5 * (force[1:] + force[:-1])), axis=0)
+    return len(dt), float(np.abs(predicted - mom[1:]).max() / cons[:, 8].max())

@@ -14,7 +14,7 @@ from benchmarks.runner import make_setup
 from benchmarks.scenes import dam_break as scene
 from ics.gizmo_hdf5 import write_particles
 from tests.cbuild import mpirun
-from tests.engine_run import binary
+from tests.engine_run import binary, wall_momentum_error
 
 N_TINY = 6
 """Particles across the column: 1512 particles in all, a few seconds per run."""
@@ -68,16 +68,12 @@ def test_tiny_dam_break(tmp_path, method, surface_tension):
         area0 = area0 or area
         assert abs(area / area0 - 1.0) < 0.02, (path, area / area0)
     assert abs(area0 / (2 * scene.A**2) - 1.0) < 0.02  # the column is a x 2a
-    cons = np.loadtxt(out / "conservation.txt")
-    dt, mass, mom, force = cons[1:, 2], cons[0, 3], cons[:, 4:6], cons[:, 9:11]
-    gvec = np.array([0.0, -scene.GRAVITY])
-    predicted = mom[0] + np.cumsum(dt[:, None] * (mass * gvec - 0.5 * (force[1:] + force[:-1])), axis=0)
-    err = np.abs(predicted - mom[1:]).max() / cons[:, 8].max()
+    steps, err = wall_momentum_error(np.loadtxt(out / "conservation.txt"), (0.0, -scene.GRAVITY))
     m = scene.analyse(str(out))
     T, Z = np.array(m["series"]["T"]), np.array(m["series"]["Z"])
     z_exp = scene.FRONT_Z[1]
     z_sim = float(np.interp(scene.FRONT_T[1], T, Z))
-    print(f"{method}: {len(dt)} steps, momentum balance {err:.2e} of sum m|u|; front Z = {z_sim:.3f} at T = 0.84 "
+    print(f"{method}: {steps} steps, momentum balance {err:.2e} of sum m|u|; front Z = {z_sim:.3f} at T = 0.84 "
           f"(experiment {z_exp}), {Z[-1]:.3f} at T = {T[-1]:.2f}; largest air speed {m['max_speed_air']:.2f} m/s")
     assert err < (1e-2 if surface_tension else 1e-12)
     assert 1.1 < Z[-1] < 1.0 + 2.0 * T[-1]

@@ -13,7 +13,7 @@ import pytest
 from benchmarks.scenes import poiseuille
 from ics.gizmo_hdf5 import write_ic, write_particles
 from tests.cbuild import mpirun
-from tests.engine_run import binary, params_text, read_sorted
+from tests.engine_run import binary, params_text, read_sorted, wall_momentum_error
 
 CONFIGS = {"sph": "sph2d_walls", "mfm": "mfm2d_walls"}
 SOUND_SPEED = 10.0
@@ -135,12 +135,9 @@ def test_fluid_momentum_and_wall_force_balance_to_roundoff(tmp_path, method):
     the wall force at the step's two ends), with a body force and an impact on the wall."""
     g = (0.2, -1.0)
     proc, out, p = channel_case(tmp_path, method, 12, 0.1, g=g, vy0=-1.0, n_snap=1)
-    cons = np.loadtxt(out / "conservation.txt")
-    dt, mass, mom, force = cons[1:, 2], cons[0, 3], cons[:, 4:6], cons[:, 9:11]
-    predicted = mom[0] + np.cumsum(dt[:, None] * (mass * np.array(g) - 0.5 * (force[1:] + force[:-1])), axis=0)
-    err = np.abs(predicted - mom[1:]).max() / cons[:, 8].max()
-    print(f"{method}: {len(dt)} steps, momentum against the wall force {err:.2e} of sum m|u|")
-    assert len(dt) > 20 and err < 1e-12
+    steps, err = wall_momentum_error(np.loadtxt(out / "conservation.txt"), g)
+    print(f"{method}: {steps} steps, momentum against the wall force {err:.2e} of sum m|u|")
+    assert steps > 20 and err < 1e-12
 
 
 @pytest.mark.parametrize("method", ["sph", "mfm"])

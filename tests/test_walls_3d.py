@@ -14,11 +14,10 @@ import pytest
 from benchmarks.scenes import poiseuille
 from ics.gizmo_hdf5 import write_particles
 from ics.kernels import support_radius
-from ics.lattice import kernel_sum
-from ics.particles import Particles
-from ics.walls import wall_layers
+from ics.lattice import kernel_sum, lattice_positions
+from ics.walls import lattice_particles, wall_layers
 from tests.cbuild import mpirun
-from tests.engine_run import binary, params_text, read_sorted
+from tests.engine_run import binary, params_text, read_sorted, wall_momentum_error
 
 CONFIGS = {"sph": "sph3d_walls", "mfm": "mfm3d_walls"}
 SOUND_SPEED = 10.0
@@ -37,16 +36,13 @@ def cubic_channel(n_fluid, rho=1.0):
         if n_fluid + 2 * nw <= rows:
             break
     nw_lo = (rows - n_fluid) // 2
-    H = support_radius(KERNEL, 3, HDX, dx)
-    i, j, k = np.meshgrid(np.arange(rows), np.arange(rows), np.arange(rows), indexing="ij")
-    pos = (np.stack([i.ravel(), j.ravel(), k.ravel()], axis=1) + 0.5) * dx
+    pos = lattice_positions(rows, 3, 1.0)
     y_lo, y_hi = nw_lo * dx, (nw_lo + n_fluid) * dx
     wall = ((pos[:, 1] < y_lo) | (pos[:, 1] > y_hi)).astype(np.int32)
-    n = len(pos)
-    omega = kernel_sum(pos, 0, H, 1.0, 3, KERNEL)
-    p = Particles(pos=pos, vel=np.zeros((n, 3)), mass=np.full(n, rho / omega), phase=np.zeros(n, dtype=np.int32),
-                  H=np.full(n, H), box_size=1.0, dims=3, wall=wall)
-    p.geometry = {"dx": dx, "y_lo": y_lo, "y_hi": y_hi, "width": y_hi - y_lo, "wall_rows": (nw_lo, rows - n_fluid - nw_lo)}
+    geom = {"box_size": 1.0, "H": support_radius(KERNEL, 3, HDX, dx), "dx": dx, "y_lo": y_lo, "y_hi": y_hi,
+            "width": y_hi - y_lo, "wall_rows": (nw_lo, rows - n_fluid - nw_lo)}
+    p = lattice_particles(pos, wall, geom, rho, KERNEL, dims=3)
+    p.geometry = geom
     return p
 
 
@@ -124,12 +120,10 @@ def test_3d_fluid_momentum_and_wall_force_balance_to_roundoff(tmp_path, method):
     g = (0.2, -1.0, 0.3)
     out, p = run_channel(tmp_path, method, 8, 0.05, g=g, vy0=-1.0)
     cons = np.loadtxt(out / "conservation.txt")
-    dt, mass, mom, force = cons[1:, 2], cons[0, 3], cons[:, 4:7], cons[:, 9:12]
-    predicted = mom[0] + np.cumsum(dt[:, None] * (mass * np.array(g) - 0.5 * (force[1:] + force[:-1])), axis=0)
-    err = np.abs(predicted - mom[1:]).max() / cons[:, 8].max()
-    print(f"{method}: {len(dt)} steps, momentum against the wall force {err:.2e} of sum m|u|")
-    assert len(dt) > 20 and err < 1e-12
-    assert abs(force[:, 1]).max() > 0.1 * mass  # the walls did take momentum
+    steps, err = wall_momentum_error(cons, g)
+    print(f"{method}: {steps} steps, momentum against the wall force {err:.2e} of sum m|u|")
+    assert steps > 20 and err < 1e-12
+    assert abs(cons[:, 10]).max() > 0.1 * cons[0, 3]  # the walls did take momentum
 
 
 @pytest.mark.parametrize("method", ["sph", "mfm"])
