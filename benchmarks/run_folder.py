@@ -42,13 +42,16 @@ def refuse_earlier_run(run_dir):
 def refuse_other_run(spec, params):
     """Under --reuse, raise RuntimeError when the run folder holds an earlier run of other
     parameters: reuse keeps runs, it never replaces one (that is --force), least of all a long
-    run cut short whose restart files a changed parameter would otherwise throw away."""
+    run cut short whose restart files a changed parameter would otherwise throw away. The same
+    run's folder (failed, or cut short without restart files) is not refused: it runs again."""
     held = earlier_run(spec.run_dir)
     if not held:
         return
     folder = spec.run_dir
     started = read_text(os.path.join(folder, "params.started")) or read_text(os.path.join(folder, "params.txt"))
     differs = params_differences(started, params)
+    if started is not None and not differs:
+        return  # this very run, failed or cut short without restart files: it runs again
     raise RuntimeError(f"run folder {folder} holds an earlier run ({', '.join(held)}) of other parameters "
                        f"({'; '.join(differs[:4]) or 'no parameter file'}); --reuse keeps it and does not run "
                        "this one: run with the parameters it started with to resume it, or pass --force "

@@ -68,3 +68,15 @@ def test_same_run_through_another_path_is_the_same_run(tmp_path):
     other = f"InitCondFile {tmp_path}/ic.hdf5\nOutputDir {real}/output\nTimeMax 0.002\n"
     assert params_differences(a, other) == [f"InitCondFile: {real}/ic.hdf5 -> {tmp_path}/ic.hdf5"]
     assert not same_params(None, a)
+
+
+def test_reuse_reruns_the_same_run_that_left_no_restart(tmp_path):
+    """--reuse with the parameters a folder's run started with, which left neither a finished run
+    nor restart files (it failed or was killed early), runs it again instead of refusing it."""
+    run_dir = tmp_path / "run"
+    args = ("run", "shear_wave", "--method", "sph", "--N", "8", "--tmax", "0.01", "--out", str(run_dir))
+    assert run_tool(*args).returncode == 0
+    (run_dir / "params.done").unlink()  # as if it had failed: no params.done, no restart files
+    proc = run_tool(*args, "--reuse")
+    assert proc.returncode == 0, proc.stderr
+    assert (run_dir / "params.done").read_text() == (run_dir / "params.started").read_text()
