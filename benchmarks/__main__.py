@@ -4,6 +4,7 @@
               python -m benchmarks compare SCENE --methods mfm,sph [...]   (benchmarks/compare.py)
               python -m benchmarks perf --out DIR [--quick]                (benchmarks/perf.py)
               python -m benchmarks perf --baseline REV [--quick]           (benchmarks/perf_baseline.py)
+              python -m benchmarks perf --scaling [--quick]                (benchmarks/perf_scaling.py)
               python -m benchmarks sweep oscillating_droplet --methods mfm,sph --sigma s1,s2 (benchmarks/sweep.py)
               python -m benchmarks tradeoff [--scenes ...] [--methods ...] [--out DIR] [--quick] (benchmarks/tradeoff.py)
               python -m benchmarks stability [--out DIR] [--quick]                  (benchmarks/stability.py)

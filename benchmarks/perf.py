@@ -187,11 +187,18 @@ def add_parser(subparsers):
     p.add_argument("--baseline", default=None, metavar="REV",
                    help="compare CPU seconds to the same simulated time with git revision REV "
                    "(benchmarks/perf_baseline.py)")
-    p.add_argument("--pairs", type=int, default=3, help="with --baseline: alternating REV/new pairs per case")
+    p.add_argument("--pairs", type=int, default=3, help="with --baseline: alternating REV/new pairs per case; "
+                   "with --scaling: rounds of the three layouts")
+    p.add_argument("--scaling", action="store_true", help="wall-time speed-up of 2 threads and 2 ranks over one "
+                   "core on the 2D cases (benchmarks/perf_scaling.py; default --out benchmarks/results/perf_scaling)")
 
 
 def command(args):
     """Measure everything and write the results (with --baseline: the comparison with REV)."""
+    if args.scaling:
+        from . import perf_scaling
+
+        return perf_scaling.command(args)
     if args.baseline:
         from . import perf_baseline
 
