@@ -347,10 +347,12 @@ static int is_self_record(const struct domain *D, size_t s) { return s >= D->sel
 static void pack_ghosts(struct domain *D, const struct particles *P)
 {
     reserve_send(D, D->nsend - D->nself);
-    size_t b = 0;
+    /* this rank's own records are one stretch [self_send, self_send + nself): record s goes to
+     * buffer slot s, or s - nself after the stretch, and the records are packed independently */
+PARALLEL_FOR
     for (size_t s = 0; s < D->nsend; s++) {
         if (is_self_record(D, s)) continue;
-        char *rec = D->sendbuf + (b++) * D->record_size;
+        char *rec = D->sendbuf + (s < D->self_send ? s : s - D->nself) * D->record_size;
         particles_pack(P, D->send_idx[s], rec);
         double x[3]; /* the position is the first field of a record */
         memcpy(x, rec, sizeof x);
@@ -438,6 +440,7 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
     for (int r = 0; r < D->rank; r++) D->self_recv += (size_t)D->recv_count[r];
     particles_reserve(P, P->n_local + nrecv);
     D->ghost_order = xrealloc(D->ghost_order, (nrecv + 1) * sizeof *D->ghost_order);
+PARALLEL_FOR
     for (size_t k = 0; k < nrecv; k++) {
         fill_ghost(D, P, P->n_local + k, k);
         D->ghost_order[k] = k;
@@ -453,5 +456,6 @@ void domain_refresh_ghosts(struct domain *D, struct particles *P)
         fprintf(stderr, "domain: ghost refresh received %zu records for %zu ghosts\n", nrecv, P->n_ghost);
         MPI_Abort(D->comm, 1);
     }
+PARALLEL_FOR
     for (size_t k = 0; k < nrecv; k++) fill_ghost(D, P, P->n_local + k, D->ghost_order[k]);
 }
