@@ -13,11 +13,25 @@ import pytest
 from benchmarks.runner import make_setup
 from benchmarks.scenes import hydrostatic as tank
 from ics.gizmo_hdf5 import write_particles
-from tests.cbuild import mpirun
-from tests.engine_run import binary, read_sorted, wall_momentum_error
+from tests.cbuild import CONFIG_DIR, build_exec, mpirun
+from tests.engine_run import BUILD_ROOT, binary, read_sorted, wall_momentum_error
 
-CONFIGS = {("sph", "periodic"): "sph2d_walls", ("mfm", "periodic"): "mfm2d_walls",
-           ("sph", "open"): "sph2d_walls_open", ("mfm", "open"): "mfm2d_walls_open"}
+CONFIGS = {"sph": "sph2d_walls", "mfm": "mfm2d_walls"}
+
+
+def tank_binary(method, box):
+    """The walls test configuration of `method`, as it is ("periodic") or without BOX_PERIODIC
+    ("open": written under the build folder, so that it is not one of the suite's configurations
+    whose unit tests are built too)."""
+    if box == "periodic":
+        return binary(CONFIGS[method])
+    config = BUILD_ROOT / f"{CONFIGS[method]}_open" / "Config.sh"
+    config.parent.mkdir(parents=True, exist_ok=True)
+    lines = (CONFIG_DIR / f"{CONFIGS[method]}.sh").read_text().splitlines()
+    text = "".join(line + "\n" for line in lines if line.strip() != "BOX_PERIODIC")
+    if not config.exists() or config.read_text() != text:
+        config.write_text(text)
+    return build_exec(config, config.parent / "mfmsph")
 
 
 def run_tank(tmp, method, box, tmax, vx0=0.0):
@@ -31,7 +45,7 @@ def run_tank(tmp, method, box, tmax, vx0=0.0):
     tags = {k: ",".join(str(x) for x in v) if isinstance(v, list) else v for k, v in tank.params(setup).items()}
     tags.update(InitCondFile=tmp / "ic.hdf5", OutputDir=tmp / "out", TimeLimitCPU=0, CpuTimeBetRestartFile=0)
     (tmp / "params.txt").write_text("".join(f"{k} {v}\n" for k, v in tags.items()))
-    proc = mpirun(1, binary(CONFIGS[method, box]), tmp / "params.txt", timeout=600)
+    proc = mpirun(1, tank_binary(method, box), tmp / "params.txt", timeout=600)
     assert proc.returncode == 0, proc.stderr + proc.stdout
     return tmp / "out", p
 
