@@ -48,3 +48,19 @@ def test_single_runs_show_their_key_metric_and_no_number_when_unstable(tmp_path)
     page = render(str(tmp_path))
     assert "profile_l2_error: 0.34 %" in page
     assert "unstable: bursts" in page and "7.90 %" not in page
+
+
+def test_scaling_section_shows_both_layouts_and_the_ceiling(tmp_path):
+    """A synthetic `perf --scaling` result: one row per case with the 2-thread, 2-rank and
+    two-runs medians and ranges, a failed case left out."""
+    folder = tmp_path / "perf_scaling"
+    folder.mkdir()
+    case = {"n_particles": 64, "speedup_1x2": [1.5, 1.7], "speedup_1x2_median": 1.6, "speedup_2x1": [1.8],
+            "speedup_2x1_median": 1.8, "speedup_2jobs": [1.9, 2.1], "speedup_2jobs_median": 2.0,
+            "answers": {"threads_bitwise_equal": True}}
+    (folder / "perf_scaling.json").write_text(json.dumps(
+        {"command": "c", "pairs": 2, "machine": {"cpu": "CPU", "cores": 2}, "revision": {"new": "abcdef0123"},
+         "cases": {"a": case, "b": {"error": "failed"}}}))
+    page = results_doc.render(str(tmp_path))
+    assert "| a | 64 | 1.60 (1.50–1.70) | 1.80 (1.80–1.80) | 2.00 (1.90–2.10) | yes |" in page
+    assert "| b |" not in page and "Two cores against one, abcdef0" in page
