@@ -510,7 +510,7 @@ int io_library_broken(void)
 /* Bytes a snapshot of n particles takes at most: its datasets and a generous allowance for the header. */
 static double snapshot_bytes(long long n)
 {
-    return (double)n * (3 * 3 * 8 + 5 * 8 + 8 + 4 + 4) + 256.0 * 1024.0; /* + WallFlag */
+    return (double)n * (3 * 3 * 8 + 5 * 8 + 8 + 4 + 4 + 3 * 8) + 256.0 * 1024.0; /* + WallFlag, WallNormal */
 }
 
 /* Rank 0: whether a snapshot of n particles fits the free space of its folder and the
@@ -614,6 +614,8 @@ int io_write_snapshot(const char *file, MPI_Comm comm, const struct particles *P
     e |= write_rows(g, "Acceleration", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 3, P->acc);
 #ifdef BOX_BND_PARTICLES
     e |= write_rows(g, "WallFlag", H5T_NATIVE_INT, H5T_STD_I32LE, ntot, offset, c, 1, P->wall);
+    /* the walls' normals of the last force computation (src/walls.h), 0 for the fluid */
+    e |= write_rows(g, "WallNormal", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, ntot, offset, c, 3, P->wall_normal);
 #endif
     H5Gclose(g);
     if (H5Fclose(f) < 0) {

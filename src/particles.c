@@ -35,6 +35,7 @@ void particles_init(struct particles *P, size_t hydro_size, size_t surften_size)
     add_field(P, (void **)&P->phase, sizeof *P->phase);
 #ifdef BOX_BND_PARTICLES
     add_field(P, (void **)&P->wall, sizeof *P->wall);
+    add_field(P, (void **)&P->wall_normal, sizeof *P->wall_normal);
 #endif
     add_field(P, &P->hydro, hydro_size);
     add_field(P, &P->surften, surften_size);

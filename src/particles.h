@@ -43,6 +43,8 @@ struct particles {
     int *phase;            /* phase index (CompositionType) */
 #ifdef BOX_BND_PARTICLES
     int *wall;             /* 1 for a wall particle (the IC's WallFlag), else 0 (src/walls.h) */
+    double (*wall_normal)[3]; /* a wall particle's unit normal into the fluid, from the walls' own kernel sum
+                                 (src/walls.h); 0 for the fluid */
 #endif
     void *hydro;           /* the method's per-particle block (struct hydro_part) */
     void *surften;         /* the surface-tension block (struct surften_part), or NULL */

@@ -25,10 +25,26 @@ void walls_init_extrapolation(struct walls *Wl, const struct particles *P, const
     for (int k = 0; k < 3; k++) Wl->g[k] = g[k];
 }
 
+/* Wall i's normal -grad c / |grad c| from the gradient of the walls' kernel sum: it points out of the
+ * wall, into the fluid; 0 where the walls around i are symmetric, no wall surface within its support
+ * (|grad c| H_i under 1e-8 of its kernel sum omega_i, about grad c's size at a surface: round-off).
+ * On a lattice grad c is minus the fluid's sum of grad W, so a wall whose nearest fluid lies at the
+ * edge of its support (r > 0.95 H, W ~ 1e-13 of W(0)) falls under the floor too: its faces, which
+ * carry that W, keep the pair's direction (hydro/mfm/mfm_wall.h). */
+static void walls_set_normal(struct particles *P, size_t i, const double grad[3])
+{
+    double g2 = 0.0;
+    for (int k = 0; k < DIM; k++) g2 += grad[k] * grad[k];
+    const double floor = 1e-8 * P->wsum[i] / P->H[i];
+    const double scale = g2 > floor * floor ? -1.0 / sqrt(g2) : 0.0;
+    for (int k = 0; k < 3; k++) P->wall_normal[i][k] = k < DIM ? scale * grad[k] : 0.0;
+}
+
 void walls_end_extrapolation(const struct walls *Wl, struct particles *P, const struct run_params *rp, size_t i)
 {
     if (!P->wall[i]) return;
     const double *s = Wl->sum[i];
+    walls_set_normal(P, i, s + WALLS_SUM_GRAD);
     const struct eos_phase *e = &rp->eos[P->phase[i]];
     double p = rp->BackgroundPressure;
     for (int k = 0; k < 3; k++) P->vel_pred[i][k] = P->vel[i][k];

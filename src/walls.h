@@ -31,8 +31,10 @@
 
 #define WALLS_ENABLED 1
 
-/* Sums of the extrapolation per wall: W, p W, rho r W (3), u W (3), then W per phase. */
-#define WALLS_NSUM (8 + MAX_PHASES)
+/* Sums of the extrapolation per wall: W, p W, rho r W (3), u W (3), W per phase, then the gradient
+ * of the walls' own kernel sum (3, from WALLS_SUM_GRAD). */
+#define WALLS_SUM_GRAD (8 + MAX_PHASES)
+#define WALLS_NSUM (WALLS_SUM_GRAD + 3)
 
 /* The extrapolation loop's state. */
 struct walls {
@@ -73,11 +75,26 @@ static inline void walls_add_fluid(struct walls *Wl, const struct particles *P, 
     s[8 + P->phase[f]] += W;
 }
 
-/* Extrapolation terms of pair (i, j): only wall-fluid pairs count. */
+/* Wall-wall pair (i, j): the gradient of the walls' kernel sum c(x) = sum_w W(x - x_w, H_w) at each,
+ * grad_i c += (dW/dr)(r, H_i) (x_i - x_j) / r (the wall normal is -grad c / |grad c|). */
+static inline void walls_add_wall(struct walls *Wl, size_t i, size_t j, const struct pair_geom *g, int both)
+{
+    const double ci = g->dWi * g->r_inv, cj = g->dWj * g->r_inv;
+    for (int k = 0; k < DIM; k++) {
+        Wl->sum[i][WALLS_SUM_GRAD + k] += ci * g->dx[k];
+        if (both) Wl->sum[j][WALLS_SUM_GRAD + k] -= cj * g->dx[k];
+    }
+}
+
+/* Extrapolation terms of pair (i, j): wall-fluid pairs for the state, wall-wall pairs for the normal. */
 static inline void walls_extrapolation_pair(struct walls *Wl, const struct particles *P, size_t i, size_t j,
                                             const struct pair_geom *g, int both)
 {
     const int wi = P->wall[i] != 0, wj = P->wall[j] != 0;
+    if (wi && wj) {
+        walls_add_wall(Wl, i, j, g, both);
+        return;
+    }
     if (wi == wj) return;
     if (wi) {
         walls_add_fluid(Wl, P, i, j, g->Wi, g->dx);
@@ -90,7 +107,7 @@ static inline void walls_extrapolation_pair(struct walls *Wl, const struct parti
 /* Make room for and zero the sums of the local particles; g is the body force. */
 void walls_init_extrapolation(struct walls *Wl, const struct particles *P, const double g[3]);
 
-/* Pressure, density, sound speed and predicted (no-slip) velocity of local wall i from its sums. */
+/* Pressure, density, sound speed, predicted (no-slip) velocity and normal of local wall i from its sums. */
 void walls_end_extrapolation(const struct walls *Wl, struct particles *P, const struct run_params *rp, size_t i);
 
 /* Force the fluid exerts on this rank's walls, sum of m_w a_w over the local walls [force]. */

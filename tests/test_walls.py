@@ -182,6 +182,56 @@ def test_poiseuille_profile_against_series(tmp_path, method, t_check, bound):
     assert err < bound
 
 
+def test_wall_normals_of_a_closed_tank(tmp_path):
+    """The walls' normals (WallNormal, from the gradient of the walls' own kernel sum) on the closed
+    hexagonal tank, N = 16, after the first force computation: on the flat stretches (a support H
+    from the corners) exactly +-y below and above, +-x left and right, to round-off (the lattice is
+    symmetric about each wall particle's row or column; measured: 1e-14 in the first wall rows, 2e-12
+    in the third, where grad c is a difference of terms 1e4 times larger); a unit vector wherever fluid is within 0.9 H
+    of a wall particle; at the four corners into the fluid's quadrant, the corner-most site's
+    within 10 degrees of the diagonal."""
+    from ics.walls import lattice_particles, walled_hex_box
+
+    pos, wall, geom = walled_hex_box(16, None, 1.0, 1.5, 7, wall_x=True)
+    p = lattice_particles(pos, wall, geom, 1.0, 7)
+    write_particles(tmp_path / "ic.hdf5", p)
+    text = params_text(tmp_path / "out", tmp_path / "ic.hdf5", 1e-6, 1e-6, [(1.0, SOUND_SPEED, 1.0, 0.01)],
+                       BoxSize=p.box_size, GravityAcceleration_X=0.0, GravityAcceleration_Y=0.0,
+                       GravityAcceleration_Z=0.0)
+    (tmp_path / "params.txt").write_text(text)
+    proc = mpirun(1, binary("mfm2d_walls"), tmp_path / "params.txt", timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    s = read_sorted(tmp_path / "out" / "snapshot_000.hdf5")
+    x, n, H, box = s["Coordinates"], s["WallNormal"], geom["H"], p.box_size
+    walls, fluid = s["WallFlag"] == 1, s["WallFlag"] == 0
+    assert np.all(n[fluid] == 0.0)
+    d = x[walls, None, :2] - x[None, fluid, :2]
+    d -= box * np.round(d / box)
+    # fluid within 0.9 H (beyond, dW/dr < 1e-5 of its peak: a wall whose fluid lies only there has a
+    # gradient under the round-off floor of src/walls.c, and no normal)
+    wet = np.flatnonzero(walls)[((d**2).sum(axis=2) < (0.9 * H) ** 2).any(axis=1)]
+    norm = np.sqrt((n[wet] ** 2).sum(axis=1))
+    assert np.abs(norm - 1.0).max() < 1e-14
+    xs, ys = x[:, 0], x[:, 1]
+    lo_x, hi_x = geom["x_lo"] - 0.25 * geom["dx"], geom["x_hi"] - 0.25 * geom["dx"]  # the wall surfaces
+    mid_x = (xs > lo_x + H) & (xs < hi_x - H)
+    mid_y = (ys > geom["y_lo"] + H) & (ys < geom["y_hi"] - H)
+    for sel, want in [(mid_x & (ys < geom["y_lo"]), (0, 1)), (mid_x & (ys > geom["y_hi"]), (0, -1)),
+                      (mid_y & (xs < lo_x), (1, 0)), (mid_y & (xs > hi_x), (-1, 0))]:
+        sel = np.intersect1d(np.flatnonzero(sel), wet)
+        err = np.abs(n[sel, :2] - want).max()
+        print(f"flat wall, normal {want}: {len(sel)} particles, largest deviation {err:.1e}")
+        assert len(sel) > 10 and err < 1e-10
+    for sx, sy in [(1, 1), (-1, 1), (1, -1), (-1, -1)]:
+        cx, cy = (lo_x if sx > 0 else hi_x), (geom["y_lo"] if sy > 0 else geom["y_hi"])
+        corner = np.intersect1d(np.flatnonzero((sx * (xs - cx) < 0) & (sy * (ys - cy) < 0)), wet)
+        assert np.all(sx * n[corner, 0] >= 0.0) and np.all(sy * n[corner, 1] >= 0.0)
+        nearest = corner[np.argmin((xs[corner] - cx) ** 2 + (ys[corner] - cy) ** 2)]
+        angle = np.degrees(np.arctan2(sy * n[nearest, 1], sx * n[nearest, 0]))
+        print(f"corner ({sx}, {sy}): {len(corner)} particles, the corner-most's normal at {angle:.1f} degrees")
+        assert abs(angle - 45.0) < 10.0
+
+
 def resume_until_done(par, config, nranks=1):
     for _ in range(200):
         proc = mpirun(nranks, binary(config), par, 1, timeout=600)
