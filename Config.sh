@@ -21,9 +21,10 @@ VISCOSITY                       # Newtonian viscosity, PhaseDynamicViscosity per
 #GRAVITY_UNIFORM                # uniform body force on the fluid, GravityAcceleration_X/_Y/_Z
 #BOX_BND_PARTICLES              # wall particles: PartType0/WallFlag = 1 in the IC marks them; they are
                                 # never kicked, move with their IC velocity, and give the fluid a no-slip
-                                # wall (SPH: Adami et al. 2012; MFM: reflecting faces); docs/walls.md
+                                # wall (SPH: Adami et al. 2012; MFM: faces reflecting along the wall's
+                                # normal); docs/walls.md
 #BOX_BND_FREE_SLIP              # with BOX_BND_PARTICLES: free-slip walls at rest (walls take the fluid's mean
-                                # velocity, no viscous wall term) instead of no-slip
+                                # velocity, no viscous wall shear) instead of no-slip
 #SPH_DENSITY_WEIGHTED_PRESSURE  # SPH only: Adami et al. (2010) pressure force (V_i^2+V_j^2) and
                                 # (rho_j p_i + rho_i p_j)/(rho_i + rho_j) instead of the paper's (16);
                                 # (density ratio 1000, see hydro/sph/hydro_sph.h)

@@ -145,15 +145,18 @@ def test_errors_against_the_data_points():
     assert math.isclose(scene.time_scale() ** 2 * 2 * scene.GRAVITY, scene.A)
 
 
-def test_free_slip_walls_let_a_uniform_stream_slide(tmp_path):
-    """BOX_BND_FREE_SLIP (SPH): the channel's fluid streaming along its walls at U = 0.1 a keeps its
-    momentum by t = 0.5 (the walls take no shear: measured loss 4e-6) where the no-slip build
-    loses 14 %. (MFM refuses the flag: its reflecting wall faces drag the stream, 37 %.)"""
+@pytest.mark.parametrize("method", ["sph", "mfm"])
+def test_free_slip_walls_let_a_uniform_stream_slide(tmp_path, method):
+    """BOX_BND_FREE_SLIP: the channel's fluid streaming along its walls at U = 0.1 a keeps its
+    momentum by t = 0.5 (the walls take no shear: measured loss SPH 4e-6, MFM MFM_SLIP_LOSS) where the
+    no-slip build loses 14 % (SPH) and MFM_NOSLIP_LOSS (MFM). MFM's wall faces solve their Riemann
+    problem along the wall's normal, so the stream meets no pressure drag (along the pair's
+    direction they braked it by 37 %)."""
     from benchmarks.scenes import poiseuille
     from tests.engine_run import params_text
 
     losses = {}
-    for config in ("sph2d_walls_slip", "sph2d_walls"):
+    for config in (f"{method}2d_walls_slip", f"{method}2d_walls"):
         run = tmp_path / config
         run.mkdir()
         p = poiseuille.make(16, 2, 1.5, 7)
@@ -167,5 +170,5 @@ def test_free_slip_walls_let_a_uniform_stream_slide(tmp_path):
         assert proc.returncode == 0, proc.stderr
         cons = np.loadtxt(run / "out" / "conservation.txt")
         losses[config] = 1.0 - cons[-1, 4] / cons[0, 4]
-    print(f"sph: momentum lost by t = 0.5: {losses}")
-    assert abs(losses["sph2d_walls_slip"]) < 1e-4 and losses["sph2d_walls"] > 0.05
+    print(f"{method}: momentum lost by t = 0.5: {losses}")
+    assert abs(losses[f"{method}2d_walls_slip"]) < 1e-4 and losses[f"{method}2d_walls"] > 0.05

@@ -4,39 +4,40 @@
  * (hydro_mfm.h: both particles' volumes and B matrices; walls are spaced as the fluid and
  * take part in the density and gradient loops like any particle, so a fluid particle at
  * the wall keeps a full, well-conditioned neighbourhood and its faces still sum to zero).
- * What differs is the Riemann problem: the wall side is f's own face state mirrored in
- * the face normal n = A/|A|, moving with the wall's prescribed velocity u_w,
- *     left  (p_L, u_L)   = f's reconstructed, limited face state,
- *     right (p_L, 2 u_w.n - u_L),
+ * What differs is the Riemann problem, solved along the wall's normal: e = -n_w, from f into
+ * the wall, with n_w the wall particle's normal (src/walls.h: from the walls' own kernel sum,
+ * pointing into the fluid; A/|A| for a wall particle without one). The wall side is f's own
+ * face state mirrored in the wall, moving with the wall's prescribed velocity u_w:
+ *     left  (p_L, u_L.e)   = f's reconstructed, limited face state,
+ *     right (p_L, 2 u_w.e - u_L.e),
  * solved by the same HLLC for the Tait EOS of f's phase on both sides: the contact moves
- * with the wall (S* = u_w.n), so no mass crosses it, and p* is the pressure that stops the
- * fluid's normal motion relative to the wall (p* = p_L + Z (u_L - u_w.n) for weak waves).
- * The reflecting problem is its own fallback chain: the particle state where the
- * reconstruction is not finite or below the tension limit, the tension limit where the
- * particle itself is at it.
+ * with the wall (S* = u_w.e), so no mass crosses it, and p* is the pressure that stops the
+ * fluid's normal motion relative to the wall (p* = p_L + Z (u_L.e - u_w.e) for weak waves).
+ * The pressure acts along e on the face's area along it: F_f = -p* (A.e) e. The tangential
+ * velocity is free of it: on a flat wall a stream along the wall meets p* = p_L on every face
+ * and exchanges no momentum with the wall through the pressure. (Solved along A/|A|, the
+ * pair's direction, the diagonal faces saw the stream as a normal velocity +-U cos(theta) and
+ * braked it with rho c U: 37 % of the momentum lost by t = 0.5 on the channel at U = 0.1 a with
+ * the wall's mean velocity, docs/walls.md.) The reflecting problem is its own fallback chain:
+ * the particle state where the reconstruction is not finite or below the tension limit, the
+ * tension limit where the particle itself is at it.
  *
  * Viscous flux (VISCOSITY): the face's stress tau A with the phase's viscosity and the
  * fluid particle's velocity gradient. The wall particles carry the extrapolated velocity
  * 2 u_w - u~_w (src/walls.h), so f's gradient sees a field that passes through u_w near
- * the wall: no-slip. The wall particle's own gradient is left out: it differences the
- * extrapolated velocities of its wall neighbours, which Adami's Shepard mean flattens
- * deeper in the wall (a deep wall particle mirrors the first fluid row, not its own
- * image). Measured on the body-forced channel (poiseuille, N = 32, t = 4 L^2/(10 nu)): the
- * relative L2 error of the profile is 0.35 % with f's gradient alone, 2.6 % with the mean
- * of both (the first fluid row 27 % too fast at N = 16).
+ * the wall: no-slip, which now comes from this stress alone. The wall particle's own gradient
+ * is left out: it differences the extrapolated velocities of its wall neighbours, which
+ * Adami's Shepard mean flattens deeper in the wall (a deep wall particle mirrors the first
+ * fluid row, not its own image). Measured on the body-forced channel (poiseuille, N = 32,
+ * t = 4 L^2/(10 nu)): the relative L2 error of the profile is 0.35 % with f's gradient alone,
+ * 2.6 % with the mean of both (the first fluid row 27 % too fast at N = 16). With
+ * BOX_BND_FREE_SLIP the walls carry u~_w and the stress's tangential part (tau A - (tau A . e) e)
+ * is left out: the wall takes no shear.
  *
  * The face's force on f acts on w with the opposite sign, so the fluid's momentum and the
  * force on the walls add up to round-off. Wall-wall pairs are skipped by the caller. */
 #ifndef MFMSPH_MFM_WALL_H
 #define MFMSPH_MFM_WALL_H
-
-#ifdef BOX_BND_FREE_SLIP
-/* A wall face reflects the fluid's state along the pair's direction, not the wall's normal, so a
- * stream along the wall meets the diagonal faces head-on: measured on the channel at U = 0.1 a,
- * the fluid loses 37 % of its momentum by t = 0.5 with the wall's mean velocity and no viscous
- * face (25 % no-slip). Free slip needs the wall's normal, which wall particles do not carry. */
-#error "BOX_BND_FREE_SLIP is not available with HYDRO_MESHLESS_FINITE_MASS (hydro/mfm/mfm_wall.h)"
-#endif
 
 #include <math.h>
 #include "common.h"
@@ -44,6 +45,31 @@
 #include "pair.h"
 #include "particles.h"
 #include "runparams.h"
+
+/* The face's normal e from f into the wall: -n_w, or A/|A| (A_inv = 1/|A|) where w has no normal. */
+static inline void mfm_wall_face_normal(const struct particles *P, size_t w, const double A[DIM], double A_inv,
+                                        double e[DIM])
+{
+    double n2 = 0.0;
+    for (int k = 0; k < DIM; k++) n2 += P->wall_normal[w][k] * P->wall_normal[w][k];
+    for (int k = 0; k < DIM; k++) e[k] = n2 > 0.0 ? -P->wall_normal[w][k] : A[k] * A_inv;
+}
+
+#if defined(VISCOSITY) && !defined(BOX_BND_FREE_SLIP)
+/* No-slip on the face: the fluid's velocity there is the wall's, so f's gradient G takes the two-point
+ * slope (u_w - u_f) / |d| along d = x_face - x_f in place of its own, G += [(u_w - u_f) - G d] d^T / d^2. */
+static inline void mfm_wall_face_gradient(const struct particles *P, size_t f, size_t w, const double d[DIM],
+                                          double G[DIM][DIM])
+{
+    double d2 = 0.0;
+    for (int k = 0; k < DIM; k++) d2 += d[k] * d[k];
+    for (int k = 0; k < DIM; k++) {
+        double du = P->vel[w][k] - P->vel_pred[f][k];
+        for (int c = 0; c < DIM; c++) du -= G[k][c] * d[c];
+        for (int c = 0; c < DIM; c++) G[k][c] += du * d[c] / d2;
+    }
+}
+#endif
 
 /* The reflecting face flux of a fluid-wall pair (i, j), either order. */
 static inline void hydro_wall_force_pair(struct particles *P, const struct run_params *rp, size_t i, size_t j,
@@ -65,7 +91,9 @@ static inline void hydro_wall_force_pair(struct particles *P, const struct run_p
     double A2 = 0.0;
     for (int k = 0; k < DIM; k++) A2 += A[k] * A[k];
     if (!(A2 > 0.0)) return;
-    const double A_inv = 1.0 / sqrt(A2);
+    double e[DIM], An = 0.0; /* the wall's normal into the wall, and the face's area along it */
+    mfm_wall_face_normal(P, w, A, 1.0 / sqrt(A2), e);
+    for (int k = 0; k < DIM; k++) An += A[k] * e[k];
     /* f's face state: limited reconstruction to the face at x_f + s (x_w - x_f) */
     const double s = mfm_face_fraction(P->H[f], P->H[w]);
     double df[DIM];
@@ -74,25 +102,25 @@ static inline void hydro_wall_force_pair(struct particles *P, const struct run_p
     double gp = 0.0;
     for (int k = 0; k < DIM; k++) gp += a->grad_p[k] * df[k];
     const double pL = pf + a->alpha_p * gp;
-    double wf, wL;
+    double uf, uL; /* f's velocity along e, and its reconstruction (|e| = 1) */
     struct mfm_side sf;
     mfm_side_load(P, f, &sf);
-    mfm_face_velocity(&sf, A, df, &wf, &wL);
+    mfm_face_velocity(&sf, e, df, &uf, &uL);
     double uw = 0.0; /* the wall's prescribed normal velocity */
-    for (int k = 0; k < DIM; k++) uw += A[k] * P->vel[w][k];
-    uw *= A_inv;
-    const double uL = wL * A_inv, uf = wf * A_inv;
-    const struct eos_phase *e = &rp->eos[P->phase[f]];
+    for (int k = 0; k < DIM; k++) uw += e[k] * P->vel[w][k];
+    const struct eos_phase *ph = &rp->eos[P->phase[f]];
     double s_star;
-    const double ZL = mfm_impedance_near(e, pL, pf, a->Z, a->zeta, a->zeta2);
-    double ps = mfm_hllc_tait_z(e, pL, uL, ZL, e, pL, 2.0 * uw - uL, ZL, &s_star);
+    const double ZL = mfm_impedance_near(ph, pL, pf, a->Z, a->zeta, a->zeta2);
+    double ps = mfm_hllc_tait_z(ph, pL, uL, ZL, ph, pL, 2.0 * uw - uL, ZL, &s_star);
+    double p0 = pL; /* the face's own pressure, of the state the flux came from */
     if (!isfinite(ps)) { /* the particle's own state */
         mfm_count_first_order();
-        ps = mfm_hllc_tait_z(e, pf, uf, a->Z, e, pf, 2.0 * uw - uf, a->Z, &s_star);
+        ps = mfm_hllc_tait_z(ph, pf, uf, a->Z, ph, pf, 2.0 * uw - uf, a->Z, &s_star);
+        p0 = pf;
         if (!isfinite(ps)) {
             if (isfinite(pf + uf)) {
                 mfm_count_cavity();
-                ps = mfm_tension_limit(e);
+                ps = p0 = mfm_tension_limit(ph);
             } else {
                 const double rec[4] = {pL, uL, pL, 2.0 * uw - uL}, first[4] = {pf, uf, pf, 2.0 * uw - uf};
                 mfm_report_failure(P, f, w, rec, first);
@@ -100,16 +128,24 @@ static inline void hydro_wall_force_pair(struct particles *P, const struct run_p
             }
         }
     }
-    double F[DIM]; /* force on f */
-    for (int k = 0; k < DIM; k++) F[k] = -ps * A[k];
+    double F[DIM]; /* force on f: the face's own pressure on all of A, the reflection's p* - p0 along e only */
+    for (int k = 0; k < DIM; k++) F[k] = -p0 * A[k] - (ps - p0) * An * e[k];
 #ifdef VISCOSITY
     const double mu = mfm_mu_face[P->phase[f]][P->phase[f]];
-    double G[DIM][DIM], trace = 0.0;
-    for (int k = 0; k < DIM; k++) {
+    double G[DIM][DIM], trace = 0.0, Fv[DIM] = {0.0};
+    for (int k = 0; k < DIM; k++)
         for (int c = 0; c < DIM; c++) G[k][c] = a->grad_v[k][c];
-        trace += G[k][k];
-    }
-    mfm_stress_force(G, trace, mu, A, F);
+#ifndef BOX_BND_FREE_SLIP
+    mfm_wall_face_gradient(P, f, w, df, G);
+#endif
+    for (int k = 0; k < DIM; k++) trace += G[k][k];
+    mfm_stress_force(G, trace, mu, A, Fv);
+#ifdef BOX_BND_FREE_SLIP /* the wall takes no shear: the stress's part along e only */
+    double fn = 0.0;
+    for (int k = 0; k < DIM; k++) fn += Fv[k] * e[k];
+    for (int k = 0; k < DIM; k++) Fv[k] = fn * e[k];
+#endif
+    for (int k = 0; k < DIM; k++) F[k] += Fv[k];
 #else
     (void)b;
 #endif

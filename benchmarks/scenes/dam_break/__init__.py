@@ -65,8 +65,8 @@ def flags(setup):
     """Config.sh flags: viscosity, surface tension (unless switched off), gravity, walls. SPH keeps the
     paper's pressure force (16): with SPH_DENSITY_WEIGHTED_PRESSURE the run blows up by T = 0.3
     (N = 10, without surface tension too; air at 120 m/s). Option free_slip (--set free_slip=true):
-    free-slip walls, SPH only."""
-    slip = ["BOX_BND_FREE_SLIP"] if getattr(setup, "free_slip", False) else []  # SPH only (hydro/mfm/mfm_wall.h)
+    free-slip walls."""
+    slip = ["BOX_BND_FREE_SLIP"] if getattr(setup, "free_slip", False) else []
     return capillary.flags(setup) + ["GRAVITY_UNIFORM", "BOX_BND_PARTICLES"] + slip
 
 
