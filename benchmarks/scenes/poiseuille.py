@@ -42,10 +42,13 @@ DEFAULT_TMAX = 8.0
 """Default end time: 0.8 L^2 / nu, where the slowest mode is down to exp(-pi^2 0.8) = 4e-4 (steady)."""
 SOUND_SPEED = 10.0
 """Artificial sound speed a: Mach 0.01 at the centre-line speed (at a = 1 the resting lattice is unstable)."""
-SPH_VISCOUS_STEP_FRACTION = 0.4
-"""SPH's largest step as a fraction of the engine's viscous limit 0.125 h^2 / nu (h = 1.5 dx): the
-channel at N = 64, whose acoustic step is 0.8 of that limit, is unstable within t = 0.5 (its
-velocity grows to 5 times the steady one); at N = 32 (0.4) it is stable. MFM needs no such cap."""
+VISCOUS_STEP_FRACTION = 0.4
+"""The largest step as a fraction of the engine's viscous limit 0.125 h^2 / nu (h = 1.5 dx), both
+methods: the walls' no-slip at half a spacing from the first row roughly doubles that row's viscous
+rate. At N = 64, whose acoustic step is 0.8 of the limit, SPH is unstable within t = 0.5 (its
+velocity grows to 5 times the steady one), MFM (whose wall faces take the slope to u_w on the face,
+docs/walls.md) from t = 2.5 (transverse speeds as large as the flow); at N = 32 (0.4) both are
+stable, and the cap leaves N = 16 and 32 at their acoustic steps."""
 ANALYSIS_PARAMS = (("--g", "GravityAcceleration_X"),)
 """Options of `python -m analysis poiseuille` that default to the run's params.txt (option, tag)."""
 
@@ -94,9 +97,8 @@ def params(setup):
     """Parameter-file tags of the channel."""
     geom = channel_geometry(setup.N, setup.hdx, setup.kernel)
     max_step = 0.01
-    if setup.method == "sph":
-        viscous = float(timestep.viscous((geom["dx"] * geom["dy"]) ** 0.5, NU))
-        max_step = min(max_step, SPH_VISCOUS_STEP_FRACTION * viscous)
+    viscous = float(timestep.viscous((geom["dx"] * geom["dy"]) ** 0.5, NU))
+    max_step = min(max_step, VISCOUS_STEP_FRACTION * viscous)
     return {
         "TimeBegin": 0.0,
         "TimeMax": setup.tmax,
