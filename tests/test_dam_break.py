@@ -44,10 +44,10 @@ def test_tiny_dam_break(tmp_path, method, surface_tension):
     momentum balance against the wall force holds to 1e-12 of sum m|u|; the water's area
     sum m / rho stays within 2 % (Mach 0.1: density changes ~1 %); the front has left the gate
     (Z > 1.1) and is behind the shallow-water (Ritter) front 1 + 2T and within 15 % of Martin &
-    Moyce's 1.22 at T = 0.84 (measured: SPH 1.333, MFM 1.167, the presence front moving in
-    steps of dx = a/6; momentum 3.6e-15 and 6.1e-15 of sum m|u|). With surface tension the
+    Moyce's 1.22 at T = 0.84 (measured: SPH 1.333, MFM 1.233, the presence front moving in
+    steps of dx = a/6; momentum 3.2e-15 and 6.6e-15 of sum m|u|). With surface tension the
     CSF force is not pairwise, so the balance holds to its discretisation error only: under 1e-2
-    of sum m|u| (measured 1.9e-3 SPH, 2.8e-3 MFM). Before the walls' colour-gradient volume was
+    of sum m|u| (measured 1.9e-3 SPH, 2.2e-3 MFM). Before the walls' colour-gradient volume was
     1/omega (walls_volume; m / rho made a wall mirroring air 833 times too large) SPH blew up at
     T = 0.15 and MFM's fluid gained 3.3 sum m|u| of momentum, its water climbing the walls."""
     from analysis.snapshot import list_snapshots, read_snapshot
@@ -148,8 +148,8 @@ def test_errors_against_the_data_points():
 @pytest.mark.parametrize("method", ["sph", "mfm"])
 def test_free_slip_walls_let_a_uniform_stream_slide(tmp_path, method):
     """BOX_BND_FREE_SLIP: the channel's fluid streaming along its walls at U = 0.1 a keeps its
-    momentum by t = 0.5 (the walls take no shear: measured loss SPH 4e-6, MFM MFM_SLIP_LOSS) where the
-    no-slip build loses 14 % (SPH) and MFM_NOSLIP_LOSS (MFM). MFM's wall faces solve their Riemann
+    momentum by t = 0.5 (the walls take no shear: measured loss SPH 4e-6, MFM 9e-7) where the
+    no-slip build loses 14 % (SPH) and 15 % (MFM). MFM's wall faces solve their Riemann
     problem along the wall's normal, so the stream meets no pressure drag (along the pair's
     direction they braked it by 37 %)."""
     from benchmarks.scenes import poiseuille

@@ -169,7 +169,8 @@ def test_hydrostatic_fluid_under_gravity_stays_at_rest(tmp_path, method):
 @pytest.mark.parametrize("method,t_check,bound", [("mfm", 4.0, 0.02), ("sph", 1.0, 0.02)])
 def test_poiseuille_profile_against_series(tmp_path, method, t_check, bound):
     """Body-forced channel from rest, N = 16: the velocity profile's relative L2 error against the
-    transient series solution. MFM at t = 4 (0.98 of the steady speed): measured 1.5 %; SPH at t = 1
+    transient series solution. MFM at t = 4 (0.98 of the steady speed): measured 2.0 % (1.5 % with the
+    faces of before #20's normal reflection, 5.6 % with them and f's gradient alone in the viscous face); SPH at t = 1
     before its lattice is sheared (later the paper's viscosity (17) on a sheared lattice is 10 %
     weak: docs/walls.md): measured 1.2 %."""
     proc, out, p = channel_case(tmp_path, method, 16, t_check, g=(poiseuille.body_force(), 0.0), n_snap=1)
@@ -282,7 +283,8 @@ def test_two_ranks_agree_with_one_with_walls(tmp_path, method):
 def test_hydrostatic_tank_pressure_against_exact_profile(tmp_path, method, bound):
     """Liquid under gas (density ratio 10) in the closed tank, N = 16, to t = 1: the pressure's RMS
     error against the exact hydrostatic profile of the Tait EOS, relative to the pressure
-    difference (measured: MFM 1.2 %, SPH 2.7 %; at N = 32 0.50 % and 1.0 %), and both phases'
+    difference (measured: MFM 1.2 %, SPH 2.7 %; at N = 32 0.50 % and 1.0 %; with the MFM wall faces'
+    pressure along the normal alone, MFM 17 %), and both phases'
     largest speeds under 0.5 % of sqrt(g depth) (measured 0.1-0.2 %)."""
     from benchmarks.runner import make_setup
     from benchmarks.scenes import hydrostatic as scene
@@ -334,7 +336,7 @@ def test_flat_interface_meeting_walls_at_90_degrees_stays(tmp_path, method):
     perpendicular to the walls (the neutral contact angle's equilibrium). The walls carry the
     mirrored colour of the fluid next to them, so the interface continues into the wall and
     nothing pulls the contact lines: after t = 0.5 the largest spurious speed is under 1.5 % of the
-    capillary speed sigma / mu (measured: SPH 0.73 %, MFM 0.66 %, largest at the contact lines;
+    capillary speed sigma / mu (measured: SPH 0.73 %, MFM 0.75 %, largest at the contact lines;
     0.12-0.16 % in the middle of the channel). Walls left out of the colour sums gave 2.5 % and
     2.0 %, walls coloured as phase 0 (a wetting wall) 6.7 % (MFM)."""
     p = poiseuille.make(16, 2, 1.5, 7)
@@ -373,7 +375,7 @@ def couette_velocity(y, t, U, nu, L, terms=200):
 def test_moving_wall_drives_couette_flow(tmp_path, method, bound):
     """The upper wall's particles move at U along x (prescribed, never kicked): the fluid follows
     the transient Couette series; relative L2 error at t = 2 (0.2 L^2 / nu) at N = 16 (measured:
-    MFM 0.41 %, SPH 2.2 %, its sheared lattice as in poiseuille), and every upper wall particle
+    MFM 0.52 %, SPH 2.2 %, its sheared lattice as in poiseuille), and every upper wall particle
     still moves at exactly U."""
     U = 0.1
     tmax = 2.0
@@ -420,9 +422,9 @@ def test_threads_with_walls_match_serial_and_repeat(tmp_path):
 @pytest.mark.parametrize("method", ["sph", "mfm"])
 def test_drop_on_a_wall_keeps_the_neutral_angle(tmp_path, method):
     """wall_drop at N = 24 to t = 1: the half-disc drop on the lower wall keeps a contact angle
-    within 10 degrees of 90 (measured from the fitted circle: MFM 83.6, SPH 81.3; walls left out of
+    within 10 degrees of 90 (measured from the fitted circle: MFM 82.4, SPH 81.3; walls left out of
     the colour sums let it spread to 77.7 by t = 1 at N = 32), its Laplace jump within 12 % of
-    sigma / R (measured -5.3 %, -7.0 %), and spurious speeds under 1.5 % of sigma / mu."""
+    sigma / R (measured -5.8 %, -7.0 %), and spurious speeds under 1.5 % of sigma / mu."""
     from benchmarks.runner import make_setup
     from benchmarks.scenes import wall_drop as scene
 

@@ -143,8 +143,9 @@ def test_two_ranks_agree_with_one_with_3d_walls(tmp_path, method):
 def test_3d_poiseuille_start_against_series(tmp_path, method, bound):
     """Body-forced channel from rest, 8 rows across, to t = 0.1 L^2 / nu (the profile at 55 % of
     its steady centre speed): the velocity profile's relative L2 error against the transient series.
-    Measured MFM 4.4 % (2.1 % at 12 rows), SPH 5.3 % (4.3 % at 12 rows: its mean speed 5 % high,
-    the viscosity's known lattice error, docs/walls.md); the transverse speeds stay below 1e-4."""
+    Measured MFM 4.3 % (2.1 % at 12 rows with the faces before #20), SPH 5.3 % (4.3 % at 12 rows: its
+    mean speed 5 % high, the viscosity's known lattice error, docs/walls.md); the transverse speeds
+    stay below 1e-4."""
     L = 8.0 / round(1.0 / cubic_channel(8).geometry["dx"])
     g_x = 8.0 * poiseuille.NU * poiseuille.U_MAX / L**2
     t_end = 0.1 * L**2 / poiseuille.NU

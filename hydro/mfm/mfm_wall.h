@@ -13,26 +13,32 @@
  * solved by the same HLLC for the Tait EOS of f's phase on both sides: the contact moves
  * with the wall (S* = u_w.e), so no mass crosses it, and p* is the pressure that stops the
  * fluid's normal motion relative to the wall (p* = p_L + Z (u_L.e - u_w.e) for weak waves).
- * The pressure acts along e on the face's area along it: F_f = -p* (A.e) e. The tangential
- * velocity is free of it: on a flat wall a stream along the wall meets p* = p_L on every face
- * and exchanges no momentum with the wall through the pressure. (Solved along A/|A|, the
- * pair's direction, the diagonal faces saw the stream as a normal velocity +-U cos(theta) and
- * braked it with rho c U: 37 % of the momentum lost by t = 0.5 on the channel at U = 0.1 a with
- * the wall's mean velocity, docs/walls.md.) The reflecting problem is its own fallback chain:
- * the particle state where the reconstruction is not finite or below the tension limit, the
+ * The force on f is
+ *     F_f = -p_L A - (p* - p_L) (A.e) e:
+ * the face's own pressure on the whole face, which keeps the wall faces part of f's discrete
+ * pressure gradient (a face tilted against the wall, next to a side wall or in a disordered
+ * neighbourhood, carries part of the vertical gradient: with p* on (A.e) e alone the hydrostatic
+ * tank's error at N = 16 was 17 %, against 1.2 %), and the reflection's increment, the only part
+ * that depends on the velocity, along the normal only. So a stream along a flat wall meets
+ * p* = p_L on every face and no drag. (Solved along A/|A|, the pair's direction, the diagonal
+ * faces saw the stream as a normal velocity +-U cos(theta) and braked it with rho c U: 37 % of
+ * the momentum lost by t = 0.5 on the channel at U = 0.1 a with the wall's mean velocity,
+ * docs/walls.md.) The reflecting problem is its own fallback chain: the particle state where the
+ * reconstruction is not finite or below the tension limit (p_f then takes p_L's place), the
  * tension limit where the particle itself is at it.
  *
- * Viscous flux (VISCOSITY): the face's stress tau A with the phase's viscosity and the
- * fluid particle's velocity gradient. The wall particles carry the extrapolated velocity
- * 2 u_w - u~_w (src/walls.h), so f's gradient sees a field that passes through u_w near
- * the wall: no-slip, which now comes from this stress alone. The wall particle's own gradient
- * is left out: it differences the extrapolated velocities of its wall neighbours, which
- * Adami's Shepard mean flattens deeper in the wall (a deep wall particle mirrors the first
- * fluid row, not its own image). Measured on the body-forced channel (poiseuille, N = 32,
- * t = 4 L^2/(10 nu)): the relative L2 error of the profile is 0.35 % with f's gradient alone,
- * 2.6 % with the mean of both (the first fluid row 27 % too fast at N = 16). With
- * BOX_BND_FREE_SLIP the walls carry u~_w and the stress's tangential part (tau A - (tau A . e) e)
- * is left out: the wall takes no shear.
+ * Viscous flux (VISCOSITY): the face's stress tau A with the phase's viscosity and the fluid
+ * particle's velocity gradient G, which sees the walls' extrapolated velocity 2 u_w - u~_w
+ * (src/walls.h). No-slip now comes from this stress alone, and G alone is too weak there:
+ * Adami's Shepard mean flattens the mirror (a deep wall particle mirrors the first fluid row, not
+ * its own image), and the Poiseuille profile at N = 16, t = 4 was 5.6 % off, its first row 33 %
+ * fast. So the face's gradient takes the two-point slope to the wall's velocity at the face,
+ * G + [(u_w - u_f) - G d] d^T / d^2 with d = x_face - x_f (no-slip on the face; the wall
+ * surface lies between the first fluid and wall rows, where the first rows' faces are):
+ * 2.0 % at N = 16, 0.89 % at N = 32 (t = 8). The wall particle's own gradient is left out (the
+ * mean of both was 2.6 % at N = 32 with the old faces: it differences the flattened mirror).
+ * With BOX_BND_FREE_SLIP the walls carry u~_w, G is f's own, and the stress's tangential part
+ * (tau A - (tau A . e) e) is left out: the wall takes no shear.
  *
  * The face's force on f acts on w with the opposite sign, so the fluid's momentum and the
  * force on the walls add up to round-off. Wall-wall pairs are skipped by the caller. */
