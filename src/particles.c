@@ -69,12 +69,25 @@ void particles_free(struct particles *P)
     P->capacity = P->n_local = P->n_ghost = 0;
 }
 
+/* Copy one element of a field of s bytes. The sizes the engine's own fields have get copies of
+ * a fixed size, which compile to moves: a library call per field and particle was 4-9 % of a
+ * run (every ghost refresh copies every field of every ghost, the cell sort every moved one). */
+static inline void copy_elem(char *restrict dst, const char *restrict src, size_t s)
+{
+    switch (s) {
+    case 4: memcpy(dst, src, 4); return;
+    case 8: memcpy(dst, src, 8); return;
+    case 24: memcpy(dst, src, 24); return;
+    default: memcpy(dst, src, s); return;
+    }
+}
+
 void particles_copy(struct particles *P, size_t to, size_t from)
 {
     for (int f = 0; f < P->nfields; f++) {
         const size_t s = P->field[f].elem_size;
         char *a = *P->field[f].array;
-        memcpy(a + to * s, a + from * s, s);
+        copy_elem(a + to * s, a + from * s, s);
     }
 }
 
@@ -82,7 +95,7 @@ void particles_pack(const struct particles *P, size_t i, char *buf)
 {
     for (int f = 0; f < P->nfields; f++) {
         const size_t s = P->field[f].elem_size;
-        memcpy(buf, (const char *)*P->field[f].array + i * s, s);
+        copy_elem(buf, (const char *)*P->field[f].array + i * s, s);
         buf += s;
     }
 }
@@ -91,7 +104,7 @@ void particles_unpack(struct particles *P, size_t i, const char *buf)
 {
     for (int f = 0; f < P->nfields; f++) {
         const size_t s = P->field[f].elem_size;
-        memcpy((char *)*P->field[f].array + i * s, buf, s);
+        copy_elem((char *)*P->field[f].array + i * s, buf, s);
         buf += s;
     }
 }
@@ -134,10 +147,10 @@ PARALLEL_FOR
          * content (in tmp) goes to the slot that names it */
         for (size_t c = 0; c < nlead; c++) {
             const size_t k = lead[c];
-            memcpy(tmp, a + k * s, s);
+            copy_elem(tmp, a + k * s, s);
             size_t j = k;
-            for (size_t from = order[j]; from != k; j = from, from = order[j]) memcpy(a + j * s, a + from * s, s);
-            memcpy(a + j * s, tmp, s);
+            for (size_t from = order[j]; from != k; j = from, from = order[j]) copy_elem(a + j * s, a + from * s, s);
+            copy_elem(a + j * s, tmp, s);
         }
         free(tmp);
     }
