@@ -18,7 +18,8 @@
 #include "surface_tension/surface_tension.h"
 #include "walls.h"
 
-/* 1/H of every local and ghost slot, for the pair loops (a division per particle, not per pair). */
+/* 1/H of every local and ghost slot, for the pair loops (a division per particle, not per pair),
+ * filled by each density pass for the loops up to the next one. */
 static void sim_fill_H_inv(struct sim *S)
 {
     const size_t n = S->P.n_local + S->P.n_ghost;
@@ -33,6 +34,29 @@ static void sim_fill_H_inv(struct sim *S)
     }
 PARALLEL_FOR
     for (size_t i = 0; i < n; i++) S->H_inv[i] = 1.0 / S->P.H[i];
+}
+
+/* One pair_bits per unit of the neighbour loop on the current grid (src/neighbour_loop.h). */
+static void sim_reserve_pair_bits(struct sim *S)
+{
+    const int n = neighbour_loop_units(&S->G);
+    if (n <= S->nbits) return;
+    struct pair_bits *b = realloc(S->bits, (size_t)n * sizeof *b);
+    if (!b) {
+        fprintf(stderr, "error: out of memory for the pair bits of %d loop units\n", n);
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    for (int k = S->nbits; k < n; k++) b[k] = (struct pair_bits){NULL, 0, 0};
+    S->bits = b;
+    S->nbits = n;
+}
+
+void sim_free_pair_bits(struct sim *S)
+{
+    for (int k = 0; k < S->nbits; k++) free(S->bits[k].w);
+    free(S->bits);
+    S->bits = NULL;
+    S->nbits = 0;
 }
 
 /* The loops of a step; LOOP_WALL: the wall particles' state from the fluid (BOX_BND_PARTICLES,
@@ -156,17 +180,22 @@ static inline __attribute__((always_inline)) void pair_interact_batch(void *ctx,
  * switch and lost the inlining). */
 static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim *S, enum loop_kind kind)
 {
-    sim_fill_H_inv(S);
-    const struct neighbour_loop L = {&S->G, &S->P, S};
+    if (kind == LOOP_DENSITY) { /* H stays as it is until the next density pass */
+        sim_fill_H_inv(S);
+        sim_reserve_pair_bits(S);
+    }
+    const struct neighbour_loop L = {&S->G, &S->P, S, S->bits};
+    /* the density pass tests the candidates and records the outcomes; the loops after it in
+     * the same force computation (same cells, positions and H) replay them */
     switch (kind) {
-    case LOOP_DENSITY: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_DENSITY); break;
-    case LOOP_WALL: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_WALL); break;
-    case LOOP_GRADIENT: NEIGHBOUR_LOOP(&L, pair_interact, LOOP_GRADIENT); break;
+    case LOOP_DENSITY: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_DENSITY, NEIGHBOUR_RECORD); break;
+    case LOOP_WALL: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_WALL, NEIGHBOUR_REPLAY); break;
+    case LOOP_GRADIENT: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_GRADIENT, NEIGHBOUR_REPLAY); break;
     case LOOP_FORCE:
         if (HYDRO_FORCE_BATCHED)
-            NEIGHBOUR_LOOP_BATCHED(&L, pair_interact, pair_interact_batch, LOOP_FORCE);
+            NEIGHBOUR_LOOP_MODE(&L, pair_interact, pair_interact_batch, LOOP_FORCE, NEIGHBOUR_REPLAY);
         else
-            NEIGHBOUR_LOOP(&L, pair_interact, LOOP_FORCE);
+            NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_FORCE, NEIGHBOUR_REPLAY);
         break;
     }
 }

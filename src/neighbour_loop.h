@@ -14,15 +14,89 @@
  * work can run over several pairs at once (the MFM force, hydro/mfm/hydro_mfm.h).
  *
  * The pairs come from the cell grid (src/cells.h): each cell with itself and with its half
- * stencil, local-local pairs once with both = 1, local-ghost pairs with both = 0. */
+ * stencil, local-local pairs once with both = 1, local-ghost pairs with both = 0.
+ *
+ * The loops of one force computation run over the same pairs (the cells, positions and H do
+ * not change between them), so only the first needs to test the candidates: a loop run with
+ * NEIGHBOUR_RECORD keeps one bit per candidate (interacting or not) in visiting order, and a
+ * later loop run with NEIGHBOUR_REPLAY visits the pairs whose bit is set, in the same order,
+ * without testing (src/forces.c: the density pass records, the others replay). The bits cost
+ * a few bytes per particle (~6 in 2D, ~60 in 3D); a replayed pair recomputes dx and r2 from
+ * the positions, so a replaying loop computes to the bit what a testing one does. */
 #ifndef MFMSPH_NEIGHBOUR_LOOP_H
 #define MFMSPH_NEIGHBOUR_LOOP_H
 
 #include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include "cells.h"
 #include "common.h"
 #include "pair_batch.h"
 #include "particles.h"
+
+/* What a loop does with its candidates (a constant at each use, so that each loop compiles
+ * to one of the three). */
+enum neighbour_mode {
+    NEIGHBOUR_TEST,   /* test each candidate: |x_i - x_j| < max(H_i, H_j) */
+    NEIGHBOUR_RECORD, /* test, and keep the outcomes in the loop's pair_bits */
+    NEIGHBOUR_REPLAY, /* visit the pairs the last recording kept, without testing */
+};
+
+/* The candidates' outcomes of one unit of the loop (one slab with OPENMP, else the whole
+ * grid), one bit each in visiting order. */
+struct pair_bits {
+    uint64_t *w;   /* the bits: candidate k in bit k % 64 of w[k / 64] */
+    size_t nwords; /* words allocated */
+    size_t pos;    /* bits written (recording) or read (replay) so far */
+};
+
+/* Keep room for `more` bits after pos, and the word after them that a put or take touches. */
+static inline void pair_bits_reserve(struct pair_bits *b, size_t more)
+{
+    const size_t need = ((b->pos + more) >> 6) + 2;
+    if (need <= b->nwords) return;
+    const size_t n = need + need / 2 + 64;
+    uint64_t *w = realloc(b->w, n * sizeof *w);
+    if (!w) {
+        fprintf(stderr, "error: out of memory for the pair bits (%zu words)\n", n);
+        exit(1);
+    }
+    b->w = w;
+    b->nwords = n;
+}
+
+/* Start a recording (or a replay) at the first bit. */
+static inline void pair_bits_rewind(struct pair_bits *b, int record)
+{
+    b->pos = 0;
+    if (!record) return;
+    pair_bits_reserve(b, 0);
+    b->w[0] = 0;
+}
+
+/* Append the n (1..64) outcomes in m (bit k: candidate k; no bit at or above n) at bit pos of w
+ * (room reserved); returns the next pos. Branch-free: the word of pos has no bit set at or
+ * above pos (every put leaves it so), the one after it is written. The stream's position is
+ * passed by value so that it stays in a register over a cell pair (a size_t in struct
+ * pair_bits could alias the words, and was reloaded after every store). */
+static inline size_t pair_bits_put(uint64_t *w, size_t pos, uint64_t m, unsigned n)
+{
+    const size_t k = pos >> 6;
+    const unsigned o = pos & 63;
+    w[k] |= m << o;
+    w[k + 1] = (m >> 1) >> (63 - o); /* m >> (64 - o), 0 for o = 0 */
+    return pos + n;
+}
+
+/* The n (1..64) outcomes at bit pos of w, as pair_bits_put wrote them. */
+static inline uint64_t pair_bits_take(const uint64_t *w, size_t pos, unsigned n)
+{
+    const size_t k = pos >> 6;
+    const unsigned o = pos & 63;
+    const uint64_t m = (w[k] >> o) | ((w[k + 1] << 1) << (63 - o));
+    return m & (UINT64_MAX >> (64 - n));
+}
 
 /* The per-pair work: ctx is the caller's state, kind which of its loops runs. */
 typedef void (*neighbour_pair_fn)(void *ctx, int kind, size_t i, size_t j, const double dx[3], double r2, int both);
@@ -36,7 +110,87 @@ struct neighbour_loop {
     const struct cell_grid *G; /* cells, locals and ghosts sorted by cell */
     const struct particles *P; /* positions and support radii H of every local and ghost slot */
     void *ctx;                 /* handed to every pair call */
+    struct pair_bits *bits;    /* neighbour_loop_units(G) of them, for NEIGHBOUR_RECORD and _REPLAY */
 };
+
+/* Units of the loop (each with its own pair_bits): slabs of two layers with OPENMP, else one. */
+static inline int neighbour_loop_units(const struct cell_grid *G)
+{
+#ifdef OPENMP
+    return (G->n[DIM - 1] + 1) / 2;
+#else
+    (void)G;
+    return 1;
+#endif
+}
+
+/* Hand pair (i, j) on: to the pair function, or into batch b (passed on when it is full). */
+static inline __attribute__((always_inline)) void visit_pair(const struct neighbour_loop *L, neighbour_pair_fn pair,
+                                                             neighbour_batch_fn batch, int kind, struct pair_batch *b,
+                                                             size_t i, size_t j, const double dx[3], double r2,
+                                                             int both)
+{
+    if (batch) {
+        pair_batch_add(b, i, j, dx, r2);
+        if (b->n == PAIR_BATCH_MAX) batch(L->ctx, kind, b, both);
+    } else {
+        pair(L->ctx, kind, i, j, dx, r2, both);
+    }
+}
+
+/* cell_pairs recording or replaying: each i's candidates [same ? i + 1 : b0, b1) tested (the
+ * outcomes appended to bits, 64 at a time) or taken from bits, the pairs visited in order. The
+ * recording is the testing loop with the outcomes gathered on the side: written without the
+ * branch on each candidate (outcomes first, then the set bits visited), the 2D SPH density pass
+ * took 10-20 % longer on an AMD EPYC, the extra work outweighing the mispredictions it saves. */
+static inline __attribute__((always_inline)) void cell_pairs_bits(const struct neighbour_loop *L,
+                                                                  neighbour_pair_fn pair, neighbour_batch_fn batch,
+                                                                  int kind, int mode, struct pair_bits *bits,
+                                                                  size_t a0, size_t a1, size_t b0, size_t b1,
+                                                                  int both, int same)
+{
+    const struct particles *P = L->P;
+    struct pair_batch b;
+    b.n = 0;
+    if (mode == NEIGHBOUR_RECORD) pair_bits_reserve(bits, (a1 - a0) * (b1 - b0)); /* all candidates */
+    uint64_t *const w = bits->w;
+    size_t pos = bits->pos;
+    for (size_t i = a0; i < a1; i++) {
+        const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
+        const size_t j0 = same ? i + 1 : b0;
+        if (mode == NEIGHBOUR_RECORD) { /* the testing loop, the outcomes gathered 64 at a time */
+            const double Hi = P->H[i];
+            for (size_t c0 = j0; c0 < b1; c0 += 64) {
+                const size_t c1 = b1 - c0 < 64 ? b1 : c0 + 64;
+                uint64_t m = 0;
+                for (size_t j = c0; j < c1; j++) {
+                    const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
+                    const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                    const double Hm = Hi > P->H[j] ? Hi : P->H[j];
+                    if (r2 < Hm * Hm) {
+                        m |= UINT64_C(1) << (j - c0);
+                        visit_pair(L, pair, batch, kind, &b, i, j, dx, r2, both);
+                    }
+                }
+                pos = pair_bits_put(w, pos, m, (unsigned)(c1 - c0));
+            }
+            continue;
+        }
+        for (size_t c0 = j0; c0 < b1; c0 += 64) {
+            const unsigned n = b1 - c0 < 64 ? (unsigned)(b1 - c0) : 64;
+            const uint64_t taken = pair_bits_take(w, pos, n);
+            pos += n;
+            for (uint64_t m = taken; m; m &= m - 1) {
+                const size_t j = c0 + (size_t)__builtin_ctzll(m);
+                const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
+                const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                visit_pair(L, pair, batch, kind, &b, i, j, dx, r2, both);
+            }
+        }
+    }
+    bits->pos = pos;
+    if (batch && b.n > 0) batch(L->ctx, kind, &b, both);
+}
 
 /* cell_pairs for a loop whose work runs batched: the pairs within reach are collected in
  * their visiting order (without a branch: every candidate is written, those within reach are
@@ -65,11 +219,17 @@ static inline __attribute__((always_inline)) void cell_pairs_batched(const struc
 }
 
 /* Pairs between local slots [a0, a1) and slots [b0, b1); `both` updates the second too.
- * With same = 1 the ranges are one cell's locals and each pair is met once. */
+ * With same = 1 the ranges are one cell's locals and each pair is met once. `mode` says how
+ * the candidates are found (enum neighbour_mode; bits: the unit's outcomes). */
 static inline __attribute__((always_inline)) void cell_pairs(const struct neighbour_loop *L, neighbour_pair_fn pair,
-                                                             neighbour_batch_fn batch, int kind, size_t a0, size_t a1,
+                                                             neighbour_batch_fn batch, int kind, int mode,
+                                                             struct pair_bits *bits, size_t a0, size_t a1,
                                                              size_t b0, size_t b1, int both, int same)
 {
+    if (mode != NEIGHBOUR_TEST) {
+        cell_pairs_bits(L, pair, batch, kind, mode, bits, a0, a1, b0, b1, both, same);
+        return;
+    }
     if (batch) {
         cell_pairs_batched(L, batch, kind, a0, a1, b0, b1, both, same);
         return;
@@ -91,37 +251,42 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
  * Local-local pairs update both particles; local-ghost pairs only the local one.
  * The particles it touches all lie in the cell and its 3^d - 1 neighbours. */
 static inline __attribute__((always_inline)) void cell_work(const struct neighbour_loop *L, neighbour_pair_fn pair,
-                                                            neighbour_batch_fn batch, int kind, int cx, int cy, int cz)
+                                                            neighbour_batch_fn batch, int kind, int mode,
+                                                            struct pair_bits *bits, int cx, int cy, int cz)
 {
     const struct cell_grid *G = L->G;
     const size_t c = ((size_t)cz * G->n[1] + cy) * G->n[0] + cx;
     const size_t l0 = G->lstart[c], l1 = G->lstart[c + 1];
     const size_t g0 = G->gstart[c], g1 = G->gstart[c + 1];
-    cell_pairs(L, pair, batch, kind, l0, l1, l0, l1, 1, 1);
-    cell_pairs(L, pair, batch, kind, l0, l1, g0, g1, 0, 0);
+    cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, l0, l1, 1, 1);
+    cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, g0, g1, 0, 0);
     for (int s = 0; s < G->nstencil; s++) {
         const int nx = cx + G->stencil[s][0], ny = cy + G->stencil[s][1], nz = cz + G->stencil[s][2];
         if (nx < 0 || ny < 0 || nz < 0 || nx >= G->n[0] || ny >= G->n[1] || nz >= G->n[2]) continue;
         const size_t d = ((size_t)nz * G->n[1] + ny) * G->n[0] + nx;
         const size_t m0 = G->lstart[d], m1 = G->lstart[d + 1];
-        cell_pairs(L, pair, batch, kind, l0, l1, m0, m1, 1, 0);
-        cell_pairs(L, pair, batch, kind, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0);
-        cell_pairs(L, pair, batch, kind, m0, m1, g0, g1, 0, 0);
+        cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, m0, m1, 1, 0);
+        cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0);
+        cell_pairs(L, pair, batch, kind, mode, bits, m0, m1, g0, g1, 0, 0);
     }
 }
 
-/* All pairs owned by the cells of layers [l0, l1) along the grid's last axis (y in 2D, z in 3D). */
+/* All pairs owned by the cells of layers [l0, l1) along the grid's last axis (y in 2D, z in 3D),
+ * unit `unit` of the loop (its pair_bits). */
 static inline __attribute__((always_inline)) void layer_work(const struct neighbour_loop *L, neighbour_pair_fn pair,
-                                                             neighbour_batch_fn batch, int kind, int l0, int l1)
+                                                             neighbour_batch_fn batch, int kind, int mode, int unit,
+                                                             int l0, int l1)
 {
     const struct cell_grid *G = L->G;
+    struct pair_bits *bits = mode == NEIGHBOUR_TEST ? NULL : &L->bits[unit];
+    if (bits) pair_bits_rewind(bits, mode == NEIGHBOUR_RECORD);
 #if DIM == 3
     for (int cz = l0; cz < l1; cz++)
         for (int cy = 0; cy < G->n[1]; cy++)
-            for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, batch, kind, cx, cy, cz);
+            for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, batch, kind, mode, bits, cx, cy, cz);
 #else
     for (int cy = l0; cy < l1; cy++)
-        for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, batch, kind, cx, cy, 0);
+        for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, batch, kind, mode, bits, cx, cy, 0);
 #endif
 }
 
@@ -140,7 +305,7 @@ static inline __attribute__((always_inline)) void layer_work(const struct neighb
  * region, or without OPENMP, the loop runs on the calling thread. */
 static inline __attribute__((always_inline)) void neighbour_loop(const struct neighbour_loop *L,
                                                                  neighbour_pair_fn pair, neighbour_batch_fn batch,
-                                                                 int kind)
+                                                                 int kind, int mode)
 {
     const int layers = L->G->n[DIM - 1];
 #ifdef OPENMP
@@ -148,23 +313,25 @@ static inline __attribute__((always_inline)) void neighbour_loop(const struct ne
     for (int colour = 0; colour < 2; colour++) {
 #pragma omp for schedule(dynamic, 1)
         for (int slab = colour; slab < nslab; slab += 2)
-            layer_work(L, pair, batch, kind, 2 * slab, 2 * slab + 2 < layers ? 2 * slab + 2 : layers);
+            layer_work(L, pair, batch, kind, mode, slab, 2 * slab, 2 * slab + 2 < layers ? 2 * slab + 2 : layers);
     }
 #else
-    layer_work(L, pair, batch, kind, 0, layers);
+    layer_work(L, pair, batch, kind, mode, 0, 0, layers);
 #endif
 }
 
-/* neighbour_loop on all threads of an OPENMP build (one parallel region), else on this one. */
+/* neighbour_loop on all threads of an OPENMP build (one parallel region), else on this one;
+ * MODE an enum neighbour_mode. */
 #ifdef OPENMP
-#define NEIGHBOUR_LOOP_BATCHED(L, PAIR, BATCH, KIND)                                                                   \
+#define NEIGHBOUR_LOOP_MODE(L, PAIR, BATCH, KIND, MODE)                                                                \
     do {                                                                                                               \
-        _Pragma("omp parallel") neighbour_loop(L, PAIR, BATCH, KIND);                                                  \
+        _Pragma("omp parallel") neighbour_loop(L, PAIR, BATCH, KIND, MODE);                                            \
     } while (0)
 #else
-#define NEIGHBOUR_LOOP_BATCHED(L, PAIR, BATCH, KIND) neighbour_loop(L, PAIR, BATCH, KIND)
+#define NEIGHBOUR_LOOP_MODE(L, PAIR, BATCH, KIND, MODE) neighbour_loop(L, PAIR, BATCH, KIND, MODE)
 #endif
-/* The loop pair by pair. */
+/* The loop testing every candidate, in batches or pair by pair. */
+#define NEIGHBOUR_LOOP_BATCHED(L, PAIR, BATCH, KIND) NEIGHBOUR_LOOP_MODE(L, PAIR, BATCH, KIND, NEIGHBOUR_TEST)
 #define NEIGHBOUR_LOOP(L, PAIR, KIND) NEIGHBOUR_LOOP_BATCHED(L, PAIR, NULL, KIND)
 
 #endif

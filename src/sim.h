@@ -24,6 +24,7 @@
 #define GHOST_MARGIN_ADAPTIVE 1.15
 
 struct surften_params;
+struct pair_bits;
 
 /* Everything one run holds. */
 struct sim {
@@ -52,8 +53,10 @@ struct sim {
     int locked;                 /* OutputDir's lock is held */
     struct io_units units;      /* the IC's unit system, stated in every snapshot */
     struct run_failure failure; /* why the run stopped early (kind FAILURE_NONE while it has not) */
-    double *H_inv;              /* 1/H of each local and ghost slot, refreshed by every pair loop [1/length] */
+    double *H_inv;              /* 1/H of each local and ghost slot, refreshed by every density pass [1/length] */
     size_t H_inv_cap;           /* slots of H_inv */
+    struct pair_bits *bits;     /* the density pass's candidate outcomes, one per loop unit (src/forces.c) */
+    int nbits;                  /* entries of bits */
 };
 
 /* Add the wall seconds since t0 to phase p of the step. */
@@ -83,6 +86,9 @@ void sim_density(struct sim *S);
 double sim_global_max_H(struct sim *S);
 /* src/smoothing.c: neighbour number of particle i from its kernel sum, N = c_d H^d omega. */
 double sim_neighbour_number(const struct particles *P, size_t i);
+
+/* src/forces.c: free the density pass's candidate outcomes (struct sim's bits). */
+void sim_free_pair_bits(struct sim *S);
 
 /* src/forces.c: cell grid over the local particles and ghosts within S->width. */
 void sim_prepare_neighbours(struct sim *S);

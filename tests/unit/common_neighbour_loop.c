@@ -7,7 +7,10 @@
  * image once from each end with both = 0, j being the other's ghost), no other pair is
  * visited, and the kernel sum omega_i = sum_j W(r_ij, H_i) the loop adds up matches the
  * brute-force sum. With OPENMP the loop runs on all threads, so a slab colouring that let
- * two threads touch one particle could also show up in the sums. */
+ * two threads touch one particle could also show up in the sums. A recording loop and its
+ * replays (pair by pair and batched) must give the testing loop's visits and sums to the bit,
+ * also on a clump whose cells hold more than the 64 candidates a row of bits takes at once;
+ * the bit stream itself is checked against the outcomes put into it. */
 #include <math.h>
 #include <mpi.h>
 #include <stdio.h>
@@ -102,6 +105,116 @@ static void make_particles(struct particles *P)
     }
 }
 
+/* Visits (by ID pair) and sums (by slot, to the bit) that differ between two runs of the loop. */
+static int visits_differ(const struct visits *A, const struct visits *B, size_t nslots)
+{
+    int diff = 0;
+    for (size_t k = 0; k < (size_t)N * N; k++) diff += A->count[k] != B->count[k] || A->both[k] != B->both[k];
+    for (size_t i = 0; i < nslots; i++) diff += A->wsum[i] != B->wsum[i];
+    return diff;
+}
+
+/* A fresh, zeroed record of visits over P. */
+static struct visits visits_new(const struct particles *P)
+{
+    return (struct visits){P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
+                           calloc(P->n_local + P->n_ghost, sizeof(double))};
+}
+
+static void visits_free(struct visits *V) { free(V->count), free(V->both), free(V->wsum); }
+
+/* The loop testing every candidate, then a recording and its replays pair by pair and batched on
+ * the same grid: the recording and both replays must visit what the testing loop visits and give
+ * its sums to the bit (the same pairs in the same order). */
+static void check_replay(const char *what, const struct cell_grid *G, const struct particles *P)
+{
+    const size_t nslots = P->n_local + P->n_ghost;
+    struct visits V = visits_new(P), VR = visits_new(P), VP = visits_new(P), VB = visits_new(P);
+    const int units = neighbour_loop_units(G);
+    struct pair_bits *bits = calloc((size_t)units, sizeof *bits);
+    const struct neighbour_loop L = {G, P, &V, NULL}, LR = {G, P, &VR, bits}, LP = {G, P, &VP, bits},
+                                LB = {G, P, &VB, bits};
+    NEIGHBOUR_LOOP(&L, record_pair, 0);
+    NEIGHBOUR_LOOP_MODE(&LR, record_pair, NULL, 0, NEIGHBOUR_RECORD);
+    NEIGHBOUR_LOOP_MODE(&LP, record_pair, NULL, 0, NEIGHBOUR_REPLAY);
+    NEIGHBOUR_LOOP_MODE(&LB, record_pair, record_batch, 0, NEIGHBOUR_REPLAY);
+    size_t pairs = 0;
+    for (size_t k = 0; k < (size_t)N * N; k++) pairs += (size_t)V.count[k];
+    char name[160];
+    snprintf(name, sizeof name, "%s: %zu pairs; recording, visits or sums that differ from testing", what, pairs);
+    check_small(name, visits_differ(&V, &VR, nslots), 0);
+    snprintf(name, sizeof name, "%s: replay pair by pair, visits or sums that differ", what);
+    check_small(name, visits_differ(&V, &VP, nslots), 0);
+    snprintf(name, sizeof name, "%s: replay in batches, visits or sums that differ", what);
+    check_small(name, visits_differ(&V, &VB, nslots), 0);
+    for (int u = 0; u < units; u++) free(bits[u].w);
+    free(bits);
+    visits_free(&V), visits_free(&VR), visits_free(&VP), visits_free(&VB);
+}
+
+/* The bit stream alone: random runs of 1..64 outcomes put one after another (crossing word
+ * boundaries at every offset) come back by take exactly as they went in. */
+static void check_bits(void)
+{
+    enum { RUNS = 4000 };
+    static uint64_t m[RUNS];
+    static unsigned n[RUNS];
+    struct pair_bits b = {NULL, 0, 0};
+    pair_bits_rewind(&b, 1);
+    pair_bits_reserve(&b, 64 * RUNS);
+    size_t pos = 0;
+    for (int r = 0; r < RUNS; r++) {
+        n[r] = 1 + (unsigned)(uniform() * 64.0);
+        const uint64_t x = ((uint64_t)rand() << 42) ^ ((uint64_t)rand() << 21) ^ (uint64_t)rand();
+        m[r] = n[r] == 64 ? x : x & ((UINT64_C(1) << n[r]) - 1);
+        pos = pair_bits_put(b.w, pos, m[r], n[r]);
+    }
+    const size_t total = pos;
+    int wrong = 0;
+    pos = 0;
+    for (int r = 0; r < RUNS; r++) {
+        wrong += pair_bits_take(b.w, pos, n[r]) != m[r];
+        pos += n[r];
+    }
+    char name[128];
+    snprintf(name, sizeof name, "pair bits: runs of 1-64 bits (%zu bits) read back other than written", total);
+    check_small(name, wrong, 0);
+    free(b.w);
+}
+
+/* A clump: every particle in one cell in a corner of the open box, so that a row of candidates
+ * is longer than 64. */
+static void check_clump(void)
+{
+    struct particles P;
+    make_particles(&P);
+    for (size_t i = 0; i < N; i++) {
+        for (int k = 0; k < DIM; k++) P.pos[i][k] = 0.001 * P.pos[i][k];
+        P.H[i] = 0.05;
+    }
+    struct domain D;
+    struct cell_grid G;
+    memset(&G, 0, sizeof G);
+    domain_init(&D, MPI_COMM_WORLD, 0, 1.0, &P);
+    domain_decompose(&D, &P);
+    const double width = 0.05 * (1.0 + 1e-9);
+    /* the grid over [0, 0.06]: three cells a side, the clump in [0, 0.001] inside the first */
+    double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {0.06, 0.06, DIM == 3 ? 0.06 : 0.0};
+    for (int k = 0; k < DIM; k++) lo[k] -= width, hi[k] += width;
+    cells_setup(&G, lo, hi, width, P.n_local);
+    cells_sort_local(&G, &P);
+    domain_build_ghosts(&D, &P, width);
+    cells_sort_ghosts(&G, &P, D.ghost_order);
+    size_t most = 0;
+    for (size_t c = 0; c < G.ncells; c++)
+        if (G.lstart[c + 1] - G.lstart[c] > most) most = G.lstart[c + 1] - G.lstart[c];
+    check_true("clump: a cell holds more than 64 particles", most > 64);
+    check_replay("clump", &G, &P);
+    cells_free(&G);
+    domain_free(&D);
+    particles_free(&P);
+}
+
 /* The brute-force answer for pair (a, b) (IDs = slots before sorting): number of periodic
  * images of b within max(H_a, H_b) of a, and the kernel sum W(r, H_a) over them. */
 static int brute_pair(const double (*x)[3], const double *H, size_t a, size_t b, int periodic, double *Wsum)
@@ -157,7 +270,7 @@ static void check_box(int periodic)
 
     struct visits V = {&P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
                        calloc(P.n_local + P.n_ghost, sizeof(double))};
-    const struct neighbour_loop L = {&G, &P, &V};
+    const struct neighbour_loop L = {&G, &P, &V, NULL};
     NEIGHBOUR_LOOP(&L, record_pair, 0);
 
     /* every unordered pair of IDs against brute force */
@@ -223,7 +336,7 @@ static void check_box(int periodic)
      * the same sums to the bit, because the pairs come in the same order */
     struct visits VB = {&P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
                         calloc(P.n_local + P.n_ghost, sizeof(double))};
-    const struct neighbour_loop LB = {&G, &P, &VB};
+    const struct neighbour_loop LB = {&G, &P, &VB, NULL};
     NEIGHBOUR_LOOP_BATCHED(&LB, record_pair, record_batch, 0);
     int batch_diff = 0;
     for (size_t k = 0; k < (size_t)N * N; k++) batch_diff += V.count[k] != VB.count[k] || V.both[k] != VB.both[k];
@@ -231,6 +344,7 @@ static void check_box(int periodic)
     snprintf(name, sizeof name, "%s box: batched loop, visits or sums that differ from pair by pair", box);
     check_small(name, batch_diff, 0);
     free(VB.count), free(VB.both), free(VB.wsum);
+    check_replay(box, &G, &P);
 
     free(V.count), free(V.both), free(V.wsum), free(x0), free(H0);
     cells_free(&G);
@@ -245,6 +359,9 @@ int main(int argc, char **argv)
     check_box(0);
     srand(12345);
     check_box(1);
+    srand(12345);
+    check_clump();
+    check_bits();
     MPI_Finalize();
     return check_status();
 }
