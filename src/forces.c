@@ -89,6 +89,9 @@ static inline __attribute__((always_inline)) void pair_interact(void *ctx, int k
 {
     struct sim *S = ctx;
     struct particles *P = &S->P;
+    /* without the method's gradients the loop is surface tension's, and most of its pairs (those
+     * within one phase) add nothing: skipped before their geometry is computed */
+    if (kind == LOOP_GRADIENT && !HYDRO_HAS_GRADIENT_LOOP && !surften_gradient_pair_has_terms(P, i, j)) return;
     struct pair_geom g;
     pair_geom_make_inv(dx, r2, S->H_inv[i], S->H_inv[j], &g);
     switch (kind) {

@@ -10,6 +10,7 @@
  *   surften_print(st, out)
  *   surften_init_gradient(P, rp, st, i); surften_gradient_pair(P, rp, st, i, j, g, both);
  *   surften_end_gradient(P, rp, st, i)              colour gradient and normal
+ *   surften_gradient_pair_has_terms(P, i, j)        0 where the gradient pair adds nothing
  *   surften_init_force(P, rp, st, i); surften_force_pair(P, rp, st, i, j, g, both);
  *   surften_end_force(P, rp, st, i)                 curvature and acceleration
  *   surften_timestep(P, rp, st, i)                  capillary step limit
@@ -63,6 +64,11 @@ static inline void surften_print(const struct surften_params *st, FILE *out) { (
     {                                                                                                                 \
         (void)P, (void)rp, (void)st, (void)i, (void)j, (void)g, (void)both;                                          \
     }
+static inline int surften_gradient_pair_has_terms(const struct particles *P, size_t i, size_t j)
+{
+    (void)P, (void)i, (void)j;
+    return 0;
+}
 SURFTEN_NOOP_I(surften_init_gradient)
 SURFTEN_NOOP_PAIR(surften_gradient_pair)
 SURFTEN_NOOP_I(surften_end_gradient)

@@ -109,14 +109,20 @@ static inline void surften_init_gradient(struct particles *P, const struct run_p
     for (int k = 0; k < 3; k++) s->gradc[k] = s->sgradc[k] = s->gradc_geo[k] = 0.0;
 }
 
-/* Colour-gradient terms (11) of pair (i, j); only pairs of different phases contribute. */
+/* 1 where pair (i, j) has colour-gradient terms: only pairs of different phases do. */
+static inline int surften_gradient_pair_has_terms(const struct particles *P, size_t i, size_t j)
+{
+    return P->phase[i] != P->phase[j];
+}
+
+/* Colour-gradient terms (11) of pair (i, j) (nothing where surften_gradient_pair_has_terms is 0). */
 static inline void surften_gradient_pair(struct particles *P, const struct run_params *rp,
                                          const struct surften_params *st, size_t i, size_t j,
                                          const struct pair_geom *g, int both)
 {
     (void)rp;
+    if (!surften_gradient_pair_has_terms(P, i, j)) return;
     const int a = P->phase[i], b = P->phase[j];
-    if (a == b) return;
     const double Vi = walls_volume(P, i), Vj = walls_volume(P, j);
     /* grad_i W_ij = gbar (x_i - x_j) */
     const double gbar = 0.5 * (g->dWi + g->dWj) * g->r_inv;
