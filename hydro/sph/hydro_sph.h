@@ -56,10 +56,22 @@ struct hydro_part {
     double V;     /* volume m / rho [length^d], from the density loop */
     double m_inv; /* 1 / m [1/mass] */
     double div_v; /* SPH estimate of the velocity divergence [1/time] (a diagnostic) */
+#ifdef VISCOSITY
+    double visc_eps; /* 0.01 h_i^2, h_i = H_i / gamma_K: eq. (17)'s regulariser where H_j = H_i [length^2] */
+#endif
 #ifdef SPH_TRANSPORT_VELOCITY
     double shift[3]; /* b_i = -(p0/m_i) sum_j (V_i^2 + V_j^2) grad_i W_ij [length/time^2] */
 #endif
 };
+
+#ifdef VISCOSITY
+/* The regulariser 0.01 h^2 of eq. (17) for h = H / gamma_K. */
+static inline double sph_visc_eps(double H)
+{
+    const double h = H / kernel_gamma(KERNEL_FUNCTION, DIM);
+    return 0.01 * h * h;
+}
+#endif
 
 /* Nothing to add to the engine's kernel sum. */
 static inline void hydro_init_density(struct particles *P, const struct run_params *rp, size_t i)
@@ -84,6 +96,9 @@ static inline void hydro_end_density(struct particles *P, const struct run_param
     struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
     hp->V = P->mass[i] / P->rho[i];
     hp->m_inv = 1.0 / P->mass[i];
+#ifdef VISCOSITY
+    hp->visc_eps = sph_visc_eps(P->H[i]);
+#endif
 }
 
 /* SPH has no gradient loop. */
@@ -143,11 +158,11 @@ static inline void hydro_force_pair(struct particles *P, const struct run_params
     double udotr = 0.0;
     for (int k = 0; k < DIM; k++) udotr += (P->vel_pred[i][k] - P->vel_pred[j][k]) * g->dx[k];
 #ifdef VISCOSITY
-    /* eq. (17): acceleration of i per unit m_j and dx */
-    const double h_ij = 0.5 * (P->H[i] + P->H[j]) / kernel_gamma(KERNEL_FUNCTION, DIM);
+    /* eq. (17): acceleration of i per unit m_j and dx, h_ij = (H_i + H_j) / (2 gamma_K); for
+     * H_j = H_i that is i's own h ((H + H) / 2 = H exactly), whose regulariser is kept */
+    const double eps = P->H[i] == P->H[j] ? hp[i].visc_eps : sph_visc_eps(0.5 * (P->H[i] + P->H[j]));
     const double nu_sum = rp->nu[P->phase[i]] + rp->nu[P->phase[j]];
-    const double visc = 2.0 * (DIM + 2) * nu_sum * udotr * gbar /
-                        ((P->rho[i] + P->rho[j]) * (g->r * g->r + 0.01 * h_ij * h_ij));
+    const double visc = 2.0 * (DIM + 2) * nu_sum * udotr * gbar / ((P->rho[i] + P->rho[j]) * (g->r * g->r + eps));
     ai += P->mass[j] * visc;
     aj += P->mass[i] * visc;
 #else
