@@ -54,7 +54,7 @@ def run_tank(tmp, method, box, tmax, vx0=0.0):
 def test_open_box_tank_gives_the_periodic_box_answer(tmp_path, method):
     """The resting tank to t = 1: the pressure profile's error against the exact Tait profile and
     both phases' largest speeds within 1 % of the periodic box's (measured apart: the pressure
-    error by 0.26 % (MFM) and 0.06 % (SPH) of itself, the speeds by at most 0.05 %; the errors
+    error by 0.25 % (MFM) and 0.06 % (SPH) of itself, the speeds by at most 0.1 %; the errors
     MFM 1.2 %, SPH 2.7 %)."""
     m = {box: tank.measure(str(run_tank(tmp_path / box, method, box, 1.0)[0])) for box in ("periodic", "open")}
     for key in ("pressure_profile_error", "max_speed_liquid_rel", "max_speed_gas_rel"):
@@ -79,7 +79,7 @@ def past_the_walls(snapshot, geom):
 def test_fluid_thrown_at_a_wall_of_an_open_box_stays_inside(tmp_path, method):
     """The tank's fluid (liquid under gas) at 0.05 of the sound speed towards the right wall,
     under gravity, to t = 0.1 (the fluid moves 0.05 of the tank's width and comes back): no fluid
-    centre passes a wall surface in any snapshot (measured: MFM 0.16, SPH 0.11 spacings inside at
+    centre passes a wall surface in any snapshot (measured: MFM 0.17, SPH 0.11 spacings inside at
     the closest), the fluid pushes the walls along +x, and its momentum changes by M g t and the
     wall force, to round-off. At 0.2 of the sound speed the gas is squeezed past the surfaces, in
     a periodic box as much as in an open one (docs/walls.md, "Known limits")."""
