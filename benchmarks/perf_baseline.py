@@ -117,21 +117,26 @@ def run_once(setup, exe, params_file, side, k):
             "load_before": before, "load_after": after}
 
 
+def compare_snapshots(ref, other, N):
+    """How far snapshot `other` lies from `ref`: max |dx| over the spacing (box / N, periodic
+    images), max |du| over ref's largest speed, and whether positions and velocities are bitwise
+    equal."""
+    spacing = ref["box_size"] / N
+    dx = np.abs(other["Coordinates"] - ref["Coordinates"])
+    dx = np.minimum(dx, ref["box_size"] - dx)  # periodic images
+    umax = float(np.max(np.abs(ref["Velocities"]))) or 1.0
+    return {"max_position_difference_over_dx": float(np.max(dx)) / spacing,
+            "max_velocity_difference_over_umax": float(np.max(np.abs(other["Velocities"] - ref["Velocities"]))) / umax,
+            "bitwise_equal": bool(np.array_equal(other["Coordinates"], ref["Coordinates"])
+                                  and np.array_equal(other["Velocities"], ref["Velocities"]))}
+
+
 def snapshot_difference(setup):
-    """How far the two sides' final snapshots lie apart: max |dx| over the spacing and max
-    |du| over the largest speed of the baseline, and whether they are bitwise equal."""
+    """compare_snapshots of the two sides' final snapshots (the baseline the reference)."""
     snaps = {side: read_snapshot(list_snapshots(os.path.join(setup.run_dir, "output_" + side))[-1])
              for side in ("baseline", "new")}
     b, n = snaps["baseline"], snaps["new"]
-    spacing = b["box_size"] / setup.N
-    dx = np.abs(n["Coordinates"] - b["Coordinates"])
-    dx = np.minimum(dx, b["box_size"] - dx)  # periodic images
-    umax = float(np.max(np.abs(b["Velocities"]))) or 1.0
-    return {"time_baseline": b["time"], "time_new": n["time"],
-            "max_position_difference_over_dx": float(np.max(dx)) / spacing,
-            "max_velocity_difference_over_umax": float(np.max(np.abs(n["Velocities"] - b["Velocities"]))) / umax,
-            "bitwise_equal": bool(np.array_equal(n["Coordinates"], b["Coordinates"])
-                                  and np.array_equal(n["Velocities"], b["Velocities"]))}
+    return {"time_baseline": b["time"], "time_new": n["time"], **compare_snapshots(b, n, setup.N)}
 
 
 def summarise(runs):

@@ -32,7 +32,7 @@ from .build import build, config_text
 from .launch import mpirun_command, run_logged
 from .params import write_params
 from .paths import REPO_ROOT
-from .perf_baseline import CASES as BASELINE_CASES, fmt, loadavg, revisions
+from .perf_baseline import CASES as BASELINE_CASES, compare_snapshots, fmt, loadavg, revisions
 from .provenance import machine
 from .runner import make_setup, run_flags, run_params
 from .scenes import scene_module
@@ -106,15 +106,11 @@ def final_snapshot(setup, layout):
 def answers(setup):
     """Bitwise equality of 2 threads with 1 thread; largest differences of 2 ranks from 1."""
     one, two_threads, two_ranks = (final_snapshot(setup, layout) for layout in ("1x1", "1x2", "2x1"))
-    spacing = one["box_size"] / setup.N
-    umax = float(np.max(np.abs(one["Velocities"]))) or 1.0
-    dx = np.abs(two_ranks["Coordinates"] - one["Coordinates"])
-    dx = np.minimum(dx, one["box_size"] - dx)
     keys = ("Coordinates", "Velocities", "Masses", "Density")
+    ranks = compare_snapshots(one, two_ranks, setup.N)
     return {"threads_bitwise_equal": all(np.array_equal(one[k], two_threads[k]) for k in keys if k in one),
-            "ranks_max_position_difference_over_dx": float(np.max(dx)) / spacing,
-            "ranks_max_velocity_difference_over_umax":
-                float(np.max(np.abs(two_ranks["Velocities"] - one["Velocities"]))) / umax}
+            "ranks_max_position_difference_over_dx": ranks["max_position_difference_over_dx"],
+            "ranks_max_velocity_difference_over_umax": ranks["max_velocity_difference_over_umax"]}
 
 
 def summarise(runs):
