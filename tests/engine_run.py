@@ -68,3 +68,12 @@ def wall_momentum_error(cons, g):
     dt, mass, mom, force = cons[1:, 2], cons[0, 3], cons[:, 4:4 + d], cons[:, 9:9 + d]
     predicted = mom[0] + np.cumsum(dt[:, None] * (mass * np.asarray(g, float) - 0.5 * (force[1:] + force[:-1])), axis=0)
     return len(dt), float(np.abs(predicted - mom[1:]).max() / cons[:, 8].max())
+
+
+def tank_wall_surfaces(geom):
+    """(x_lo, x_hi, y_lo, y_hi): the wall surfaces of a closed tank of ics.walls.walled_hex_box
+    (wall_x=True). In y, half a row spacing beyond the outer fluid rows; in x, whose outer sites
+    alternate by half a spacing from row to row, a quarter spacing beyond the mean outer column."""
+    q = 0.25 * geom["dx"]
+    return geom["x_lo"] - q, geom["x_hi"] - q, geom["y_lo"], geom["y_hi"]
+

@@ -14,7 +14,7 @@ from benchmarks.runner import make_setup
 from benchmarks.scenes import dam_break as scene
 from ics.gizmo_hdf5 import write_particles
 from tests.cbuild import mpirun
-from tests.engine_run import binary, wall_momentum_error
+from tests.engine_run import binary, tank_wall_surfaces, wall_momentum_error
 
 N_TINY = 6
 """Particles across the column: 1512 particles in all, a few seconds per run."""
@@ -54,7 +54,8 @@ def test_tiny_dam_break(tmp_path, method, surface_tension):
 
     out, p = run_tiny(tmp_path, method, surface_tension)
     g = p.geometry
-    x_wall, y_wall = (g["x_lo"] - 0.25 * g["dx"], g["x_hi"] - 0.25 * g["dx"]), (g["y_lo"], g["y_hi"])
+    x_lo, x_hi, y_lo, y_hi = tank_wall_surfaces(g)
+    x_wall, y_wall = (x_lo, x_hi), (y_lo, y_hi)
     area0 = None
     for path in list_snapshots(out):
         s = read_snapshot(path)

@@ -14,7 +14,7 @@ from benchmarks.runner import make_setup
 from benchmarks.scenes import hydrostatic as tank
 from ics.gizmo_hdf5 import write_particles
 from tests.cbuild import CONFIG_DIR, build_exec, mpirun
-from tests.engine_run import BUILD_ROOT, binary, read_sorted, wall_momentum_error
+from tests.engine_run import BUILD_ROOT, binary, read_sorted, tank_wall_surfaces, wall_momentum_error
 
 CONFIGS = {"sph": "sph2d_walls", "mfm": "mfm2d_walls"}
 
@@ -65,14 +65,13 @@ def test_open_box_tank_gives_the_periodic_box_answer(tmp_path, method):
 
 
 def past_the_walls(snapshot, geom):
-    """How far the fluid centre farthest out lies past the tank's wall surfaces, in spacings
-    (negative: every centre is inside). The surfaces: half a row spacing beyond the outer fluid
-    rows (y_lo, y_hi); for the hexagonal lattice's columns, whose outer sites alternate by half a
-    spacing, a quarter spacing beyond the mean outer column."""
+    """How far the fluid centre farthest out lies past the tank's wall surfaces
+    (tests.engine_run.tank_wall_surfaces), in spacings (negative: every centre is inside)."""
     c = snapshot["Coordinates"][snapshot["WallFlag"] == 0]
+    x_lo, x_hi, y_lo, y_hi = tank_wall_surfaces(geom)
     dx, dy = geom["dx"], geom["dy"]
-    return float(max(((geom["x_lo"] - 0.25 * dx) - c[:, 0]).max() / dx, (c[:, 0] - (geom["x_hi"] - 0.25 * dx)).max() / dx,
-                     (geom["y_lo"] - c[:, 1]).max() / dy, (c[:, 1] - geom["y_hi"]).max() / dy))
+    return float(max((x_lo - c[:, 0]).max() / dx, (c[:, 0] - x_hi).max() / dx,
+                     (y_lo - c[:, 1]).max() / dy, (c[:, 1] - y_hi).max() / dy))
 
 
 @pytest.mark.parametrize("method", ["mfm", "sph"])
