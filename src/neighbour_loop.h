@@ -138,27 +138,29 @@ static inline __attribute__((always_inline)) void visit_pair(const struct neighb
     }
 }
 
-/* cell_pairs recording or replaying: each i's candidates [same ? i + 1 : b0, b1) tested (the
- * outcomes appended to bits, 64 at a time) or taken from bits, the pairs visited in order. The
- * recording is the testing loop with the outcomes gathered on the side: written without the
- * branch on each candidate (outcomes first, then the set bits visited), the 2D SPH density pass
- * took 10-20 % longer on an AMD EPYC, the extra work outweighing the mispredictions it saves. */
-static inline __attribute__((always_inline)) void cell_pairs_bits(const struct neighbour_loop *L,
-                                                                  neighbour_pair_fn pair, neighbour_batch_fn batch,
-                                                                  int kind, int mode, struct pair_bits *bits,
-                                                                  size_t a0, size_t a1, size_t b0, size_t b1,
-                                                                  int both, int same)
+/* Pairs between local slots [a0, a1) and slots [b0, b1); `both` updates the second too.
+ * With same = 1 the ranges are one cell's locals and each pair is met once. `mode` (enum
+ * neighbour_mode) says how the candidates [same ? i + 1 : b0, b1) of each i are found: tested,
+ * tested with the outcomes appended to bits 64 at a time, or taken from bits; the pairs are
+ * visited in order, to the pair function or in batches. The recording is the testing loop with
+ * the outcomes gathered on the side: written without the branch on each candidate (outcomes
+ * first, then the set bits visited), the 2D SPH density pass took 10-20 % longer on an AMD
+ * EPYC, the extra work outweighing the mispredictions it saves. */
+static inline __attribute__((always_inline)) void cell_pairs(const struct neighbour_loop *L, neighbour_pair_fn pair,
+                                                             neighbour_batch_fn batch, int kind, int mode,
+                                                             struct pair_bits *bits, size_t a0, size_t a1,
+                                                             size_t b0, size_t b1, int both, int same)
 {
     const struct particles *P = L->P;
     struct pair_batch b;
     b.n = 0;
     if (mode == NEIGHBOUR_RECORD) pair_bits_reserve(bits, (a1 - a0) * (b1 - b0)); /* all candidates */
-    uint64_t *const w = bits->w;
-    size_t pos = bits->pos;
+    uint64_t *const w = mode == NEIGHBOUR_TEST ? NULL : bits->w;
+    size_t pos = mode == NEIGHBOUR_TEST ? 0 : bits->pos;
     for (size_t i = a0; i < a1; i++) {
         const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
         const size_t j0 = same ? i + 1 : b0;
-        if (mode == NEIGHBOUR_RECORD) { /* the testing loop, the outcomes gathered 64 at a time */
+        if (mode != NEIGHBOUR_REPLAY) { /* test each candidate: |x_i - x_j| < max(H_i, H_j) */
             const double Hi = P->H[i];
             for (size_t c0 = j0; c0 < b1; c0 += 64) {
                 const size_t c1 = b1 - c0 < 64 ? b1 : c0 + 64;
@@ -172,7 +174,7 @@ static inline __attribute__((always_inline)) void cell_pairs_bits(const struct n
                         visit_pair(L, pair, batch, kind, &b, i, j, dx, r2, both);
                     }
                 }
-                pos = pair_bits_put(w, pos, m, (unsigned)(c1 - c0));
+                if (mode == NEIGHBOUR_RECORD) pos = pair_bits_put(w, pos, m, (unsigned)(c1 - c0));
             }
             continue;
         }
@@ -188,63 +190,8 @@ static inline __attribute__((always_inline)) void cell_pairs_bits(const struct n
             }
         }
     }
-    bits->pos = pos;
+    if (mode != NEIGHBOUR_TEST) bits->pos = pos;
     if (batch && b.n > 0) batch(L->ctx, kind, &b, both);
-}
-
-/* cell_pairs for a loop whose work runs batched: the pairs within reach are collected in
- * their visiting order (without a branch: every candidate is written, those within reach are
- * kept) and handed on whenever the batch fills and at the end. */
-static inline __attribute__((always_inline)) void cell_pairs_batched(const struct neighbour_loop *L,
-                                                                     neighbour_batch_fn batch, int kind, size_t a0,
-                                                                     size_t a1, size_t b0, size_t b1, int both,
-                                                                     int same)
-{
-    const struct particles *P = L->P;
-    struct pair_batch b;
-    b.n = 0;
-    for (size_t i = a0; i < a1; i++) {
-        const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
-        const double Hi = P->H[i];
-        for (size_t j = same ? i + 1 : b0; j < b1; j++) {
-            const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
-            const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-            const double Hm = Hi > P->H[j] ? Hi : P->H[j];
-            pair_batch_add(&b, i, j, dx, r2);
-            b.n -= !(r2 < Hm * Hm);
-            if (b.n == PAIR_BATCH_MAX) batch(L->ctx, kind, &b, both);
-        }
-    }
-    if (b.n > 0) batch(L->ctx, kind, &b, both);
-}
-
-/* Pairs between local slots [a0, a1) and slots [b0, b1); `both` updates the second too.
- * With same = 1 the ranges are one cell's locals and each pair is met once. `mode` says how
- * the candidates are found (enum neighbour_mode; bits: the unit's outcomes). */
-static inline __attribute__((always_inline)) void cell_pairs(const struct neighbour_loop *L, neighbour_pair_fn pair,
-                                                             neighbour_batch_fn batch, int kind, int mode,
-                                                             struct pair_bits *bits, size_t a0, size_t a1,
-                                                             size_t b0, size_t b1, int both, int same)
-{
-    if (mode != NEIGHBOUR_TEST) {
-        cell_pairs_bits(L, pair, batch, kind, mode, bits, a0, a1, b0, b1, both, same);
-        return;
-    }
-    if (batch) {
-        cell_pairs_batched(L, batch, kind, a0, a1, b0, b1, both, same);
-        return;
-    }
-    const struct particles *P = L->P;
-    for (size_t i = a0; i < a1; i++) {
-        const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
-        const double Hi = P->H[i];
-        for (size_t j = same ? i + 1 : b0; j < b1; j++) {
-            const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
-            const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-            const double Hm = Hi > P->H[j] ? Hi : P->H[j];
-            if (r2 < Hm * Hm) pair(L->ctx, kind, i, j, dx, r2, both);
-        }
-    }
 }
 
 /* All pairs that cell (cx, cy, cz) owns: with itself and with its half stencil.
