@@ -11,8 +11,9 @@ Presets: `small` (what `make compare` runs), `kh2d_N100` (the 2D comparison of t
 The estimate: the number of steps from the engine's time-step criterion (benchmarks.timestep:
 acoustic, viscous and capillary limits on the IC's speeds at the reference densities, dx = L/N),
 times the particles, gives the particle updates; divided by a measured rate (updates per
-core-second: the largest earlier run of the same scene, method and dimension found under
-benchmarks/results, scaled by the neighbour ratio (h/dx_measured / h/dx)^d; or, when there
+core-second: the run of the same scene, method and dimension in benchmarks/results/rates,
+today's code's speed written by `python -m benchmarks.rates`, else the largest earlier such run
+under benchmarks/results; scaled by the neighbour ratio (h/dx_measured / h/dx)^d; or, when there
 is none and the run is big, a calibration run of a few hundred steps at small N) it gives
 the CPU hours. The paper-scale runs are meant for many MPI ranks: the wall time is about
 CPU hours / ranks.
@@ -137,10 +138,11 @@ def _metrics_files(root=RESULTS_DIR):
     yield from glob.glob(os.path.join(root, "**", "metrics.json"), recursive=True)
 
 
-def measured_rate(scene, method, dims, hdx, root=RESULTS_DIR):
-    """Return (updates per core-second, source) of the largest earlier matching run, or (None, "")."""
-    best = None
-    for path in _metrics_files(root):
+def _matching_runs(paths, scene, method, dims):
+    """Return [(metrics, path)] of the runs among `paths` of this scene, method and dimension
+    that measured a rate."""
+    found = []
+    for path in paths:
         try:
             with open(path) as f:
                 m = json.load(f)
@@ -148,15 +150,26 @@ def measured_rate(scene, method, dims, hdx, root=RESULTS_DIR):
             continue
         if m.get("scene") != scene or m.get("method") != method or m.get("dims") != dims:
             continue
-        if not m.get("updates_per_cpu_second") or not m.get("particle_updates"):
-            continue
-        if best is None or m["particle_updates"] > best[0]["particle_updates"]:
-            best = (m, path)
-    if best is None:
-        return None, ""
-    m, path = best
+        if m.get("updates_per_cpu_second") and m.get("particle_updates"):
+            found.append((m, path))
+    return found
+
+
+def measured_rate(scene, method, dims, hdx, root=RESULTS_DIR):
+    """Return (updates per core-second, source), or (None, ""): from root/rates (today's code,
+    `python -m benchmarks.rates`; the run of the nearest h/dx), else from the largest
+    earlier matching run under root."""
+    found = _matching_runs(_metrics_files(os.path.join(root, "rates")), scene, method, dims)
+    if found:  # the nearest h/dx (its neighbour count is the nearest), then the largest run
+        m, path = min(found, key=lambda c: (abs(math.log(float(c[0].get("hdx", hdx)) / hdx)),
+                                            -c[0]["particle_updates"]))
+    else:
+        found = _matching_runs(_metrics_files(root), scene, method, dims)
+        if not found:
+            return None, ""
+        m, path = max(found, key=lambda c: c[0]["particle_updates"])
     scale = (float(m.get("hdx", hdx)) / hdx) ** dims
-    source = f"measured {m['updates_per_cpu_second']:.3g}/s at h/dx {m.get('hdx'):g} N {m.get('N')} ({os.path.relpath(path, RESULTS_DIR)})"
+    source = f"measured {m['updates_per_cpu_second']:.3g}/s at h/dx {m.get('hdx'):g} N {m.get('N')} ({os.path.relpath(path, root)})"
     if scale != 1.0:
         source += f" x neighbour ratio {scale:.3g}"
     return m["updates_per_cpu_second"] * scale, source

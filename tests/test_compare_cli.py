@@ -1,5 +1,7 @@
 """The compare command's parsing, presets and cost estimate (no runs)."""
 
+import json
+
 import pytest
 
 from benchmarks.compare import blocks_from_args
@@ -71,3 +73,29 @@ def test_presets_print_their_cost(capsys, monkeypatch):
     out = capsys.readouterr().out
     assert out.count("CPU hours at 2e+05 updates per core-second") == 4
     assert "5.92e+05 steps x 90000 particles" in out and "total:" in out
+
+
+def _write_metrics(folder, **m):
+    folder.mkdir(parents=True)
+    (folder / "metrics.json").write_text(json.dumps(m))
+
+
+def test_measured_rate_takes_todays_rates_first(tmp_path):
+    """A rate in rates/ (today's code) wins over a larger earlier run; at its own h/dx it is
+    used as it is, at another the nearest h/dx's is scaled by the neighbour ratio (h/dx_m / h/dx)^d; without
+    rates/ the largest earlier run is used."""
+    from benchmarks.presets import measured_rate
+
+    base = dict(scene="kh_jet", method="sph", dims=2, N=100)
+    _write_metrics(tmp_path / "old_big", **base, hdx=1.5, particle_updates=2e9, updates_per_cpu_second=5e5)
+    _write_metrics(tmp_path / "old_small", **base, hdx=1.5, particle_updates=1e6, updates_per_cpu_second=9e5)
+    assert measured_rate("kh_jet", "sph", 2, 1.5, root=tmp_path)[0] == 5e5
+    _write_metrics(tmp_path / "rates" / "kh_jet_2d_sph_hdx1.5", **base, hdx=1.5, particle_updates=2e7,
+                   updates_per_cpu_second=7e5)
+    _write_metrics(tmp_path / "rates" / "kh_jet_2d_sph_hdx2", **base, hdx=2.0, particle_updates=2e7,
+                   updates_per_cpu_second=4e5)
+    rate, source = measured_rate("kh_jet", "sph", 2, 1.5, root=tmp_path)
+    assert rate == 7e5 and "rates" in source
+    assert measured_rate("kh_jet", "sph", 2, 2.0, root=tmp_path)[0] == 4e5
+    assert measured_rate("kh_jet", "sph", 2, 3.0, root=tmp_path)[0] == pytest.approx(4e5 * (2.0 / 3.0) ** 2)
+    assert measured_rate("kh_jet", "mfm", 2, 1.5, root=tmp_path) == (None, "")
