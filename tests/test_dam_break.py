@@ -21,6 +21,11 @@ N_TINY = 6
 T_TINY = 1.0
 """End of the tiny runs in T = t sqrt(2 g / a)."""
 
+PROBE_T0_TOLERANCE = 1e-4
+"""The wall probe at t = 0 against the IC's exact hydrostatic pressure, relative to the gauge, from
+the engine's first snapshot (its own density sums next to the wall): measured 7.6e-6 for both
+methods at N = 6, the fit's curvature error (the IC's masses are rho / omega of its lattice)."""
+
 
 def run_tiny(tmp_path, method, surface_tension):
     """Run the scene at N_TINY to T_TINY; return (outdir, IC particles)."""
@@ -76,7 +81,10 @@ def test_tiny_dam_break(tmp_path, method, surface_tension):
     z_sim = float(np.interp(scene.FRONT_T[1], T, Z))
     print(f"{method}: {steps} steps, momentum balance {err:.2e} of sum m|u|; front Z = {z_sim:.3f} at T = 0.84 "
           f"(experiment {z_exp}), {Z[-1]:.3f} at T = {T[-1]:.2f}; largest air speed {m['max_speed_air']:.2f} m/s")
+    print(f"{method}: wall probe at t = 0 {m['probe_pressure_t0']:.4f} of the head, "
+          f"{m['probe_pressure_t0_error']:+.2e} of the exact gauge")
     assert err < (1e-2 if surface_tension else 1e-12)
+    assert abs(m["probe_pressure_t0_error"]) < PROBE_T0_TOLERANCE
     assert 1.1 < Z[-1] < 1.0 + 2.0 * T[-1]
     assert abs(z_sim / z_exp - 1.0) < 0.15
 
@@ -173,3 +181,36 @@ def test_free_slip_walls_let_a_uniform_stream_slide(tmp_path, method):
         losses[config] = 1.0 - cons[-1, 4] / cons[0, 4]
     print(f"{method}: momentum lost by t = 0.5: {losses}")
     assert abs(losses[f"{method}2d_walls_slip"]) < 1e-4 and losses[f"{method}2d_walls"] > 0.05
+
+
+def test_wall_probe_reads_the_hydrostatic_column_and_linear_fields():
+    """The wall probe's fit is exact for a linear pressure field (any gradient, 1e-12 of the head)
+    and on the IC's exact Tait pressures gives the hydrostatic pressure at PROBE_Y a above the floor
+    (probe_reference: the air's and water's Tait columns, within 2e-3 of the head of the incompressible
+    p0 + rho_air g h_air + rho_w g 1.75 a) within 1e-5 of the gauge (the curvature rho g^2/c^2 over
+    2 dx); the scatter of a smooth series is zero and of an alternating +-e one 0.8 e."""
+    N = 10
+    p = scene.make(N, 2, 1.5, 7)
+    g = p.geometry
+    rho = p.mass * scene.RHO[0] / p.mass[p.wall == 1][0]
+    gamma = np.where(p.phase == scene.WATER, scene.GAMMA[0], scene.GAMMA[1])
+    rho0 = np.where(p.phase == scene.WATER, scene.RHO[0], scene.RHO[1])
+    c = np.where(p.phase == scene.WATER, scene.SOUND_SPEED[0], scene.SOUND_SPEED[1])
+    pressure = scene.P0 + rho0 * c**2 / gamma * ((rho / rho0) ** gamma - 1.0)
+    snap = {"Coordinates": p.pos, "WallFlag": p.wall, "Pressure": pressure}
+    walls = (g["x_lo"] - 0.25 * g["dx"], g["y_lo"], g["dx"], g["dy"])
+    y_hi = scene.tank_top(snap)
+    assert abs(y_hi - g["y_hi"]) < 1e-12
+    ref = scene.probe_reference(g["y_lo"], y_hi)
+    head = scene.RHO[0] * scene.GRAVITY * 2 * scene.A
+    air = scene.RHO[1] * scene.GRAVITY * (y_hi - g["y_lo"] - 2 * scene.A)
+    incompressible = scene.P0 + air + scene.RHO[0] * scene.GRAVITY * 1.75 * scene.A
+    assert abs(ref - incompressible) < 2e-3 * head  # the Tait EOS's compressibility
+    assert abs(scene.probe_pressure(snap, walls) - ref) < 1e-5 * (ref - scene.P0)  # measured 2.4e-6
+    x_p = np.array([walls[0], g["y_lo"] + scene.PROBE_Y * scene.A])
+    snap["Pressure"] = 5.0e3 + 7.0e4 * (p.pos[:, 0] - x_p[0]) - 3.0e4 * (p.pos[:, 1] - x_p[1])
+    assert abs(scene.probe_pressure(snap, walls) - 5.0e3) < 1e-12 * head
+    T = np.linspace(0.0, 3.0, 31)
+    assert scene.probe_scatter(T, 0.5 + 0.1 * T, 3.0) == pytest.approx(0.0, abs=1e-15)
+    e = 1e-2 * (-1.0) ** np.arange(31)
+    assert scene.probe_scatter(T, 0.5 + e, 3.0) == pytest.approx(0.8e-2, rel=1e-12)  # e less its 5-mean e/5

@@ -39,6 +39,11 @@ Metrics (analyse): per snapshot the front Z and the wall height H, measured two 
     water's centres in the first column;
   * the second column's water area over dx (reported, height_error_second_column): a film one
     particle thick that stays on the wall (see docs/walls.md) fills the first column only.
+  * the wall probe: the pressure on the wall behind the column PROBE_Y = a/4 above the floor,
+    from a weighted linear least-squares fit to the fluid particles within 2 dx (exact for a linear
+    field), as P = (p - p0) / (rho_w g 2a); at t = 0 against the IC's exact hydrostatic pressure
+    there (probe_pressure_t0_error), and its scatter about a 5-snapshot running mean up to T = 3
+    (probe_pressure_scatter; the experiment measured no pressure, so the two methods compare).
 front_position_error = max |Z_sim(T) - Z_exp| / Z_exp over the points with T <= 3 (Z_sim linear
 between snapshots), height_error likewise over the points with tau <= 3.1 (the 3.06 point
 included); the RMS of each too; the largest air speed over the run (relative to 2 sqrt(g 2a)).
@@ -55,9 +60,11 @@ from benchmarks.scenes import capillary
 
 from .ic import (AIR, BOX_OVER_A, COURANT, DEFAULT_N, DEFAULT_TMAX, FRONT_T, FRONT_T_MAX,  # noqa: F401 - the
                  FRONT_Z, GAMMA, GRAVITY, HEIGHT_H, HEIGHT_TAU, HEIGHT_TAU_MAX,  # scene's constants and IC
-                 MIN_STEP_FRACTION, MU, P0, RHO, SIGMA, SNAPSHOT_DT, SOUND_SPEED, T_END, UNITS, WATER, A,
+                 MIN_STEP_FRACTION, MU, P0, PROBE_RADIUS, PROBE_Y, RHO, SIGMA, SNAPSHOT_DT, SOUND_SPEED, T_END,
+                 UNITS, WATER, A,
                  geometry, make, tait_column, tait_density, time_scale, water_rows)
-from .metrics import analyse, errors, front_and_height, series, tank_walls  # noqa: F401 - the measures
+from .metrics import (analyse, errors, front_and_height, probe_pressure, probe_reference, probe_scatter,  # noqa: F401
+                      series, tank_top, tank_walls)  # the measures
 from .figures import compare_figures, figure, figure_particles  # noqa: F401 - compare_figures: the scene interface
 
 

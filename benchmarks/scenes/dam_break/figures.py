@@ -6,19 +6,19 @@ import os
 
 import numpy as np
 
-from .ic import WATER, A, FRONT_T, FRONT_T_MAX, FRONT_Z, HEIGHT_H, HEIGHT_TAU, HEIGHT_TAU_MAX, time_scale
+from .ic import PROBE_Y, WATER, A, FRONT_T, FRONT_T_MAX, FRONT_Z, HEIGHT_H, HEIGHT_TAU, HEIGHT_TAU_MAX, time_scale
 from .metrics import series, tank_walls
 
 
 def figure(runs, path):
-    """Draw front Z(T) and wall height H(tau) of `runs` [(label, metrics)] against the experiment
-    into path; return path."""
+    """Draw front Z(T) and wall height H(tau) of `runs` [(label, metrics)] against the experiment,
+    and the wall probe's pressure, into path; return path."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4))
     ax1.plot(FRONT_T, FRONT_Z, "ko", label="Martin & Moyce 1952")
     ax2.plot(HEIGHT_TAU, HEIGHT_H, "ko", label="Martin & Moyce 1952")
     for label, m in runs:
@@ -28,11 +28,16 @@ def figure(runs, path):
         ax1.plot(s["T"], s["Z_max_x"], ":", color=line.get_color(), label=f"{label} (largest x)")
         ax2.plot(tau, s["H"], "-", color=line.get_color(), label=f"{label} (first column)")
         ax2.plot(tau, s["H_second_column"], "--", color=line.get_color(), label=f"{label} (second column)")
+        if "P_probe" in s:
+            ax3.plot(s["T"], s["P_probe"], "-", color=line.get_color(), label=label)
     ax1.axvline(FRONT_T_MAX, color="0.7", lw=0.8)
     ax2.axvline(HEIGHT_TAU_MAX, color="0.7", lw=0.8)
     ax1.set(xlabel=r"$T = t\sqrt{2g/a}$", ylabel=r"$Z = x_{front}/a$", title="surge front")
     ax2.set(xlabel=r"$\tau = t\sqrt{g/a}$", ylabel=r"$H = h_{wall}/2a$", title="column height at the wall",
             xlim=(0, max(4.0, max(float(np.max(m["series"]["T"])) / math.sqrt(2.0) for _, m in runs))))
+    ax3.set(xlabel=r"$T = t\sqrt{2g/a}$", ylabel=r"$(p - p_0)/\rho_w g\,2a$",
+            title=f"pressure on the wall behind the column, {PROBE_Y:g} a above the floor")
+    ax3.legend(fontsize=7)
     ax1.legend(fontsize=7)
     ax2.legend(fontsize=7)
     fig.tight_layout()
@@ -80,5 +85,6 @@ def compare_figures(runs, fig_dir):
     front = figure([(label, m) for label, _, m in runs], os.path.join(fig_dir, "dam_break_front_height.png"))
     shots = figure_particles([(label, outdir) for label, outdir, _ in runs],
                              os.path.join(fig_dir, "dam_break_water.png"))
-    return [("Surge front Z(T) and column height at the wall H(tau) against Martin & Moyce (1952), n^2 = 2",
+    return [("Surge front Z(T) and column height at the wall H(tau) against Martin & Moyce (1952), n^2 = 2; "
+             "pressure at the probe on the wall behind the column",
              front), ("The water at T = 1, 2, 3 (the triangle: the experiment's front)", shots)]

@@ -55,6 +55,11 @@ T_END = 3.5
 """Default end time in T = t sqrt(2 g / a)."""
 SNAPSHOT_DT = 0.1
 """Snapshot interval in T."""
+PROBE_Y = 0.25
+"""Height of the wall pressure probe above the floor, in a: on the wall behind the column, where
+the water stays longest (the front does not reach the far wall by T = 3.5)."""
+PROBE_RADIUS = 2.0
+"""The probe's reach in column spacings dx = a / N: the fluid particles within it enter its fit."""
 UNITS = SI_UNITS
 """Metres, kilograms, seconds."""
 COURANT = 0.25

@@ -1,11 +1,13 @@
 """The dam break's measures: the tank's walls, the front and the wall height per snapshot, their
-errors against Martin & Moyce (1952) (benchmarks.scenes.dam_break)."""
+errors against Martin & Moyce (1952), and the pressure at a probe on the wall behind the column
+(benchmarks.scenes.dam_break)."""
 
 import math
 
 import numpy as np
 
-from .ic import AIR, WATER, A, FRONT_T, FRONT_T_MAX, FRONT_Z, GRAVITY, HEIGHT_H, HEIGHT_TAU, HEIGHT_TAU_MAX, time_scale
+from .ic import (AIR, P0, PROBE_RADIUS, PROBE_Y, RHO, WATER, A, FRONT_T, FRONT_T_MAX, FRONT_Z, GRAVITY, HEIGHT_H,
+                 HEIGHT_TAU, HEIGHT_TAU_MAX, tait_column, time_scale)
 
 
 def tank_walls(snap):
@@ -45,6 +47,40 @@ def front_and_height(snap, walls):
             float(column[1]))
 
 
+def tank_top(snap):
+    """Return the top wall surface y_hi: half-way between the fluid's highest row and the lowest
+    wall row above it (as tank_walls finds the floor)."""
+    pos, wall = snap["Coordinates"], snap["WallFlag"] != 0
+    y_fluid = pos[~wall, 1].max()
+    return float(0.5 * (y_fluid + pos[wall & (pos[:, 1] > y_fluid), 1].min()))
+
+
+def probe_pressure(snap, walls):
+    """Return the pressure (Pa) at the probe on the wall behind the column, PROBE_Y a above the floor:
+    c0 of the weighted least-squares fit p = c0 + c.(x - x_probe) to the fluid particles within
+    PROBE_RADIUS dx (weights (1 - r^2/R^2)^2), exact for a linear pressure field whatever the
+    particles' arrangement on the wall's one side; NaN with fewer than 3 particles."""
+    x_lo, y_lo, dx, _ = walls
+    fluid = snap["WallFlag"] == 0
+    d = snap["Coordinates"][fluid, :2] - np.array([x_lo, y_lo + PROBE_Y * A])
+    R = PROBE_RADIUS * dx
+    near = (d**2).sum(axis=1) < R * R
+    if near.sum() < 3:
+        return math.nan
+    w = 1.0 - (d[near] ** 2).sum(axis=1) / R**2  # the square root of the weight
+    M = np.column_stack([np.ones(near.sum()), d[near]]) * w[:, None]
+    coef, *_ = np.linalg.lstsq(M, snap["Pressure"][fluid][near] * w, rcond=None)
+    return float(coef[0])
+
+
+def probe_reference(y_lo, y_hi):
+    """Return the exact hydrostatic pressure (Pa) at the probe at t = 0: the air's Tait column from
+    p0 at the tank's top y_hi down to the column's top (2a above the floor y_lo), then the water's
+    down to the probe."""
+    p_surface = tait_column(AIR, P0, y_hi - y_lo - 2.0 * A)
+    return float(tait_column(WATER, p_surface, 2.0 * A - PROBE_Y * A))
+
+
 def series(outdir):
     """Return the per-snapshot arrays t (s), front, height, front_max_x, height_max_y (m) and the
     largest air speed (m/s) of each snapshot, plus the walls' (x_lo, y_lo, dx, dy)."""
@@ -53,16 +89,19 @@ def series(outdir):
     paths = list_snapshots(outdir)
     if len(paths) < 2:
         raise ValueError(f"{outdir}: need at least 2 snapshots, found {len(paths)}")
-    walls = None
+    walls = y_hi = None
     rows = []
     for path in paths:
         snap = read_snapshot(path)
         walls = walls or tank_walls(snap)
+        y_hi = y_hi or tank_top(snap)
         air = (snap["WallFlag"] == 0) & (snap["CompositionType"] == AIR)
         speed_air = float(np.sqrt((snap["Velocities"][air] ** 2).sum(axis=1)).max())
-        rows.append((snap["time"],) + front_and_height(snap, walls) + (speed_air,))
-    names = ("t", "front", "height", "front_max_x", "height_max_y", "height_second", "max_speed_air")
-    return {n: np.array(col) for n, col in zip(names, zip(*rows))}, walls
+        rows.append((snap["time"],) + front_and_height(snap, walls) + (speed_air, probe_pressure(snap, walls)))
+    names = ("t", "front", "height", "front_max_x", "height_max_y", "height_second", "max_speed_air", "probe")
+    out = {n: np.array(col) for n, col in zip(names, zip(*rows))}
+    out["probe_reference"] = probe_reference(walls[1], y_hi)
+    return out, walls
 
 
 def errors(t_sim, value_sim, t_exp, value_exp, t_max):
@@ -77,9 +116,23 @@ def errors(t_sim, value_sim, t_exp, value_exp, t_max):
     return float(np.max(np.abs(used))), float(np.sqrt(np.mean(np.square(used)))), per_point
 
 
+def probe_scatter(T, P, T_max, width=5):
+    """Return the RMS over the snapshots with T <= T_max of P less its running mean over `width`
+    snapshots (the ends left out): the probe's snapshot-to-snapshot noise, in P's units; None with
+    too few snapshots."""
+    use = np.flatnonzero(np.asarray(T) <= T_max)
+    if len(use) < width + 2 or not np.all(np.isfinite(P[use])):
+        return None
+    q = P[use]
+    mean = np.convolve(q, np.ones(width) / width, mode="valid")
+    return float(np.sqrt(np.mean((q[width // 2: len(q) - width // 2] - mean) ** 2)))
+
+
 def analyse(outdir, setup=None):
     """Return front_position_error, height_error (and their RMS, the extremes' versions, per-point
-    errors), the series in the experiment's variables, and the largest air speed."""
+    errors), the series in the experiment's variables, the largest air speed, and the wall probe:
+    P = (p - p0) / (rho_w g 2a) per snapshot, its t = 0 value against the exact hydrostatic one
+    (probe_pressure_t0_error, relative to the gauge p_ref - p0) and its scatter (probe_scatter)."""
     s, walls = series(outdir)
     T = s["t"] / time_scale()
     tau = s["t"] * math.sqrt(GRAVITY / A)
@@ -98,7 +151,13 @@ def analyse(outdir, setup=None):
     ritter = 2.0 * math.sqrt(GRAVITY * 2.0 * A)
     out["max_speed_air"] = float(s["max_speed_air"].max())
     out["max_speed_air_rel"] = out["max_speed_air"] / ritter
+    head = RHO[WATER] * GRAVITY * 2.0 * A
+    P = (s["probe"] - P0) / head
+    out["probe_pressure_t0"] = float(P[0])
+    out["probe_pressure_t0_error"] = float((s["probe"][0] - s["probe_reference"]) / (s["probe_reference"] - P0))
+    out["probe_pressure_scatter"] = probe_scatter(T, P, FRONT_T_MAX)
     out["series"] = {"T": T.tolist(), "Z": Z.tolist(), "H": H.tolist(), "Z_max_x": Z_max.tolist(),
-                     "H_max_y": H_max.tolist(), "H_second_column": H_second.tolist(), "max_speed_air": s["max_speed_air"].tolist()}
+                     "H_max_y": H_max.tolist(), "H_second_column": H_second.tolist(),
+                     "max_speed_air": s["max_speed_air"].tolist(), "P_probe": P.tolist()}
     out["wall_surfaces"] = {"x_lo": walls[0], "y_lo": walls[1], "dx": walls[2], "dy": walls[3]}
     return out
