@@ -11,6 +11,10 @@
  *   hydro_density_pair(P, rp, i, j, g, both)   density-loop terms of pair (i, j)
  *   hydro_end_density(P, rp, i)            density, pressure, sound speed, ... of i
  *   hydro_init_gradient / hydro_gradient_pair / hydro_end_gradient   (empty without the loop)
+ *   HYDRO_GRADIENT_BATCHED                 1 if the gradient loop hands the method batches of
+ *                                          pairs (hydro_gradient_batch), 0 for hydro_gradient_pair
+ *   hydro_gradient_batch(P, rp, b, both)   the gradient sums of every pair of batch b, added
+ *                                          as hydro_gradient_pair adds them, in b's order
  *   hydro_init_force(P, rp, i)             zero the force sums
  *   hydro_force_pair(P, rp, i, j, g, both) accelerations from pair (i, j)
  *   HYDRO_FORCE_BATCHED                    1 if the force loop hands the method batches of

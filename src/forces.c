@@ -139,16 +139,40 @@ static inline __attribute__((always_inline)) void batch_apply(struct sim *S, con
     surften_force_pair(&S->P, &S->rp, S->st, f->i[m], f->j[m], &g, both);
 }
 
-/* The force loop's work on a batch of pairs (a neighbour_batch_fn), for a method whose force
- * runs batched (HYDRO_FORCE_BATCHED): the method's fluxes all at once, then each pair's sums
+/* The gradient loop's work on batch b, for a method whose gradients run batched
+ * (HYDRO_GRADIENT_BATCHED): the batch's geometry, the method's sums of every pair (added in
+ * the pairs' order), then surface tension's colour-gradient terms in the same order. The two
+ * add to sums of their own, so each sum gets what pair_interact adds, in its order, to the bit;
+ * walls change nothing here (a wall particle is a neighbour like any other in this loop). */
+static inline __attribute__((always_inline)) void gradient_batch(struct sim *S, struct pair_batch *b, int both)
+{
+    struct particles *P = &S->P;
+    pair_batch_pad(b);
+    pair_batch_geom(b, S->H_inv);
+    hydro_gradient_batch(P, &S->rp, b, both);
+    for (int k = 0; k < b->n; k++) {
+        if (!surften_gradient_pair_has_terms(P, b->i[k], b->j[k])) continue;
+        struct pair_geom g;
+        pair_batch_get(b, k, &g);
+        surften_gradient_pair(P, &S->rp, S->st, b->i[k], b->j[k], &g, both);
+    }
+}
+
+/* The work of the batched loops on a batch of pairs (a neighbour_batch_fn): the gradient
+ * loop's (gradient_batch), or the force loop's for a method whose force runs batched
+ * (HYDRO_FORCE_BATCHED): the method's fluxes all at once, then each pair's sums
  * in the order the pairs were met, as pair_interact adds them. With walls the batch's fluxes
  * are those of its fluid pairs only (gathered into a batch of their own), and a pair with a
  * wall takes the wall face in its place in the order. */
 static inline __attribute__((always_inline)) void pair_interact_batch(void *ctx, int kind, struct pair_batch *b,
                                                                       int both)
 {
-    (void)kind; /* only the force loop runs batched */
     struct sim *S = ctx;
+    if (kind == LOOP_GRADIENT) {
+        gradient_batch(S, b, both);
+        b->n = 0;
+        return;
+    }
 #ifdef BOX_BND_PARTICLES
     const struct particles *P = &S->P;
     struct pair_batch fluid;
@@ -193,7 +217,12 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
     switch (kind) {
     case LOOP_DENSITY: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_DENSITY, NEIGHBOUR_RECORD); break;
     case LOOP_WALL: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_WALL, NEIGHBOUR_REPLAY); break;
-    case LOOP_GRADIENT: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_GRADIENT, NEIGHBOUR_REPLAY); break;
+    case LOOP_GRADIENT:
+        if (HYDRO_GRADIENT_BATCHED)
+            NEIGHBOUR_LOOP_MODE(&L, pair_interact, pair_interact_batch, LOOP_GRADIENT, NEIGHBOUR_REPLAY);
+        else
+            NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_GRADIENT, NEIGHBOUR_REPLAY);
+        break;
     case LOOP_FORCE:
         if (HYDRO_FORCE_BATCHED)
             NEIGHBOUR_LOOP_MODE(&L, pair_interact, pair_interact_batch, LOOP_FORCE, NEIGHBOUR_REPLAY);

@@ -71,6 +71,7 @@
 
 #define HYDRO_NAME "MFM (Meshless Finite Mass, Hopkins 2015; HLLC for the Tait EOS)"
 #define HYDRO_HAS_GRADIENT_LOOP 1
+#define HYDRO_GRADIENT_BATCHED 1
 #define HYDRO_FORCE_BATCHED 1
 
 /* cond(E) above which a particle's faces use the SPH half (1 for an isotropic E; a
@@ -213,6 +214,17 @@ static inline __attribute__((always_inline)) void hydro_gradient_pair(struct par
         b->v_max[k] = mfm_max(b->v_max[k], P->vel_pred[i][k]);
         for (int c = 0; c < DIM; c++) b->grad_v[k][c] += g->Wj * dv[k] * d[c];
     }
+}
+
+/* The sums of every pair of batch b (its geometry done: pair_batch_geom), added to the
+ * particles exactly as hydro_gradient_pair adds them, pair by pair in the batch's order
+ * (mfm_batch.c). */
+void mfm_gradient_batch(struct particles *P, const struct run_params *rp, const struct pair_batch *b, int both);
+
+static inline void hydro_gradient_batch(struct particles *P, const struct run_params *rp, const struct pair_batch *b,
+                                        int both)
+{
+    mfm_gradient_batch(P, rp, b, both);
 }
 
 /* |x| of a DIM vector. */

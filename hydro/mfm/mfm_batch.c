@@ -68,3 +68,114 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
         b->flag[k] = flag[k];
     }
 }
+
+/* The gradient loop's sums of every pair of batch b (hydro_gradient_pair's, see hydro_mfm.h).
+ *
+ * First a pass over the lanes, vectorised and without branches, computes each pair's terms
+ * with hydro_gradient_pair's operations in its order: the face distances s r and (1 - s) r,
+ * W_i (dp d) and (W_j dp) d for the pressure, (W dv_k) d_c for the velocity (d = x_j - x_i).
+ * Then the terms are added pair by pair in the batch's order, so every particle's sums get
+ * the same additions in the same order as pair by pair, to the bit. While the first particle
+ * stays the same (the batch runs over the j of one i at a time) its sums are kept in locals
+ * and written back when it changes: no pair has j = i, so nothing else touches i meanwhile. */
+enum { MFM_GRAD_TERMS = 1 + DIM + DIM * DIM }; /* per side: r_face, grad_p, grad_v */
+
+/* The sums of one particle that the gradient loop adds to (hydro_part's scratch). */
+struct mfm_grad_sums {
+    double r_face, p_min, p_max;
+    double v_min[DIM], v_max[DIM];
+    double grad_p[DIM], grad_v[DIM][DIM];
+};
+
+static inline void mfm_grad_sums_load(const struct hydro_part *h, struct mfm_grad_sums *s)
+{
+    s->r_face = h->r_face;
+    s->p_min = h->p_min;
+    s->p_max = h->p_max;
+    for (int k = 0; k < DIM; k++) {
+        s->v_min[k] = h->v_min[k];
+        s->v_max[k] = h->v_max[k];
+        s->grad_p[k] = h->grad_p[k];
+        for (int c = 0; c < DIM; c++) s->grad_v[k][c] = h->grad_v[k][c];
+    }
+}
+
+static inline void mfm_grad_sums_store(const struct mfm_grad_sums *s, struct hydro_part *h)
+{
+    h->r_face = s->r_face;
+    h->p_min = s->p_min;
+    h->p_max = s->p_max;
+    for (int k = 0; k < DIM; k++) {
+        h->v_min[k] = s->v_min[k];
+        h->v_max[k] = s->v_max[k];
+        h->grad_p[k] = s->grad_p[k];
+        for (int c = 0; c < DIM; c++) h->grad_v[k][c] = s->grad_v[k][c];
+    }
+}
+
+/* Add one pair's terms t[.][k] (layout of mfm_gradient_batch) and the neighbour's p and u to s,
+ * in hydro_gradient_pair's operations. */
+static inline void mfm_grad_sums_add(struct mfm_grad_sums *s, double t[MFM_GRAD_TERMS][PAIR_BATCH_MAX], int k,
+                                     double p, const double v[3])
+{
+    s->r_face = mfm_max(s->r_face, t[0][k]);
+    s->p_min = mfm_min(s->p_min, p);
+    s->p_max = mfm_max(s->p_max, p);
+    for (int c = 0; c < DIM; c++) {
+        s->grad_p[c] += t[1 + c][k];
+        s->v_min[c] = mfm_min(s->v_min[c], v[c]);
+        s->v_max[c] = mfm_max(s->v_max[c], v[c]);
+        for (int e = 0; e < DIM; e++) s->grad_v[c][e] += t[1 + DIM + c * DIM + e][k];
+    }
+}
+
+MFM_BATCH_CLONES void mfm_gradient_batch(struct particles *P, const struct run_params *rp,
+                                         const struct pair_batch *b, int both)
+{
+    (void)rp;
+    const int n = b->n_lanes; /* the spare lanes repeat the last pair */
+    /* terms of i (ti) and of j (tj): [0] the face distance [length], [1 + c] the pressure sum's
+     * [pressure length^(1-d)], [1 + DIM + k DIM + c] the velocity sum's [length^(1-d)/time] */
+    double ti[MFM_GRAD_TERMS][PAIR_BATCH_MAX], tj[MFM_GRAD_TERMS][PAIR_BATCH_MAX];
+    for (int k = 0; k < n; k++) {
+        const size_t i = b->i[k], j = b->j[k];
+        const double Wi = b->Wi[k], Wj = b->Wj[k];
+        const double s = mfm_face_fraction(P->H[i], P->H[j]);
+        ti[0][k] = s * b->r[k];
+        tj[0][k] = (1.0 - s) * b->r[k];
+        double d[DIM]; /* x_j - x_i */
+        for (int c = 0; c < DIM; c++) d[c] = -b->dx[c][k];
+        const double dp = P->pressure[j] - P->pressure[i];
+        for (int c = 0; c < DIM; c++) {
+            ti[1 + c][k] = Wi * (dp * d[c]);
+            tj[1 + c][k] = Wj * dp * d[c];
+        }
+        for (int v = 0; v < DIM; v++) {
+            const double dv = P->vel_pred[j][v] - P->vel_pred[i][v];
+            for (int c = 0; c < DIM; c++) {
+                ti[1 + DIM + v * DIM + c][k] = Wi * dv * d[c];
+                tj[1 + DIM + v * DIM + c][k] = Wj * dv * d[c];
+            }
+        }
+    }
+    struct hydro_part *hp = P->hydro;
+    size_t cur = b->i[0];
+    struct mfm_grad_sums a;
+    mfm_grad_sums_load(&hp[cur], &a);
+    for (int k = 0; k < b->n; k++) {
+        const size_t i = b->i[k], j = b->j[k];
+        if (i != cur) {
+            mfm_grad_sums_store(&a, &hp[cur]);
+            cur = i;
+            mfm_grad_sums_load(&hp[cur], &a);
+        }
+        mfm_grad_sums_add(&a, ti, k, P->pressure[j], P->vel_pred[j]);
+        if (both) {
+            struct mfm_grad_sums o;
+            mfm_grad_sums_load(&hp[j], &o);
+            mfm_grad_sums_add(&o, tj, k, P->pressure[i], P->vel_pred[i]);
+            mfm_grad_sums_store(&o, &hp[j]);
+        }
+    }
+    mfm_grad_sums_store(&a, &hp[cur]);
+}

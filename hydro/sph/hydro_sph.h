@@ -49,6 +49,7 @@
 #define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17)"
 #endif
 #define HYDRO_HAS_GRADIENT_LOOP 0
+#define HYDRO_GRADIENT_BATCHED 0
 #define HYDRO_FORCE_BATCHED 0
 
 /* SPH's data per particle. */
@@ -111,6 +112,13 @@ static inline void hydro_gradient_pair(struct particles *P, const struct run_par
                                        const struct pair_geom *g, int both)
 {
     (void)P, (void)rp, (void)i, (void)j, (void)g, (void)both;
+}
+
+/* No gradient sums of SPH's own (HYDRO_GRADIENT_BATCHED 0: never called). */
+static inline void hydro_gradient_batch(struct particles *P, const struct run_params *rp, const struct pair_batch *b,
+                                        int both)
+{
+    (void)P, (void)rp, (void)b, (void)both;
 }
 
 static inline void hydro_end_gradient(struct particles *P, const struct run_params *rp, size_t i)

@@ -1,4 +1,8 @@
-/* MFM's batched force (hydro/mfm/mfm_batch.c, src/pair_batch.h) against the pair function:
+/* MFM's batched gradient sums and force (hydro/mfm/mfm_batch.c, src/pair_batch.h) against the
+ * pair functions. Gradients: every pair added once by hydro_gradient_pair and once through
+ * batches (mfm_gradient_batch), with `both` switching between runs of first particles as it
+ * does between the neighbour loop's cell pairs; the raw sums must be the same bytes.
+ * Force:
  * on a jittered lattice, one phase and liquid | gas at density ratio 1000, with velocities
  * from subsonic to several times the liquid's sound speed (so that strong waves, impedances
  * beyond their series and first-order faces all occur), every pair is run once through
@@ -62,6 +66,67 @@ static void compare(struct particles *P, const struct run_params *rp, double *ac
     free(H_inv);
 }
 
+/* Pair (i, j)'s `both` in the gradient comparison: 0 (j a ghost) for runs of i, so that the
+ * batches see both kinds and the changes between them. */
+static int test_both(size_t i) { return (i / 7) % 3 != 2; }
+
+/* Number of particles whose raw gradient sums (hydro_part bytes after the pair sums, before
+ * hydro_end_gradient) differ between the pair-by-pair and the batched loop; *npairs the pairs
+ * seen. Leaves P with the gradients of the batched loop (hydro_end_gradient done). */
+static size_t compare_gradients(struct particles *P, const struct run_params *rp, long *npairs)
+{
+    const size_t n = P->n_local;
+    struct hydro_part *hp = P->hydro;
+    struct hydro_part *ref = malloc(n * sizeof *ref);
+    double *H_inv = malloc(n * sizeof *H_inv);
+    for (size_t i = 0; i < n; i++) {
+        hydro_init_gradient(P, rp, i);
+        H_inv[i] = 1.0 / P->H[i];
+    }
+    *npairs = 0;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = i + 1; j < n; j++)
+            if (test_interacts(P, i, j)) {
+                struct pair_geom g;
+                test_geom(P, i, j, &g);
+                hydro_gradient_pair(P, rp, i, j, &g, test_both(i));
+                ++*npairs;
+            }
+    memcpy(ref, hp, n * sizeof *ref);
+    for (size_t i = 0; i < n; i++) hydro_init_gradient(P, rp, i);
+    static struct pair_batch b;
+    b.n = 0;
+    int both = test_both(0);
+    for (size_t i = 0; i <= n; i++) {
+        if (b.n > 0 && (i == n || test_both(i) != both)) {
+            pair_batch_pad(&b); /* `both` changes (or the end): the batch so far is handed on */
+            pair_batch_geom(&b, H_inv);
+            hydro_gradient_batch(P, rp, &b, both);
+            b.n = 0;
+        }
+        if (i == n) break;
+        both = test_both(i);
+        for (size_t j = i + 1; j < n; j++)
+            if (test_interacts(P, i, j)) {
+                double dx[3];
+                for (int k = 0; k < 3; k++) dx[k] = P->pos[i][k] - P->pos[j][k];
+                pair_batch_add(&b, i, j, dx, dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]);
+                if (b.n == PAIR_BATCH_MAX) {
+                    pair_batch_pad(&b);
+                    pair_batch_geom(&b, H_inv);
+                    hydro_gradient_batch(P, rp, &b, both);
+                    b.n = 0;
+                }
+            }
+    }
+    size_t ndiff = 0;
+    for (size_t i = 0; i < n; i++) ndiff += memcmp(&ref[i], &hp[i], sizeof *ref) != 0;
+    for (size_t i = 0; i < n; i++) hydro_end_gradient(P, rp, i);
+    free(ref);
+    free(H_inv);
+    return ndiff;
+}
+
 int main(void)
 {
     char name[160];
@@ -84,6 +149,11 @@ int main(void)
                 for (int k = 0; k < DIM; k++) P.vel_pred[i][k] = U[u] * (2.0 * test_rand() - 1.0);
             }
             test_density(&P, &rp);
+            long npairs;
+            const size_t ndiff = compare_gradients(&P, &rp, &npairs);
+            snprintf(name, sizeof name, "%s, U = %g: particles whose batched gradient sums differ (bitwise: 0 of %zu, %ld pairs)",
+                     two ? "liquid | gas" : "liquid", U[u], P.n_local, npairs);
+            check_small(name, (double)ndiff, 0.0);
             test_gradients(&P, &rp);
             double acc_diff, geom_diff;
             long nfast, nredo;
