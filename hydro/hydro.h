@@ -24,6 +24,10 @@
  *                                          Lagrangian method)
  *   hydro_wall_force_pair(P, rp, i, j, g, both)   with BOX_BND_PARTICLES: the force of a pair
  *                                          of one fluid and one wall particle (src/walls.h)
+ *   hydro_wall_noslip_fraction(H_f, H_w)   with BOX_BND_PARTICLES: the fraction of the way from
+ *                                          a fluid to a wall particle at which the viscous stress
+ *                                          takes the wall's velocity (0: none; the wall gap of
+ *                                          src/timestep.h's viscous limit)
  *
  * Pair functions add i's share and, when `both` is 1, j's share too (when j is a
  * ghost, `both` is 0 and j's owner computes j's share itself). The engine has

@@ -36,6 +36,7 @@ void particles_init(struct particles *P, size_t hydro_size, size_t surften_size)
 #ifdef BOX_BND_PARTICLES
     add_field(P, (void **)&P->wall, sizeof *P->wall);
     add_field(P, (void **)&P->wall_normal, sizeof *P->wall_normal);
+    add_field(P, (void **)&P->wall_gap, sizeof *P->wall_gap);
 #endif
     add_field(P, &P->hydro, hydro_size);
     add_field(P, &P->surften, surften_size);

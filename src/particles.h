@@ -45,6 +45,10 @@ struct particles {
     int *wall;             /* 1 for a wall particle (the IC's WallFlag), else 0 (src/walls.h) */
     double (*wall_normal)[3]; /* a wall particle's unit normal into the fluid, from the walls' own kernel sum
                                  (src/walls.h); 0 for the fluid */
+    double *wall_gap;      /* a fluid particle's distance to the nearest point where its method's viscous stress
+                              takes a wall's velocity (MFM: the wall face), from the wall-state loop [length];
+                              INFINITY where there is none (no wall in its support, SPH, free slip) and for
+                              the walls; it shortens the viscous step limit (src/timestep.h) */
 #endif
     void *hydro;           /* the method's per-particle block (struct hydro_part) */
     void *surften;         /* the surface-tension block (struct surften_part), or NULL */

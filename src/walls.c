@@ -10,7 +10,7 @@
 #include <string.h>
 #include "eos.h"
 
-void walls_init_extrapolation(struct walls *Wl, const struct particles *P, const double g[3])
+void walls_init_extrapolation(struct walls *Wl, struct particles *P, const double g[3])
 {
     if (Wl->cap < P->n_local) {
         Wl->cap = P->n_local + P->n_local / 4 + 16;
@@ -22,6 +22,7 @@ void walls_init_extrapolation(struct walls *Wl, const struct particles *P, const
         }
     }
     memset(Wl->sum, 0, P->n_local * sizeof *Wl->sum);
+    for (size_t i = 0; i < P->n_local; i++) P->wall_gap[i] = INFINITY;
     for (int k = 0; k < 3; k++) Wl->g[k] = g[k];
 }
 

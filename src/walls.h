@@ -21,6 +21,7 @@
 #ifndef MFMSPH_WALLS_H
 #define MFMSPH_WALLS_H
 
+#include <math.h>
 #include <stddef.h>
 #include "common.h"
 #include "pair.h"
@@ -104,8 +105,25 @@ static inline void walls_extrapolation_pair(struct walls *Wl, const struct parti
     }
 }
 
-/* Make room for and zero the sums of the local particles; g is the body force. */
-void walls_init_extrapolation(struct walls *Wl, const struct particles *P, const double g[3]);
+/* Fluid-wall pair (i, j): the fluid particle's wall gap (particles.h), the distance s r to the point a
+ * fraction s of the way to the wall particle where its method's viscous stress takes the wall's velocity;
+ * s_i is that fraction where i is the fluid particle, s_j where j is (hydro_wall_noslip_fraction; 0: the
+ * method has no such point, and the gap stays infinite). */
+static inline void walls_gap_pair(struct particles *P, size_t i, size_t j, const struct pair_geom *g, int both,
+                                  double s_i, double s_j)
+{
+    const int wi = P->wall[i] != 0, wj = P->wall[j] != 0;
+    if (wi == wj) return;
+    if (!wi) {
+        if (s_i > 0.0) P->wall_gap[i] = fmin(P->wall_gap[i], s_i * g->r);
+    } else if (both && s_j > 0.0) {
+        P->wall_gap[j] = fmin(P->wall_gap[j], s_j * g->r);
+    }
+}
+
+/* Make room for and zero the sums of the local particles, and set their wall gaps to INFINITY; g is the
+ * body force. */
+void walls_init_extrapolation(struct walls *Wl, struct particles *P, const double g[3]);
 
 /* Pressure, density, sound speed, predicted (no-slip) velocity and normal of local wall i from its sums. */
 void walls_end_extrapolation(const struct walls *Wl, struct particles *P, const struct run_params *rp, size_t i);

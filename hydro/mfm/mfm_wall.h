@@ -77,6 +77,21 @@ static inline void mfm_wall_face_gradient(const struct particles *P, size_t f, s
 }
 #endif
 
+/* Fraction of the way from fluid particle f (support H_f) to wall particle w (H_w) at which the viscous
+ * stress takes the wall's velocity: the face, where mfm_wall_face_gradient puts the no-slip slope's end
+ * (s = mfm_face_fraction, 1/2 for equal H). That slope over s r in place of the fluid's spacing is what
+ * shortens the viscous step limit next to a wall (src/timestep.h, docs/walls.md). 0 (no such point)
+ * with free slip or without viscosity. */
+static inline double hydro_wall_noslip_fraction(double H_f, double H_w)
+{
+#if defined(VISCOSITY) && !defined(BOX_BND_FREE_SLIP)
+    return mfm_face_fraction(H_f, H_w);
+#else
+    (void)H_f, (void)H_w;
+    return 0.0;
+#endif
+}
+
 /* The reflecting face flux of a fluid-wall pair (i, j), either order. */
 static inline void hydro_wall_force_pair(struct particles *P, const struct run_params *rp, size_t i, size_t j,
                                          const struct pair_geom *g, int both)

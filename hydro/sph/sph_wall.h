@@ -26,6 +26,16 @@
 #include "particles.h"
 #include "runparams.h"
 
+/* The viscous term (17) takes the wall's velocity through the wall particle's mirrored velocity, over the
+ * pair's own distance and kernel weight, as for a fluid neighbour: its largest rate next to a wall is the
+ * bulk's (the row sum of the term's coefficients on the fluid's velocities is the same; docs/walls.md),
+ * so no point nearer than a neighbour shortens the viscous step limit: 0. */
+static inline double hydro_wall_noslip_fraction(double H_f, double H_w)
+{
+    (void)H_f, (void)H_w;
+    return 0.0;
+}
+
 /* Pressure and viscous accelerations of a fluid-wall pair (i, j), either order. */
 static inline void hydro_wall_force_pair(struct particles *P, const struct run_params *rp, size_t i, size_t j,
                                          const struct pair_geom *g, int both)
