@@ -42,13 +42,13 @@ DEFAULT_TMAX = 8.0
 """Default end time: 0.8 L^2 / nu, where the slowest mode is down to exp(-pi^2 0.8) = 4e-4 (steady)."""
 SOUND_SPEED = 10.0
 """Artificial sound speed a: Mach 0.01 at the centre-line speed (at a = 1 the resting lattice is unstable)."""
-VISCOUS_STEP_FRACTION = 0.4
-"""The largest step as a fraction of the engine's viscous limit 0.125 h^2 / nu (h = 1.5 dx), both
-methods: the walls' no-slip at half a spacing from the first row roughly doubles that row's viscous
-rate. At N = 64, whose acoustic step is 0.8 of the limit, SPH is unstable within t = 0.5 (its
-velocity grows to 5 times the steady one), MFM (whose wall faces take the slope to u_w on the face,
-docs/walls.md) from t = 2.5 (transverse speeds as large as the flow); at N = 32 (0.4) both are
-stable, and the cap leaves N = 16 and 32 at their acoustic steps."""
+SPH_VISCOUS_STEP_FRACTION = 0.4
+"""SPH's largest step as a fraction of the engine's viscous limit 0.125 h^2 / nu (h = 1.5 dx). At
+N = 64, whose acoustic step is 0.8 of the limit, uncapped SPH is unstable within t = 0.5 (its velocity
+grows to 5 times the steady one); at N = 32 (0.4) it is stable, and the cap leaves N = 16 and 32 at
+their acoustic steps. Not the walls' stiffness: SPH's wall viscous term has the bulk's largest rate
+(docs/walls.md), so the engine's wall-shortened limit (src/timestep.h) leaves SPH alone. MFM needs no
+cap: the engine shortens the limit where its wall faces take the no-slip slope at half a spacing."""
 ANALYSIS_PARAMS = (("--g", "GravityAcceleration_X"),)
 """Options of `python -m analysis poiseuille` that default to the run's params.txt (option, tag)."""
 
@@ -97,8 +97,9 @@ def params(setup):
     """Parameter-file tags of the channel."""
     geom = channel_geometry(setup.N, setup.hdx, setup.kernel)
     max_step = 0.01
-    viscous = float(timestep.viscous((geom["dx"] * geom["dy"]) ** 0.5, NU))
-    max_step = min(max_step, VISCOUS_STEP_FRACTION * viscous)
+    if setup.method == "sph":
+        viscous = float(timestep.viscous((geom["dx"] * geom["dy"]) ** 0.5, NU))
+        max_step = min(max_step, SPH_VISCOUS_STEP_FRACTION * viscous)
     return {
         "TimeBegin": 0.0,
         "TimeMax": setup.tmax,
