@@ -36,7 +36,7 @@ def figure(runs, path):
     ax2.set(xlabel=r"$\tau = t\sqrt{g/a}$", ylabel=r"$H = h_{wall}/2a$", title="column height at the wall",
             xlim=(0, max(4.0, max(float(np.max(m["series"]["T"])) / math.sqrt(2.0) for _, m in runs))))
     ax3.set(xlabel=r"$T = t\sqrt{2g/a}$", ylabel=r"$(p - p_0)/\rho_w g\,2a$",
-            title=f"pressure on the wall behind the column, {PROBE_Y:g} a above the floor")
+            title=f"wall probe behind the column, {PROBE_Y:g} a up")
     ax3.legend(fontsize=7)
     ax1.legend(fontsize=7)
     ax2.legend(fontsize=7)
