@@ -8,17 +8,18 @@ import sys
 from .paths import REPO_ROOT
 
 
-def _output(cmd, cwd=None):
-    """Return the stripped stdout of cmd, or "" if it fails."""
+def _output(cmd, cwd=None, strip=True):
+    """Return the stdout of cmd (stripped unless strip is False), or "" if it fails."""
     try:
-        return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=30).stdout.strip()
+        out = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=30).stdout
     except (OSError, subprocess.SubprocessError):
         return ""
+    return out.strip() if strip else out
 
 
 def git_info(root=REPO_ROOT):
     """Return the git revision, whether the tree is dirty, and the changed paths."""
-    status = _output(["git", "status", "--porcelain"], cwd=root)
+    status = _output(["git", "status", "--porcelain"], cwd=root, strip=False)  # "XY path": X may be a space
     changed = [line[3:] for line in status.splitlines() if line.strip()]
     return {"revision": _output(["git", "rev-parse", "HEAD"], cwd=root) or "unknown",
             "describe": _output(["git", "describe", "--always", "--dirty"], cwd=root),

@@ -38,8 +38,9 @@ def rate_name(scene, dims, method, hdx):
     return f"{scene}_{dims}d_{method}_hdx{hdx:g}"
 
 
-def measure(scene, dims, method, hdx, steps, work, out=RATES_DIR):
-    """Run one rate run of `steps` steps of the engine's first step size; return its rate record."""
+def measure(scene, dims, method, hdx, steps, work, out=RATES_DIR, revision=None):
+    """Run one rate run of `steps` steps of the engine's first step size; return its rate record
+    (revision: the tree's, taken before any run wrote into the results; default now)."""
     from .presets import time_step
 
     N = RATE_N[dims]
@@ -70,10 +71,10 @@ def measure(scene, dims, method, hdx, steps, work, out=RATES_DIR):
             "hdx": hdx, "N": N, "steps": metrics.get("steps"), "n_particles": metrics.get("n_particles"),
             "cpu_seconds": metrics.get("cpu_seconds"), "updates_per_cpu_second": metrics.get("updates_per_cpu_second"),
             "load_before": load_before, "load_after": load_after, "status": metrics.get("status", "ok"),
-            "revision": git_info(REPO_ROOT)["describe"], "cpu": machine()["cpu"]}
+            "revision": revision or git_info(REPO_ROOT)["describe"], "cpu": machine()["cpu"]}
 
 
-def write_tables(records, out=RATES_DIR, argv=()):
+def write_tables(records, out=RATES_DIR, argv=(), git=None):
     """Write rates.json and rates.md: the records of this command, and those of earlier ones
     that it did not rerun (by run name), in RATE_RUNS order."""
     path = os.path.join(out, "rates.json")
@@ -85,7 +86,7 @@ def write_tables(records, out=RATES_DIR, argv=()):
         records = sorted(records + [r for n, r in earlier.items() if n not in new],
                          key=lambda r: order.index(r["run"]) if r["run"] in order else len(order))
     info = {"command": "python -m benchmarks.rates " + " ".join(argv), "machine": machine(),
-            "git": git_info(REPO_ROOT), "runs": records}
+            "git": git or git_info(REPO_ROOT), "runs": records}
     with open(path, "w") as f:
         json.dump(portable_json(info), f, indent=2)
     lines = ["# Measured speeds for the cost estimates", "",
@@ -112,14 +113,15 @@ def main(argv=None):
     parser.add_argument("--only", default=None, help="comma-separated run names (default all)")
     args = parser.parse_args(argv)
     work = os.path.join(REPO_ROOT, "build", "rates")
+    git = git_info(REPO_ROOT)  # before the runs write their records into the results
     records = []
     for scene, dims, method, hdx in RATE_RUNS:
         if args.only and rate_name(scene, dims, method, hdx) not in args.only.split(","):
             continue
         steps = args.steps_2d if dims == 2 else args.steps_3d
         print(f"== {rate_name(scene, dims, method, hdx)}: {steps} steps at N = {RATE_N[dims]}", flush=True)
-        records.append(measure(scene, dims, method, hdx, steps, work, args.out))
-    write_tables(records, args.out, argv)
+        records.append(measure(scene, dims, method, hdx, steps, work, args.out, git["describe"]))
+    write_tables(records, args.out, argv, git)
     print(f"wrote {os.path.join(args.out, 'rates.md')}")
     return 0
 

@@ -151,3 +151,25 @@ def test_long_kh_run_keeps_its_work_folder():
                                                        "CpuTimeBetRestartFile"]
     assert lines[0].split()[1] == specs[0].ic_path and lines[1].split()[1] == specs[0].output_dir
     assert lines[3].split()[1] == "300.0"
+
+
+def test_git_info_names_changed_paths_whole(tmp_path):
+    """provenance.git_info lists a modified tracked file by its whole path (porcelain's first
+    column is a space for an unstaged change; stripping the output once cut the first path's
+    first letter) and an untracked one too, and says the tree is dirty; a clean tree is not."""
+    import subprocess
+
+    from benchmarks.provenance import git_info
+
+    def git(*args):
+        subprocess.run(["git", *args], cwd=tmp_path, check=True, capture_output=True)
+
+    git("init", "-q")
+    (tmp_path / "bench.txt").write_text("a\n")
+    git("add", "bench.txt")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "c")
+    assert git_info(tmp_path)["dirty"] is False
+    (tmp_path / "bench.txt").write_text("b\n")
+    (tmp_path / "new.txt").write_text("c\n")
+    info = git_info(tmp_path)
+    assert info["dirty"] is True and sorted(info["changed"]) == ["bench.txt", "new.txt"]
