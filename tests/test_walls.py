@@ -304,9 +304,11 @@ def test_hydrostatic_tank_pressure_against_exact_profile(tmp_path, method, bound
     assert max(m["max_speed_liquid_rel"], m["max_speed_gas_rel"]) < 0.005
 
 
-def test_exact_hydrostatic_profile_against_numerical_integration():
+@pytest.mark.parametrize("ratio", [10.0, 1.0, 1e4])
+def test_exact_hydrostatic_profile_against_numerical_integration(ratio):
     """benchmarks.scenes.hydrostatic.pressure (closed form per phase) against RK4 of dp/dh = -rho(p) g from the
-    top down, with the phase switching at the liquid surface: to 1e-10 of the pressure difference."""
+    top down, with the phase switching at the liquid surface: to 1e-10 of the pressure difference; at the
+    scene's density ratio and at the stability sweep's extremes (option density_ratio)."""
     from benchmarks.scenes import hydrostatic as tank
 
     n = 4000
@@ -318,15 +320,15 @@ def test_exact_hydrostatic_profile_against_numerical_integration():
         phase = 1 if h - 0.5 * dh > tank.LIQUID_DEPTH else 0
 
         def slope(q):
-            return tank.GRAVITY * tank.density(phase, q)  # dp/d(depth)
+            return tank.GRAVITY * tank.density(phase, q, ratio)  # dp/d(depth)
 
         k1 = slope(p)
         k2 = slope(p + 0.5 * dh * k1)
         k3 = slope(p + 0.5 * dh * k2)
         k4 = slope(p + dh * k3)
         p += dh * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0
-        worst = max(worst, abs(p - float(tank.pressure(h - dh))))
-    scale = float(tank.pressure(0.0) - tank.pressure(tank.FLUID_HEIGHT))
+        worst = max(worst, abs(p - float(tank.pressure(h - dh, ratio))))
+    scale = float(tank.pressure(0.0, ratio) - tank.pressure(tank.FLUID_HEIGHT, ratio))
     assert worst < 1e-10 * scale, worst / scale
 
 

@@ -6,7 +6,9 @@ The tank is FLUID_HEIGHT high inside its walls, the liquid LIQUID_DEPTH deep. Ea
 its Tait EOS p = p0 + B [(rho/rho0)^gamma - 1] (src/eos.h) and the exact hydrostatic balance
 dp/dy = -rho(p) g, integrated from p = p0 at the top of the gas and continuous across the liquid
 surface (`pressure`); the particles start in that state (masses m = rho(y) / omega). N is the
-number of particle rows between the bottom and the top wall.
+number of particle rows between the bottom and the top wall. The option density_ratio (default
+RHO[0] / RHO[1] = 10) sets the gas's rho0 = RHO[0] / density_ratio, its viscosity keeping the
+liquid's kinematic viscosity and its sound speed the scene's (the stability sweep's tank axes).
 
 Analysis: python -m analysis hydrostatic RUN_DIR  (prints JSON). pressure_profile_error is the RMS
 of p - p_exact(y) over the fluid particles of the last snapshot, relative to the hydrostatic
@@ -43,6 +45,10 @@ P0 = 1.0
 """Background pressure p0: the pressure at the top of the gas (pressure)."""
 DYNAMIC_VISCOSITY = (0.01, 0.001)
 """mu of liquid and gas: the same kinematic viscosity 0.01 in both."""
+DENSITY_RATIO = RHO[0] / RHO[1]
+"""The default liquid-to-gas density ratio (the option density_ratio)."""
+MAX_STEP = 0.01
+"""MaxSizeTimestep of the tank (time)."""
 DEFAULT_N = 32
 """Default particle rows from the bottom to the top wall."""
 DEFAULT_TMAX = 5.0
@@ -51,22 +57,30 @@ DEFAULT_TMAX = 5.0
 
 # ---------------------------------------------------------------- the exact state and the IC
 
-def density(phase, p):
+def phase_constants(density_ratio=DENSITY_RATIO):
+    """Return (rho0, mu) of liquid and gas at the liquid-to-gas density ratio."""
+    rho = (RHO[0], RHO[0] / density_ratio)
+    return rho, (DYNAMIC_VISCOSITY[0], DYNAMIC_VISCOSITY[1] * (rho[1] / RHO[1]))  # the same nu
+
+
+def density(phase, p, density_ratio=DENSITY_RATIO):
     """Return rho(p) of the Tait EOS of `phase`."""
-    return timestep.tait_density(p, RHO[phase], SOUND_SPEED[phase], GAMMA[phase], P0)
+    rho0 = phase_constants(density_ratio)[0][phase]
+    return timestep.tait_density(p, rho0, SOUND_SPEED[phase], GAMMA[phase], P0)
 
 
-def _column(phase, p_top, depth):
+def _column(phase, p_top, depth, density_ratio=DENSITY_RATIO):
     """Pressure at `depth` below a point of pressure p_top in one phase (benchmarks.timestep.tait_column)."""
-    return timestep.tait_column(p_top, depth, RHO[phase], SOUND_SPEED[phase], GAMMA[phase], P0, GRAVITY)
+    rho0 = phase_constants(density_ratio)[0][phase]
+    return timestep.tait_column(p_top, depth, rho0, SOUND_SPEED[phase], GAMMA[phase], P0, GRAVITY)
 
 
-def pressure(h):
+def pressure(h, density_ratio=DENSITY_RATIO):
     """Return the exact hydrostatic pressure at height h above the bottom wall surface (array)."""
     h = np.asarray(h, dtype=float)
-    p_surface = _column(1, P0, FLUID_HEIGHT - LIQUID_DEPTH)
-    gas = _column(1, P0, np.clip(FLUID_HEIGHT - h, 0.0, None))
-    liquid = _column(0, p_surface, np.clip(LIQUID_DEPTH - h, 0.0, None))
+    p_surface = _column(1, P0, FLUID_HEIGHT - LIQUID_DEPTH, density_ratio)
+    gas = _column(1, P0, np.clip(FLUID_HEIGHT - h, 0.0, None), density_ratio)
+    liquid = _column(0, p_surface, np.clip(LIQUID_DEPTH - h, 0.0, None), density_ratio)
     return np.where(h >= LIQUID_DEPTH, gas, liquid)
 
 
@@ -75,7 +89,7 @@ def tank_geometry(N, hdx, kernel):
     return walled_hex_box(N, None, FLUID_HEIGHT, hdx, kernel, wall_x=True)
 
 
-def make(N, dims, hdx, kernel):
+def make(N, dims, hdx, kernel, density_ratio=DENSITY_RATIO):
     """Return the tank `Particles`: liquid rows under gas rows, in hydrostatic balance, at rest."""
     if dims != 2:
         raise ValueError("hydrostatic: the tank is 2D (dims = 2)")
@@ -86,7 +100,8 @@ def make(N, dims, hdx, kernel):
     fluid = wall == 0
     h = pos[:, 1] - geom["y_lo"]
     p.phase[fluid & (h > LIQUID_DEPTH)] = 1
-    rho = np.where(p.phase == 0, density(0, pressure(h)), density(1, pressure(h)))
+    p_exact = pressure(h, density_ratio)
+    rho = np.where(p.phase == 0, density(0, p_exact, density_ratio), density(1, p_exact, density_ratio))
     p.mass[fluid] *= rho[fluid]
     p.mass[~fluid] *= RHO[0]
     p.geometry = geom
@@ -103,20 +118,21 @@ def flags(setup):
 def params(setup):
     """Parameter-file tags of the tank."""
     geom = tank_geometry(setup.N, setup.hdx, setup.kernel)[2]
+    rho, mu = phase_constants(getattr(setup, "density_ratio", DENSITY_RATIO))
     return {
         "TimeBegin": 0.0,
         "TimeMax": setup.tmax,
         "TimeBetSnapshot": setup.tmax / 10.0,
         "CourantFac": 0.25,
-        "MaxSizeTimestep": 0.01,
+        "MaxSizeTimestep": MAX_STEP,
         "MinSizeTimestep": 0.0,
         "BoxSize": geom["box_size"],
         "DesNumNgb": 0,
         "BackgroundPressure": P0,
-        "PhaseReferenceDensity": list(RHO),
+        "PhaseReferenceDensity": list(rho),
         "PhaseSoundSpeed": list(SOUND_SPEED),
         "PhasePolytropicIndex": list(GAMMA),
-        "PhaseDynamicViscosity": list(DYNAMIC_VISCOSITY),
+        "PhaseDynamicViscosity": list(mu),
         "GravityAcceleration_X": 0.0,
         "GravityAcceleration_Y": -GRAVITY,
         "GravityAcceleration_Z": 0.0,
@@ -125,17 +141,17 @@ def params(setup):
 
 def make_ic(setup):
     """The tank of make()."""
-    return make(setup.N, setup.dims, setup.hdx, setup.kernel)
+    return make(setup.N, setup.dims, setup.hdx, setup.kernel, getattr(setup, "density_ratio", DENSITY_RATIO))
 
 
 def analyse(outdir, setup):
     """pressure_profile_error (all, liquid, gas) and the largest speed of each phase."""
-    return measure(outdir)
+    return measure(outdir, getattr(setup, "density_ratio", DENSITY_RATIO))
 
 
 # ---------------------------------------------------------------- analysis
 
-def measure(outdir):
+def measure(outdir, density_ratio=DENSITY_RATIO):
     """Return pressure_profile_error (per phase too) and the largest speeds of liquid and gas."""
     paths = list_snapshots(outdir)
     if len(paths) < 2:
@@ -144,8 +160,8 @@ def measure(outdir):
     last = read_snapshot(paths[-1])
     fluid = last["WallFlag"] == 0
     h = last["Coordinates"][:, 1] - y0
-    exact = pressure(h)
-    scale = float(pressure(0.0) - pressure(FLUID_HEIGHT))
+    exact = pressure(h, density_ratio)
+    scale = float(pressure(0.0, density_ratio) - pressure(FLUID_HEIGHT, density_ratio))
     err = last["Pressure"] - exact
     speed = np.sqrt((last["Velocities"] ** 2).sum(axis=1))
     free = np.sqrt(GRAVITY * LIQUID_DEPTH)
