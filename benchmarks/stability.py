@@ -1,8 +1,8 @@
 """`python -m benchmarks stability [--out DIR] [--quick] [--methods mfm,sph] [--axes a,b,...]
-[--N n] [--np k] [--reuse] [--dry-run]`: numerical stability beyond the comfortable range.
+[--N n] [--np k] [--reuse] [--merge] [--dry-run]`: numerical stability beyond the comfortable range.
 
 Each axis varies one setting away from a base case and keeps the others at their base values;
-every run is classified stable or failed, with the reason. The base case is the oscillating
+every run is classified stable or failed, with the reason. The drop axes' base case is the oscillating
 drop of paper III-B (benchmarks.scenes.oscillating_droplet: density ratio 1000, viscosity
 ratio 100, impedance-matched sound speeds 30 / 359, gamma 7 / 1) at sigma = 10 (Lamb period
 0.0726, three times shorter than at sigma = 1, so that more runs fit the hour), N = 32
@@ -21,6 +21,20 @@ particles per side (R/dx = 6.4), h/dx = 1.5, CourantFac 0.25, two Lamb periods. 
   mach             both sound speeds scaled by a factor 2 ... 1/16: Mach number max|u0| / a_d
                    of the drop's initial field from 0.006 to 0.2
   long             ten Lamb periods
+  density_ratio_tank  the hydrostatic tank (benchmarks.scenes.hydrostatic, walls and gravity:
+                   liquid under gas at rest, the exact Tait pressure profile) at rho_l / rho_g
+                   from 1 to 1e4: the gas's rho0 = 1 / ratio, its mu keeping nu = 0.01, its sound
+                   speed the scene's a = 10 sqrt(g H) (as in both phases of the scene: the step,
+                   and so the cost, stays that of the liquid; matching the impedance as the drop
+                   does would cut it 100-fold at 1e4)
+  courant_tank     CourantFac 0.1 ... 1.0 on the tank at ratio 10, where the acoustic limit sets
+                   the step (the viscous limit is 20 times longer, gravity's 40 times)
+The tank's base case is the scene's own (walls_2d): N = 32 rows, h/dx = 1.5, ratio 10,
+CourantFac 0.25, to t = 5 (50 sound crossings, 7 free-fall times); --quick N = 16 to t = 1. The
+wall scene is the tank alone: it has an exact answer at every time (rest) on both axes, where
+Poiseuille's (the transient series) is one phase, with no density ratio, and its step is the
+0.4 x viscous cap (benchmarks.scenes.poiseuille.VISCOUS_STEP_FRACTION) from N = 32 on, so a
+CourantFac axis there would vary the cap's margin rather than the acoustic step.
 Every run starts from an IC consistent with its own constants: the drop at the density of its
 Laplace pressure under its own EOS, the outer phase at its own reference density (the scene's
 IC masses scaled per phase).
@@ -57,6 +71,16 @@ Classification (first reason found, in this order; all reasons are kept):
                          3 % has its radius, and so its Lamb period (~R^1.5), off by ~2 %, an
                          error of the artificial sound speed (bulk modulus gamma B against the
                          Laplace and dynamic pressures) the size of the methods' own
+  spurious flow          (tank) at some snapshot the largest fluid speed over its phase's sound
+                         speed is above SPURIOUS_MACH = 0.01 (dynamic pressure 1 % of the phase's
+                         hydrostatic difference; stable runs stay near 1e-5 ... 1e-3); the tank
+                         starts at rest, so it has no kinetic-energy reference and no KE check
+  pressure-profile error (tank) at some snapshot the RMS of p - p_exact(y) over the fluid is
+                         above PRESSURE_PROFILE_ERROR = 10 % of the exact bottom-to-top difference
+                         (the coarsest committed tank error is 2.7 %); a snapshot with a non-finite
+                         speed or pressure is non-finite, with no number
+Wall particles (WallFlag 1) are left out of every check: they are neither a phase's neighbours,
+nor a pair, nor part of a phase's volume (benchmarks.stability_checks).
 A failed run's outputs are checked: every snapshot written before the failure, conservation.txt
 and the failure snapshot must read back (outputs_intact in stability.json).
 
@@ -66,8 +90,11 @@ DIR/stability_map_<method>.png (one row per axis, a cell per value coloured by t
 DIR/command.txt. DIR defaults to benchmarks/results/stability (stability_quick with --quick);
 run folders go to benchmarks/results/runs/<DIR name>/ (git-ignored) when DIR is under
 benchmarks/results, else DIR/runs. --quick: N = 16, one period, a few values per axis (under a
-minute on one core). --dry-run lists the runs with their estimated cost; the defaults (64
-distinct runs, the base case once) take about half an hour on one core.
+minute on one core). --dry-run lists the runs with their estimated cost; the defaults (82
+distinct runs, each base case once) come to ~47 CPU minutes at its assumed rate, the tank's 18 to ~11.
+--merge keeps the rows of DIR/stability.json whose (method, axis) this sweep did not run (the
+committed results are merged so: `--axes density_ratio_tank,courant_tank --merge`), naming the
+command and git revision they came from.
 """
 
 import json
@@ -85,9 +112,9 @@ from .records import load_cached, save
 from .runner import run
 from .scenes.oscillating_droplet import ic as drop_ic
 from .scenes.oscillating_droplet.metrics import analyse_oscillating
-from .stability_checks import classify, kinetic_energy_growth, snapshot_checks
-from .stability_plan import (AXES, DROP_BASE, QUICK_DROP_BASE, QUICK_SOUND_BASE, SOUND_BASE, WALL_CAP_FACTOR,
-                             WALL_CAP_MIN, ASSUMED_RATE, drop_constants, drop_mach, drop_period, plan, run_key)
+from .stability_checks import classify, kinetic_energy_growth, snapshot_checks, tank_checks
+from .stability_plan import (AXES, BASES, WALL_CAP_FACTOR, WALL_CAP_MIN, ASSUMED_RATE, drop_constants, drop_mach,
+                             drop_period, plan, run_key)
 from .stability_report import cell_text, criteria, map_figure, markdown
 
 
@@ -117,9 +144,12 @@ def examine(case, timeout_margin=60.0):
         judged["dt_last"] = entry["dt_last"] = float(table["dt"][-1]) if steps else None
         entry["dt_min"] = float(table["dt"][1:].min()) if steps else None
         entry["t_reached"] = float(table["time"][-1]) if len(table["time"]) else None
-        growth = kinetic_energy_growth(table["time"], table["kinetic_energy"],
-                                       "first quarter" if scene == "drop" else "initial")
+        # the tank starts at rest (KE(0) = 0, no reference): its spurious-flow check stands instead
+        growth = None if scene == "tank" else kinetic_energy_growth(table["time"], table["kinetic_energy"],
+                                                                    "first quarter" if scene == "drop" else "initial")
         checks = snapshot_checks(setup.output_dir)
+        if scene == "tank":
+            checks.update(tank_checks(setup.output_dir, case.knobs["density_ratio"]))
     except (OSError, ValueError, KeyError) as err:
         entry["check_error"] = str(err)
     entry["ke_growth"] = growth
@@ -153,7 +183,29 @@ def add_parser(subparsers):
     p.add_argument("--N", type=int, default=None, help="particles per side of every case (base case's)")
     cli.add_nranks(p)
     p.add_argument("--reuse", action="store_true", help="keep runs whose outcome.json exists")
+    p.add_argument("--merge", action="store_true",
+                   help="keep DIR/stability.json's rows of the axes and methods not run now")
     p.add_argument("--dry-run", action="store_true", help="list the runs and their estimated CPU seconds only")
+
+
+def merged(record, path):
+    """Return `record` with the rows of the earlier record at `path` (same --quick) whose method
+    and axis it did not run; the earlier commands, git revisions and axes go to "merged_from"."""
+    with open(path) as f:
+        old = json.load(f)
+    if old["quick"] != record["quick"]:
+        kinds = ("a full", "a quick")
+        raise ValueError(f"--merge: {path} is {kinds[old['quick']]} sweep and this one {kinds[record['quick']]} one")
+    ran = {(e["method"], e["axis"]) for e in record["runs"]}
+    kept = [e for e in old["runs"] if (e["method"], e["axis"]) not in ran]
+    earlier = [dict(m) for m in old.get("merged_from", [])]
+    own = sorted({e["axis"] for e in kept} - {a for m in earlier for a in m["axes"]}, key=list(AXES).index)
+    if own:
+        earlier.append({"command": old["command"], "git": old["git"], "machine": old["machine"], "axes": own})
+    axes = [a for a in AXES if a in set(record["axes"]) | {e["axis"] for e in kept}]
+    methods = list(dict.fromkeys(old["methods"] + record["methods"]))
+    runs = sorted(kept + record["runs"], key=lambda e: (methods.index(e["method"]), axes.index(e["axis"])))
+    return dict(record, methods=methods, axes=axes, runs=runs, merged_from=earlier)
 
 
 def dry_run(cases):
@@ -204,8 +256,11 @@ def command(args):
         print(f"   {entry['outcome']}: {cell_text(entry)}", flush=True)
     record = {"quick": args.quick, "command": cmdline, "git": git_revision(), "machine": machine(),
               "methods": methods, "axes": axes, "criteria": criteria(),
-              "drop_base": QUICK_DROP_BASE if args.quick else DROP_BASE,
-              "sound_base": QUICK_SOUND_BASE if args.quick else SOUND_BASE, "runs": runs}
+              "runs": runs}
+    record.update({f"{scene}_base": bases[1 if args.quick else 0] for scene, bases in BASES.items()})
+    if args.merge and os.path.exists(os.path.join(out_dir, "stability.json")):
+        record = merged(record, os.path.join(out_dir, "stability.json"))
+    methods = record["methods"]
     record["maps"] = [map_figure(record, m, os.path.join(out_dir, f"stability_map_{m}.png")) for m in methods]
     with open(os.path.join(out_dir, "stability.json"), "w") as f:  # paths relative to the repository root
         json.dump(portable_json(json.loads(json.dumps(record, default=float)), report_dir=out_dir), f, indent=2)

@@ -1,5 +1,12 @@
 """The stability sweep's judgement of one run: the snapshot checks (interpenetration, clumping,
-compressibility) and the classification of the outcome, most severe reason first."""
+compressibility; the tank's spurious flow and pressure profile) and the classification of the
+outcome, most severe reason first.
+
+Wall particles (WallFlag 1 in the snapshots of BOX_BND_PARTICLES builds) are not fluid: they
+are left out of every check before anything is counted, so a wall row is neither a phase's
+neighbours, nor a pair, nor part of a phase's volume (they are the scene's fixed boundary; a
+fluid particle's missing neighbours across the wall leave its share of the other phase as it is
+inside the fluid)."""
 
 import math
 
@@ -7,6 +14,7 @@ import numpy as np
 
 from analysis.blowup import KE_GROWTH_FACTOR, kinetic_energy_growth  # noqa: F401 - the one classifier
 from analysis.snapshot import list_snapshots, read_snapshot
+from analysis.walls import wall_surfaces
 DT_SLOW_FACTOR = 0.1
 """A run stopped by the wall-clock cap with its last step below this times its first: collapse."""
 INTRUDED_SHARE = 0.9
@@ -23,6 +31,16 @@ VOLUME_CHANGE = 0.03
 """Compressibility: |V(t) / V(0) - 1| of a phase's volume sum(m / rho) above this."""
 MAX_ANALYSED_SNAPSHOTS = 40
 """Snapshots examined for interpenetration, clumping and density (evenly spaced, the last included)."""
+SPURIOUS_MACH = 0.01
+"""Spurious flow (tank at rest): the largest fluid speed over its phase's sound speed above this.
+The tank's a = 10 sqrt(g H) in both phases, so Mach 0.01 is a speed whose dynamic pressure
+rho u^2 / 2 is 1 % of the phase's own hydrostatic difference rho g D (D = 0.5 for either phase):
+as large as the methods' pressure-profile error (walls_2d, N = 32: 0.5 % MFM, 1.0 % SPH), where
+their stable runs stay near Mach 1e-5 (walls_2d: |u| <= 1.3e-4 at t = 5)."""
+PRESSURE_PROFILE_ERROR = 0.1
+"""Pressure-profile error (tank): the RMS of p - p_exact(y) over the fluid, relative to the exact
+bottom-to-top difference, above this at some snapshot. Almost four times the coarsest committed error
+(SPH, N = 16, t = 5: 2.7 %): the profile is lost, not poorly resolved."""
 
 
 def pair_statistics(pos, phase, H, box, dims, chunk=512):
@@ -90,18 +108,33 @@ def evenly_spaced(paths, most=MAX_ANALYSED_SNAPSHOTS):
     return [paths[k] for k in keep]
 
 
+def fluid_only(snap):
+    """Return the snapshot's fluid particles: the per-particle arrays less the wall particles
+    (WallFlag 1), the other entries as they are; a snapshot without WallFlag is all fluid."""
+    if "WallFlag" not in snap:
+        return snap
+    fluid = np.asarray(snap["WallFlag"]) == 0
+    n = len(fluid)
+    return {k: (v[fluid] if isinstance(v, np.ndarray) and v.ndim and len(v) == n else v) for k, v in snap.items()}
+
+
 def snapshot_checks(outdir, dims=2):
-    """Interpenetration, clumping and density measures over the run's snapshots.
+    """Interpenetration, clumping and density measures over the run's snapshots (check_snapshots)."""
+    paths = evenly_spaced(list_snapshots(outdir))
+    return check_snapshots((read_snapshot(p) for p in paths), len(paths), dims)
+
+
+def check_snapshots(snaps, count, dims=2):
+    """Interpenetration, clumping and density measures over snapshot dicts, fluid particles only.
 
     Returns {"intruded_max", "intruded_threshold", "intruded_time", "paired_fraction_max",
     "paired_time", "volume_change_max", "density_noise_max" (informative), "snapshots_checked"}."""
-    paths = evenly_spaced(list_snapshots(outdir))
     out = {"intruded_max": 0, "intruded_threshold": None, "intruded_time": None, "paired_fraction_max": 0.0,
            "paired_time": None, "volume_change_max": 0.0, "density_noise_max": 0.0,
-           "snapshots_checked": len(paths)}
+           "snapshots_checked": count}
     rho0 = volumes0 = None
-    for path in paths:
-        snap = read_snapshot(path)
+    for snap in snaps:
+        snap = fluid_only(snap)
         phase = snap["CompositionType"].astype(int)
         if rho0 is None:
             rho0 = snap["Density"]
@@ -122,16 +155,59 @@ def snapshot_checks(outdir, dims=2):
     return out
 
 
+def tank_checks(outdir, density_ratio):
+    """The tank's spurious flow and pressure profile over its snapshots (check_tank)."""
+    paths = evenly_spaced(list_snapshots(outdir))
+    return check_tank([read_snapshot(p) for p in paths], density_ratio)
+
+
+def check_tank(snaps, density_ratio):
+    """The hydrostatic tank's physics over snapshot dicts (the first at t = 0), fluid only: the
+    largest speed over its phase's sound speed (the tank should stay at rest) and the RMS error of
+    the pressure against the exact Tait profile at the density ratio, relative to its bottom-to-top
+    difference; the largest of each, its time, and the last snapshot's profile error. A snapshot
+    with a non-finite speed or pressure gives nonfinite_time, and no number."""
+    from .scenes import hydrostatic
+
+    out = {"spurious_mach_max": 0.0, "spurious_time": None, "profile_error_max": 0.0, "profile_time": None,
+           "profile_error_last": None, "nonfinite_time": None}
+    if not snaps:
+        return out
+    y0 = wall_surfaces(snaps[0], "hydrostatic")[0]
+    scale = float(hydrostatic.pressure(0.0, density_ratio) - hydrostatic.pressure(hydrostatic.FLUID_HEIGHT,
+                                                                                   density_ratio))
+    sound = np.asarray(hydrostatic.SOUND_SPEED)
+    for snap in snaps:
+        snap = fluid_only(snap)
+        speed = np.sqrt((snap["Velocities"] ** 2).sum(axis=1))
+        err = snap["Pressure"] - hydrostatic.pressure(snap["Coordinates"][:, 1] - y0, density_ratio)
+        if not (np.all(np.isfinite(speed)) and np.all(np.isfinite(err))):
+            out.update(nonfinite_time=snap["time"], spurious_mach_max=None, profile_error_max=None,
+                       profile_error_last=None)
+            return out
+        mach = float((speed / sound[snap["CompositionType"].astype(int)]).max())
+        profile = float(np.sqrt((err**2).mean()) / scale)
+        if mach > out["spurious_mach_max"]:
+            out["spurious_mach_max"], out["spurious_time"] = mach, snap["time"]
+        if profile > out["profile_error_max"]:
+            out["profile_error_max"], out["profile_time"] = profile, snap["time"]
+        out["profile_error_last"] = profile
+    return out
+
+
 def classify(outcome, checks, growth):
     """Return the run's reasons, most severe first (empty: stable).
 
     outcome: {"status", "failure" (a benchmarks.failure record), "dt_first", "dt_last"};
-    checks: snapshot_checks (or None); growth: kinetic_energy_growth (or None)."""
+    checks: snapshot_checks (or None), with check_tank's entries for a tank; growth:
+    kinetic_energy_growth (or None)."""
     reasons = []
     failure = outcome.get("failure") or {}
     if outcome["status"] == "failed":
         kind = failure.get("kind")
         reasons.append({"nonfinite": "non-finite", "timestep_floor": "time-step collapse"}.get(kind, "engine error"))
+    elif (checks or {}).get("nonfinite_time") is not None:  # a snapshot the engine wrote without stopping
+        reasons.append("non-finite")
     elif outcome["status"] == "timeout":
         slowed = outcome.get("dt_last") is not None and outcome["dt_last"] < DT_SLOW_FACTOR * outcome["dt_first"]
         reasons.append("time-step collapse" if slowed else "timeout")
@@ -147,4 +223,8 @@ def classify(outcome, checks, growth):
         reasons.append("clumping")
     if checks and checks["volume_change_max"] > VOLUME_CHANGE:
         reasons.append("compressibility")
+    if checks and (checks.get("spurious_mach_max") or 0.0) > SPURIOUS_MACH:
+        reasons.append("spurious flow")
+    if checks and (checks.get("profile_error_max") or 0.0) > PRESSURE_PROFILE_ERROR:
+        reasons.append("pressure-profile error")
     return reasons

@@ -12,9 +12,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from analysis.normal_modes import lamb_period
+from ics.kernels import DEFAULT_KERNEL
 
 from . import timestep
 from .runner import make_setup
+from .scenes import hydrostatic as tank_ic
 from .scenes import sound_wave as sound_ic
 from .scenes.oscillating_droplet import ic as drop_ic
 from .spec import RunSpec
@@ -37,11 +39,21 @@ QUICK_DROP_BASE = dict(DROP_BASE, N=16, periods=1.0)
 """The drop base case of --quick."""
 QUICK_SOUND_BASE = dict(SOUND_BASE, N=16, periods=4.0)
 """The sound-wave base case of --quick."""
+TANK_BASE = {"N": 32, "hdx": 1.5, "density_ratio": tank_ic.DENSITY_RATIO, "courant": 0.25,
+             "tmax": tank_ic.DEFAULT_TMAX}
+"""Base case of the tank axes: the hydrostatic scene's own (walls_2d), to t = 5 (50 sound crossings)."""
+QUICK_TANK_BASE = dict(TANK_BASE, N=16, tmax=1.0)
+"""The tank base case of --quick (the tradeoff's quick tank end time)."""
+TANK_SNAPSHOTS = 20
+"""Snapshots of a tank run (the spurious-flow and pressure-profile checks read them all)."""
+BASES = {"drop": (DROP_BASE, QUICK_DROP_BASE), "sound": (SOUND_BASE, QUICK_SOUND_BASE),
+         "tank": (TANK_BASE, QUICK_TANK_BASE)}
+"""Per scene of the axes: the base case (default, --quick)."""
 
 
 @dataclass
 class Axis:
-    """One stability axis: the scene ("drop" or "sound"), the knob it varies, its values
+    """One stability axis: the scene ("drop", "sound" or "tank"), the knob it varies, its values
     (default and --quick; None: not in --quick) and a label for tables and maps."""
 
     scene: str
@@ -64,6 +76,9 @@ AXES = {
     "mach": Axis("drop", "sound_factor", (2.0, 1.0, 0.5, 0.25, 0.125, 0.0625), (0.125,),
                  "sound speeds x factor (Mach number)"),
     "long": Axis("drop", "periods", (10.0,), None, "run length in Lamb periods"),
+    "density_ratio_tank": Axis("tank", "density_ratio", (1.0, 10.0, 100.0, 1e3, 1e4), (10.0, 1e4),
+                               "density ratio rho_l / rho_g (tank)"),
+    "courant_tank": Axis("tank", "courant", (0.1, 0.25, 0.5, 0.75, 1.0), (0.25, 1.0), "CourantFac (tank)"),
 }
 """The axes, in the order of the tables and maps."""
 
@@ -147,6 +162,35 @@ def sound_setup(method, knobs, run_dir, nranks=1):
                       run_dir=run_dir, tmax=tmax, set_params=params)
 
 
+def tank_timestep_estimate(knobs):
+    """Estimated initial step of the tank: the acoustic limit with the sound speed of the liquid
+    compressed at the bottom (the gas's, gamma = 1, is its a), the viscous limit and the scene's
+    MaxSizeTimestep, on the lattice spacing sqrt(dx dy) (gravity's 0.25 sqrt(h / g) is far above)."""
+    geom = tank_ic.tank_geometry(knobs["N"], knobs["hdx"], DEFAULT_KERNEL)[2]
+    dx = math.sqrt(geom["dx"] * geom["dy"])
+    ratio = knobs["density_ratio"]
+    rho0, mu = tank_ic.phase_constants(ratio)
+    bottom = tank_ic.density(0, tank_ic.pressure(0.0, ratio), ratio)
+    c = max(timestep.tait_sound_speed(bottom, rho0[0], tank_ic.SOUND_SPEED[0], tank_ic.GAMMA[0]),
+            tank_ic.SOUND_SPEED[1])
+    nu = max(m / r for m, r in zip(mu, rho0))
+    return float(min(timestep.acoustic(knobs["courant"], dx, c), timestep.viscous(dx, nu), tank_ic.MAX_STEP))
+
+
+def tank_setup(method, knobs, run_dir, nranks=1):
+    """Return the RunSpec of one tank run: the hydrostatic scene at the knobs' density ratio
+    (option density_ratio: the gas's rho0 and mu, the IC's exact profile) and CourantFac."""
+    dt0 = tank_timestep_estimate(knobs)
+    particles = len(tank_ic.tank_geometry(knobs["N"], knobs["hdx"], DEFAULT_KERNEL)[0])  # walls too
+    tmax = knobs["tmax"]
+    params = {"CourantFac": knobs["courant"], "TimeBetSnapshot": tmax / TANK_SNAPSHOTS,
+              "MinSizeTimestep": DT_FLOOR_FACTOR * dt0,
+              "TimeLimitCPU": wall_cap(tmax / dt0, particles, knobs["hdx"])}
+    return make_setup("hydrostatic", method, N=knobs["N"], dims=2, hdx=knobs["hdx"], nranks=nranks,
+                      run_dir=run_dir, tmax=tmax, options={"density_ratio": knobs["density_ratio"]},
+                      set_params=params)
+
+
 def estimated_seconds(steps, particles, hdx):
     """Return the estimated CPU seconds of `steps` steps of `particles` particles at h/dx."""
     return steps * particles * (hdx / 1.5) ** 2 / ASSUMED_RATE
@@ -182,14 +226,13 @@ def plan(methods, axes, quick, N=None, work=".", nranks=1):
             values = axis.quick_values if quick else axis.values
             if not values:
                 continue
-            base = dict((QUICK_DROP_BASE if quick else DROP_BASE) if axis.scene == "drop"
-                        else (QUICK_SOUND_BASE if quick else SOUND_BASE))
+            base = dict(BASES[axis.scene][1 if quick else 0])
             if N:
                 base["N"] = N
             for value in values:
                 knobs = dict(base, **{axis.knob: value})
                 run_dir = os.path.join(work, method, f"{name}_{value_slug(value)}")
-                maker = drop_setup if axis.scene == "drop" else sound_setup
+                maker = {"drop": drop_setup, "sound": sound_setup, "tank": tank_setup}[axis.scene]
                 cases.append(Case(method, name, value, knobs, maker(method, knobs, run_dir, nranks)))
     return cases
 

@@ -4,7 +4,7 @@ side) and the maps (one row per axis, a cell per value coloured by the outcome).
 from analysis.blowup import KE_GROWTH_FACTOR
 
 from .stability_checks import (DT_SLOW_FACTOR, INTRUDED_FRACTION, INTRUDED_SHARE, PAIR_DISTANCE, PAIRED_FRACTION,
-                               VOLUME_CHANGE)
+                               PRESSURE_PROFILE_ERROR, SPURIOUS_MACH, VOLUME_CHANGE)
 from .stability_plan import AXES, DT_FLOOR_FACTOR, WALL_CAP_FACTOR, WALL_CAP_MIN
 REASONS = {
     "stable": "#4daf4a",
@@ -16,6 +16,8 @@ REASONS = {
     "kinetic-energy growth": "#e41a1c",
     "clumping": "#377eb8",
     "compressibility": "#dede00",
+    "spurious flow": "#f781bf",
+    "pressure-profile error": "#a6cee3",
     "not run": "#ffffff",
 }
 """Outcome classes in order of precedence (after 'stable') and their colours in the maps."""
@@ -40,10 +42,19 @@ def cell_text(entry):
         "kinetic-energy growth": f"KE x{entry.get('ke_growth') or 0:.3g}",
         "clumping": f"{100 * checks.get('paired_fraction_max', 0):.2g} % paired",
         "compressibility": f"volume change {100 * checks.get('volume_change_max', 0):.2g} %",
+        "spurious flow": f"u_max / a {checks.get('spurious_mach_max') or 0:.2g} "
+                         f"at t = {checks.get('spurious_time') or 0:.3g}",
+        "pressure-profile error": f"p error {100 * (checks.get('profile_error_max') or 0):.2g} % "
+                                  f"at t = {checks.get('profile_time') or 0:.3g}",
     }.get(out, entry.get("failure_text", ""))
+    if out == "non-finite" and not entry.get("failure_text") and checks.get("nonfinite_time") is not None:
+        detail = f"in the snapshot at t = {checks['nonfinite_time']:.3g}"
     if out == "stable":
         period = entry.get("period_rel_error")
         detail = f"period error {100 * period:+.2g} %" if period is not None else ""
+        if checks.get("profile_error_last") is not None:  # the tank: its physics, stable runs only
+            detail = (f"u_max / a {checks['spurious_mach_max']:.2g}, p error "
+                      f"{100 * checks['profile_error_last']:.2g} % (max {100 * checks['profile_error_max']:.2g} %)")
     return f"**{out}** {detail}".strip() + (f" (+ {', '.join(entry['reasons'][1:])})" if len(entry['reasons']) > 1 else "")
 
 
@@ -54,8 +65,12 @@ def markdown(record):
              f"Command: `{record['command']}`; git {record['git'][:10]}; {record['machine']['cpu']}.", "",
              "Base case: " + ", ".join(f"{k} = {v:g}" for k, v in record["drop_base"].items()) +
              " (oscillating drop); sound wave " + ", ".join(f"{k} = {v:g}" for k, v in record["sound_base"].items()) +
-             ". One axis varies at a time.", "",
-             "Classification (first reason shown, further ones in brackets):", ""]
+             ("; hydrostatic tank " + ", ".join(f"{k} = {v:g}" for k, v in record["tank_base"].items())
+              if "tank_base" in record else "") + ". One axis varies at a time.", ""]
+    for m in record.get("merged_from", []):  # rows kept by --merge from earlier sweeps
+        lines += [f"Rows of {', '.join(m['axes'])} from `{m['command']}` (git {m['git'][:10]}; "
+                  f"{m['machine']['cpu']}).", ""]
+    lines += ["Classification (first reason shown, further ones in brackets):", ""]
     lines += [f"- {k}: {v}" for k, v in record["criteria"].items()]
     by_key = {(e["method"], e["axis"], e["value"]): e for e in record["runs"]}
     for name in record["axes"]:
@@ -99,7 +114,7 @@ def map_figure(record, method, path):
     fig, ax = plt.subplots(figsize=(3.5 + 1.1 * width, 1.2 + 0.55 * len(rows)))
     for r, name in enumerate(rows):
         axis = AXES[name]
-        base = record["drop_base" if axis.scene == "drop" else "sound_base"][axis.knob]
+        base = record.get(f"{axis.scene}_base", {}).get(axis.knob)
         entries = sorted((e for e in record["runs"] if e["axis"] == name and e["method"] == method),
                          key=lambda e: e["value"])
         for c, e in enumerate(entries):
@@ -139,4 +154,11 @@ def criteria():
                                  "of the lattice drop's excess surface energy; no forcing in the scenes)",
         "clumping": f"> {100 * PAIRED_FRACTION:g} % of particles with a neighbour closer than {PAIR_DISTANCE:g} (m/rho)^(1/d)",
         "compressibility": f"volume sum(m/rho) of a phase off its initial value by > {100 * VOLUME_CHANGE:g} %",
+        "spurious flow": f"tank (at rest): the largest fluid speed over its phase's sound speed > "
+                         f"{SPURIOUS_MACH:g} at some snapshot (dynamic pressure 1 % of the phase's hydrostatic "
+                         "difference)",
+        "pressure-profile error": f"tank: RMS of p - p_exact (the Tait profile) over the fluid > "
+                                  f"{100 * PRESSURE_PROFILE_ERROR:g} % of the exact bottom-to-top difference "
+                                  "at some snapshot",
+        "walls": "wall particles (WallFlag 1) are left out of every check",
     }

@@ -225,8 +225,8 @@ def test_tradeoff_quick(tmp_path):
 
 def test_stability_quick(tmp_path):
     """The quick sweep classifies the sound wave at CourantFac 0.25 stable and at 1.0 failed
-    (kinetic energy growing without a source), both methods; every run has a known outcome; the
-    maps, table and JSON are written."""
+    (kinetic energy growing without a source), and the tank likewise (at 1.0 a spurious flow),
+    both methods; every run has a known outcome; the maps, table and JSON are written."""
     out = tmp_path / "stability"
     assert main(["stability", "--quick", "--out", str(out)]) == 0
     for name in ("stability.json", "stability.md", "stability_map_mfm.png", "stability_map_sph.png", "command.txt"):
@@ -238,8 +238,13 @@ def test_stability_quick(tmp_path):
         bad = runs[(method, "courant_sound", 1.0)]
         assert bad["outcome"] == "kinetic-energy growth" and bad["ke_growth"] > 100
         assert runs[(method, "density_ratio", 10.0)]["status"] == "ok"
+        tank = runs[(method, "courant_tank", 0.25)]  # the tank at rest, its walls left out of the checks
+        assert tank["outcome"] == "stable" and tank["checks"]["intruded_threshold"] and tank["ke_growth"] is None
+        assert tank["checks"]["spurious_mach_max"] < 0.01 and tank["checks"]["profile_error_max"] < 0.1
+        assert runs[(method, "courant_tank", 1.0)]["outcome"] == "spurious flow"
     assert all(e["outcome"] in stability_report.REASONS for e in record["runs"])
-    assert {e["axis"] for e in record["runs"]} >= {"density_ratio", "sigma", "courant", "courant_sound", "hdx", "mach"}
+    assert {e["axis"] for e in record["runs"]} >= {"density_ratio", "sigma", "courant", "courant_sound", "hdx", "mach",
+                                                   "density_ratio_tank", "courant_tank"}
     assert all(math.isfinite(e["cpu_seconds"]) for e in record["runs"] if e["status"] == "ok")
     text = (out / "stability.md").read_text()
     assert "## CourantFac (sound wave)" in text and "kinetic-energy growth" in text
