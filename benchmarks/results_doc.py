@@ -211,15 +211,21 @@ def stability_section(path):
         return []
     with open(path) as f:
         d = json.load(f)
-    counts = {}
-    for run in d.get("runs", []):
-        ok = run.get("status") == "ok"
+    counts, failed = {}, {}
+    for run in d.get("runs", []):  # the outcome, not the exit status: a run can end and be unstable
+        outcome = run.get("outcome", "stable" if run.get("status") == "ok" else run.get("status"))
         c = counts.setdefault(run.get("method"), [0, 0])
-        c[0] += ok
+        c[0] += outcome == "stable"
         c[1] += 1
-    rows = [[m.upper(), f"{ok} of {n}"] for m, (ok, n) in sorted(counts.items())]
-    return [f"### Stability map (`{rel(path)}`)", "", f"Command: `{d.get('command', '')}`", "",
-            markdown_table(["method", "stable cases"], rows), ""]
+        if outcome != "stable":
+            reasons = failed.setdefault(run.get("method"), {})
+            reasons[outcome] = reasons.get(outcome, 0) + 1
+    rows = [[m.upper(), f"{ok} of {n}", ", ".join(f"{r} {k}" for r, k in failed.get(m, {}).items()) or "-"]
+            for m, (ok, n) in sorted(counts.items())]
+    merged = [f"rows of {', '.join(m['axes'])} from `{m['command']}`" for m in d.get("merged_from", [])]
+    return [f"### Stability map (`{rel(path)}`)", "", f"Command: `{d.get('command', '')}`" +
+            (f" ({'; '.join(merged)})" if merged else ""), "",
+            markdown_table(["method", "stable cases", "failed, by reason"], rows), ""]
 
 
 def render(results_dir=RESULTS_DIR):
