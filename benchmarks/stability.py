@@ -71,6 +71,9 @@ Classification (first reason found, in this order; all reasons are kept):
                          3 % has its radius, and so its Lamb period (~R^1.5), off by ~2 %, an
                          error of the artificial sound speed (bulk modulus gamma B against the
                          Laplace and dynamic pressures) the size of the methods' own
+  wall penetration       (tank) at some snapshot at least ESCAPED_PARTICLES = 1 fluid particle is
+                         past a wall surface (those of the first snapshot; none of the stable runs
+                         has one)
   spurious flow          (tank) at some snapshot the largest fluid speed over its phase's sound
                          speed is above SPURIOUS_MACH = 0.01 (dynamic pressure 1 % of the phase's
                          hydrostatic difference; stable runs stay near 1e-5 ... 1e-3); the tank

@@ -29,6 +29,9 @@ PAIRED_FRACTION = 0.01
 """Clumping: more than this fraction of the particles so close to a neighbour."""
 VOLUME_CHANGE = 0.03
 """Compressibility: |V(t) / V(0) - 1| of a phase's volume sum(m / rho) above this."""
+ESCAPED_PARTICLES = 1
+"""Wall penetration (tank): this many fluid particles past a wall surface at some snapshot. The
+fluid starts half a spacing inside; none of the stable tank runs (N = 16 and 32) has one past."""
 MAX_ANALYSED_SNAPSHOTS = 40
 """Snapshots examined for interpenetration, clumping and density (evenly spaced, the last included)."""
 SPURIOUS_MACH = 0.01
@@ -165,15 +168,20 @@ def check_tank(snaps, density_ratio):
     """The hydrostatic tank's physics over snapshot dicts (the first at t = 0), fluid only: the
     largest speed over its phase's sound speed (the tank should stay at rest) and the RMS error of
     the pressure against the exact Tait profile at the density ratio, relative to its bottom-to-top
-    difference; the largest of each, its time, and the last snapshot's profile error. A snapshot
+    difference; the fluid particles past the wall surfaces of the first snapshot (in y as
+    analysis.walls.wall_surfaces finds them, in x the same way: half-way between the outermost
+    fluid site and the next wall site, a quarter column beyond the outer sites of the hexagonal
+    lattice's rows, which alternate by half a column); the largest of each, its time, and the last snapshot's
+    profile error. A snapshot
     with a non-finite speed or pressure gives nonfinite_time, and no number."""
     from .scenes import hydrostatic
 
     out = {"spurious_mach_max": 0.0, "spurious_time": None, "profile_error_max": 0.0, "profile_time": None,
-           "profile_error_last": None, "nonfinite_time": None}
+           "profile_error_last": None, "nonfinite_time": None, "escaped_max": 0, "escaped_time": None}
     if not snaps:
         return out
-    y0 = wall_surfaces(snaps[0], "hydrostatic")[0]
+    y0, y1 = wall_surfaces(snaps[0], "hydrostatic")
+    x0, x1 = wall_surfaces(dict(snaps[0], Coordinates=snaps[0]["Coordinates"][:, [1, 0, 2]]), "hydrostatic")
     scale = float(hydrostatic.pressure(0.0, density_ratio) - hydrostatic.pressure(hydrostatic.FLUID_HEIGHT,
                                                                                    density_ratio))
     sound = np.asarray(hydrostatic.SOUND_SPEED)
@@ -185,6 +193,10 @@ def check_tank(snaps, density_ratio):
             out.update(nonfinite_time=snap["time"], spurious_mach_max=None, profile_error_max=None,
                        profile_error_last=None)
             return out
+        x, y = snap["Coordinates"][:, 0], snap["Coordinates"][:, 1]
+        escaped = int(((x < x0) | (x > x1) | (y < y0) | (y > y1)).sum())  # past a wall surface
+        if escaped > out["escaped_max"]:
+            out["escaped_max"], out["escaped_time"] = escaped, snap["time"]
         mach = float((speed / sound[snap["CompositionType"].astype(int)]).max())
         profile = float(np.sqrt((err**2).mean()) / scale)
         if mach > out["spurious_mach_max"]:
@@ -223,6 +235,8 @@ def classify(outcome, checks, growth):
         reasons.append("clumping")
     if checks and checks["volume_change_max"] > VOLUME_CHANGE:
         reasons.append("compressibility")
+    if checks and (checks.get("escaped_max") or 0) >= ESCAPED_PARTICLES:
+        reasons.append("wall penetration")
     if checks and (checks.get("spurious_mach_max") or 0.0) > SPURIOUS_MACH:
         reasons.append("spurious flow")
     if checks and (checks.get("profile_error_max") or 0.0) > PRESSURE_PROFILE_ERROR:

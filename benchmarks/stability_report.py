@@ -3,8 +3,8 @@ side) and the maps (one row per axis, a cell per value coloured by the outcome).
 
 from analysis.blowup import KE_GROWTH_FACTOR
 
-from .stability_checks import (DT_SLOW_FACTOR, INTRUDED_FRACTION, INTRUDED_SHARE, PAIR_DISTANCE, PAIRED_FRACTION,
-                               PRESSURE_PROFILE_ERROR, SPURIOUS_MACH, VOLUME_CHANGE)
+from .stability_checks import (DT_SLOW_FACTOR, ESCAPED_PARTICLES, INTRUDED_FRACTION, INTRUDED_SHARE, PAIR_DISTANCE,
+                               PAIRED_FRACTION, PRESSURE_PROFILE_ERROR, SPURIOUS_MACH, VOLUME_CHANGE)
 from .stability_plan import AXES, DT_FLOOR_FACTOR, WALL_CAP_FACTOR, WALL_CAP_MIN
 REASONS = {
     "stable": "#4daf4a",
@@ -16,6 +16,7 @@ REASONS = {
     "kinetic-energy growth": "#e41a1c",
     "clumping": "#377eb8",
     "compressibility": "#dede00",
+    "wall penetration": "#8c510a",
     "spurious flow": "#f781bf",
     "pressure-profile error": "#a6cee3",
     "not run": "#ffffff",
@@ -42,6 +43,7 @@ def cell_text(entry):
         "kinetic-energy growth": f"KE x{entry.get('ke_growth') or 0:.3g}",
         "clumping": f"{100 * checks.get('paired_fraction_max', 0):.2g} % paired",
         "compressibility": f"volume change {100 * checks.get('volume_change_max', 0):.2g} %",
+        "wall penetration": f"{checks.get('escaped_max')} past the walls at t = {checks.get('escaped_time') or 0:.3g}",
         "spurious flow": f"u_max / a {checks.get('spurious_mach_max') or 0:.2g} "
                          f"at t = {checks.get('spurious_time') or 0:.3g}",
         "pressure-profile error": f"p error {100 * (checks.get('profile_error_max') or 0):.2g} % "
@@ -154,6 +156,7 @@ def criteria():
                                  "of the lattice drop's excess surface energy; no forcing in the scenes)",
         "clumping": f"> {100 * PAIRED_FRACTION:g} % of particles with a neighbour closer than {PAIR_DISTANCE:g} (m/rho)^(1/d)",
         "compressibility": f"volume sum(m/rho) of a phase off its initial value by > {100 * VOLUME_CHANGE:g} %",
+        "wall penetration": f"tank: >= {ESCAPED_PARTICLES} fluid particle(s) past a wall surface at some snapshot",
         "spurious flow": f"tank (at rest): the largest fluid speed over its phase's sound speed > "
                          f"{SPURIOUS_MACH:g} at some snapshot (dynamic pressure 1 % of the phase's hydrostatic "
                          "difference)",

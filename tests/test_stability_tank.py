@@ -154,7 +154,8 @@ def judged(snaps, ratio):
 def test_tank_check_passes_the_exact_state_and_flags_a_failure(ratio):
     """The exact resting tank is stable (walls' speed and pressure unseen); one fluid particle at
     Mach 0.02 is spurious flow, a pressure off by 20 % of the difference a profile error, the same
-    state judged against another ratio's profile too, a NaN speed non-finite with no number."""
+    state judged against another ratio's profile too, a fluid particle past the right wall's
+    surface wall penetration, a NaN speed non-finite with no number."""
     snaps = tank_snapshots(ratio)
     checks, reasons = judged(snaps, ratio)
     assert reasons == [] and checks["spurious_mach_max"] == 0.0 and checks["profile_error_max"] < 1e-12
@@ -171,6 +172,17 @@ def test_tank_check_passes_the_exact_state_and_flags_a_failure(ratio):
     checks, reasons = judged([snaps[0], biased], ratio)
     assert reasons == ["pressure-profile error"] and checks["profile_error_last"] == pytest.approx(0.2)
     assert judged(snaps, 1e4 if ratio == 1.0 else 1.0)[1] == ["pressure-profile error"]
+    out = dict(snaps[1], Coordinates=snaps[1]["Coordinates"].copy())
+    right = fluid[np.argmax(snaps[1]["Coordinates"][fluid, 0])]  # the fluid's right-most particle
+    geom = hydrostatic.tank_geometry(16, 1.5, DEFAULT_KERNEL)[2]
+    surface = geom["x_hi"] - 0.25 * geom["dx"]  # the wall surface of tests.engine_run.tank_wall_surfaces
+    assert surface - snaps[1]["Coordinates"][right, 0] == pytest.approx(0.25 * geom["dx"])
+    out["Coordinates"][right, 0] = surface - 0.01 * geom["dx"]  # still inside the right wall's surface
+    checks, reasons = judged([snaps[0], out], ratio)
+    assert checks["escaped_max"] == 0 and "wall penetration" not in reasons
+    out["Coordinates"][right, 0] = surface + 0.01 * geom["dx"]  # now past it
+    checks, reasons = judged([snaps[0], out], ratio)
+    assert checks["escaped_max"] == 1 and checks["escaped_time"] == 1.0 and "wall penetration" in reasons
     broken["Velocities"] = fast["Velocities"].copy()
     broken["Velocities"][fluid[0], 0] = np.nan
     checks, reasons = judged([snaps[0], broken], ratio)
