@@ -178,8 +178,8 @@ def check_tank(snaps, density_ratio):
 
     out = {"spurious_mach_max": 0.0, "spurious_time": None, "profile_error_max": 0.0, "profile_time": None,
            "profile_error_last": None, "nonfinite_time": None, "escaped_max": 0, "escaped_time": None}
-    if not snaps:
-        return out
+    if not snaps:  # nothing written: no number
+        return dict(out, spurious_mach_max=None, profile_error_max=None, escaped_max=None)
     y0, y1 = wall_surfaces(snaps[0], "hydrostatic")
     x0, x1 = wall_surfaces(dict(snaps[0], Coordinates=snaps[0]["Coordinates"][:, [1, 0, 2]]), "hydrostatic")
     scale = float(hydrostatic.pressure(0.0, density_ratio) - hydrostatic.pressure(hydrostatic.FLUID_HEIGHT,

@@ -188,6 +188,7 @@ def test_tank_check_passes_the_exact_state_and_flags_a_failure(ratio):
     checks, reasons = judged([snaps[0], broken], ratio)
     assert reasons[0] == "non-finite" and checks["nonfinite_time"] == 1.0
     assert checks["spurious_mach_max"] is None and checks["profile_error_last"] is None
+    assert set(stability_checks.check_tank([], ratio).values()) == {None}  # no snapshot, no number
     entry = {"outcome": reasons[0], "reasons": reasons, "checks": checks, "failure_text": ""}
     assert stability_report.cell_text(entry) == "**non-finite** in the snapshot at t = 1"
 
