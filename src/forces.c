@@ -106,9 +106,7 @@ static inline __attribute__((always_inline)) void pair_interact(void *ctx, int k
         break;
     case LOOP_WALL:
 #ifdef BOX_BND_PARTICLES
-        walls_extrapolation_pair(S->mparams[MODULE_WALLS], P, i, j, &g, both);
-        walls_gap_pair(P, i, j, &g, both, hydro_wall_noslip_fraction(P->H[i], P->H[j]),
-                       hydro_wall_noslip_fraction(P->H[j], P->H[i]));
+        walls_extrapolation_pair(S->mparams[MODULE_WALLS], P, i, j, &g, both, hydro_wall_noslip_fraction);
 #endif
         break;
     case LOOP_GRADIENT:

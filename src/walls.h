@@ -87,9 +87,19 @@ static inline void walls_add_wall(struct walls *Wl, size_t i, size_t j, const st
     }
 }
 
-/* Extrapolation terms of pair (i, j): wall-fluid pairs for the state, wall-wall pairs for the normal. */
-static inline void walls_extrapolation_pair(struct walls *Wl, const struct particles *P, size_t i, size_t j,
-                                            const struct pair_geom *g, int both)
+/* Shorten fluid particle f's wall gap (particles.h) to d where d is positive and smaller. */
+static inline void walls_shorten_gap(struct particles *P, size_t f, double d)
+{
+    if (d > 0.0) P->wall_gap[f] = fmin(P->wall_gap[f], d);
+}
+
+/* The wall-state loop's terms of pair (i, j): wall-fluid pairs for the state and the fluid particle's
+ * wall gap, wall-wall pairs for the normal. The gap is s r, s = noslip_fraction(H_f, H_w) the fraction
+ * of the way to the wall particle where the method's viscous stress takes the wall's velocity
+ * (hydro_wall_noslip_fraction; 0: no such point, the gap stays infinite). */
+static inline void walls_extrapolation_pair(struct walls *Wl, struct particles *P, size_t i, size_t j,
+                                            const struct pair_geom *g, int both,
+                                            double (*noslip_fraction)(double H_f, double H_w))
 {
     const int wi = P->wall[i] != 0, wj = P->wall[j] != 0;
     if (wi && wj) {
@@ -99,25 +109,13 @@ static inline void walls_extrapolation_pair(struct walls *Wl, const struct parti
     if (wi == wj) return;
     if (wi) {
         walls_add_fluid(Wl, P, i, j, g->Wi, g->dx);
-    } else if (both) {
-        const double rw[3] = {-g->dx[0], -g->dx[1], -g->dx[2]};
-        walls_add_fluid(Wl, P, j, i, g->Wj, rw);
-    }
-}
-
-/* Fluid-wall pair (i, j): the fluid particle's wall gap (particles.h), the distance s r to the point a
- * fraction s of the way to the wall particle where its method's viscous stress takes the wall's velocity;
- * s_i is that fraction where i is the fluid particle, s_j where j is (hydro_wall_noslip_fraction; 0: the
- * method has no such point, and the gap stays infinite). */
-static inline void walls_gap_pair(struct particles *P, size_t i, size_t j, const struct pair_geom *g, int both,
-                                  double s_i, double s_j)
-{
-    const int wi = P->wall[i] != 0, wj = P->wall[j] != 0;
-    if (wi == wj) return;
-    if (!wi) {
-        if (s_i > 0.0) P->wall_gap[i] = fmin(P->wall_gap[i], s_i * g->r);
-    } else if (both && s_j > 0.0) {
-        P->wall_gap[j] = fmin(P->wall_gap[j], s_j * g->r);
+        if (both) walls_shorten_gap(P, j, noslip_fraction(P->H[j], P->H[i]) * g->r);
+    } else {
+        walls_shorten_gap(P, i, noslip_fraction(P->H[i], P->H[j]) * g->r);
+        if (both) {
+            const double rw[3] = {-g->dx[0], -g->dx[1], -g->dx[2]};
+            walls_add_fluid(Wl, P, j, i, g->Wj, rw);
+        }
     }
 }
 

@@ -69,7 +69,7 @@ static void wall_state(struct walls *Wl, struct particles *P, const double g[3])
     for (int n = 0; n < 3; n++) {
         struct pair_geom pg;
         geom(P, pairs[n][0], pairs[n][1], &pg);
-        walls_extrapolation_pair(Wl, P, pairs[n][0], pairs[n][1], &pg, 1);
+        walls_extrapolation_pair(Wl, P, pairs[n][0], pairs[n][1], &pg, 1, hydro_wall_noslip_fraction);
     }
     for (size_t i = 0; i < P->n_local; i++) walls_end_extrapolation(Wl, P, &rp, i);
 }
@@ -97,7 +97,7 @@ static void lattice_normal(struct walls *Wl, int (*keep)(int, int), double n[3])
         for (size_t b = a + 1; b < m; b++) {
             struct pair_geom pg;
             geom(&P, a, b, &pg);
-            if (pg.r < 0.15) walls_extrapolation_pair(Wl, &P, a, b, &pg, 1);
+            if (pg.r < 0.15) walls_extrapolation_pair(Wl, &P, a, b, &pg, 1, hydro_wall_noslip_fraction);
         }
     for (size_t a = 0; a < m; a++) walls_end_extrapolation(Wl, &P, &rp, a);
     for (int k = 0; k < 3; k++) n[k] = P.wall_normal[origin][k];
