@@ -171,9 +171,9 @@ def check_tank(snaps, density_ratio):
     difference; the fluid particles past the wall surfaces of the first snapshot (in y as
     analysis.walls.wall_surfaces finds them, in x the same way: half-way between the outermost
     fluid site and the next wall site, a quarter column beyond the outer sites of the hexagonal
-    lattice's rows, which alternate by half a column); the largest of each, its time, and the last snapshot's
-    profile error. A snapshot
-    with a non-finite speed or pressure gives nonfinite_time, and no number."""
+    lattice's rows, which alternate by half a column); the largest of each, its time, and the
+    last snapshot's profile error. A snapshot with a non-finite speed or pressure gives
+    nonfinite_time, and no number."""
     from .scenes import hydrostatic
 
     out = {"spurious_mach_max": 0.0, "spurious_time": None, "profile_error_max": 0.0, "profile_time": None,
