@@ -36,6 +36,20 @@ PARALLEL_FOR
     for (size_t i = 0; i < n; i++) S->H_inv[i] = 1.0 / S->P.H[i];
 }
 
+/* The positions and H of every local and ghost slot by component, for the density pass's
+ * candidate test (src/neighbour_loop.h). */
+static void sim_fill_coords(struct sim *S)
+{
+    if (!S->coords) {
+        S->coords = calloc(1, sizeof *S->coords);
+        if (!S->coords) {
+            fprintf(stderr, "error: out of memory for the candidate coordinates\n");
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+    }
+    neighbour_coords_fill(S->coords, &S->P, S->P.n_local + S->P.n_ghost);
+}
+
 /* One pair_bits per unit of the neighbour loop on the current grid (src/neighbour_loop.h). */
 static void sim_reserve_pair_bits(struct sim *S)
 {
@@ -53,6 +67,9 @@ static void sim_reserve_pair_bits(struct sim *S)
 
 void sim_free_pair_bits(struct sim *S)
 {
+    if (S->coords) neighbour_coords_free(S->coords);
+    free(S->coords);
+    S->coords = NULL;
     for (int k = 0; k < S->nbits; k++) free(S->bits[k].w);
     free(S->bits);
     S->bits = NULL;
@@ -210,8 +227,9 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
     if (kind == LOOP_DENSITY) { /* H stays as it is until the next density pass */
         sim_fill_H_inv(S);
         sim_reserve_pair_bits(S);
+        sim_fill_coords(S);
     }
-    const struct neighbour_loop L = {&S->G, &S->P, S, S->bits};
+    const struct neighbour_loop L = {&S->G, &S->P, S, S->bits, S->coords};
     /* the density pass tests the candidates and records the outcomes; the loops after it in
      * the same force computation (same cells, positions and H) replay them */
     switch (kind) {

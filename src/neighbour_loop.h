@@ -22,7 +22,12 @@
  * later loop run with NEIGHBOUR_REPLAY visits the pairs whose bit is set, in the same order,
  * without testing (src/forces.c: the density pass records, the others replay). The bits cost
  * a few bytes per particle (~6 in 2D, ~60 in 3D); a replayed pair recomputes dx and r2 from
- * the positions, so a replaying loop computes to the bit what a testing one does. */
+ * the positions, so a replaying loop computes to the bit what a testing one does.
+ *
+ * The recording tests its candidates two at a time (SSE2) on a copy of the positions and H laid
+ * out one array per component (struct neighbour_coords, filled before the loop): the same
+ * operations in the same order as the scalar test, so the same outcomes, without a branch per
+ * candidate; the interacting ones are then visited as in a replay. */
 #ifndef MFMSPH_NEIGHBOUR_LOOP_H
 #define MFMSPH_NEIGHBOUR_LOOP_H
 
@@ -34,6 +39,9 @@
 #include "common.h"
 #include "pair_batch.h"
 #include "particles.h"
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 /* What a loop does with its candidates (a constant at each use, so that each loop compiles
  * to one of the three). */
@@ -105,12 +113,100 @@ typedef void (*neighbour_pair_fn)(void *ctx, int kind, size_t i, size_t j, const
  * the same `both`; it empties the batch (b->n = 0). NULL where a loop visits pair by pair. */
 typedef void (*neighbour_batch_fn)(void *ctx, int kind, struct pair_batch *b, int both);
 
+/* Positions and support radii of every slot, one array per component, for the recording's
+ * candidate test: c[k][slot] is x, y, z (k = 0, 1, 2) and H (k = 3); each array is read up to
+ * NEIGHBOUR_COORDS_PAD slots past the last (the lanes past a block's end are masked off). */
+#define NEIGHBOUR_COORDS_PAD 2
+struct neighbour_coords {
+    double *c[4]; /* x, y, z [length], H [length] */
+    size_t cap;   /* slots allocated, the padding not counted */
+};
+
+/* Copy the positions and H of slots [0, n) of P into C (grown as needed, the padding zeroed). */
+static inline void neighbour_coords_fill(struct neighbour_coords *C, const struct particles *P, size_t n)
+{
+    if (C->cap < n) {
+        const size_t cap = n + n / 4 + 16, len = cap + NEIGHBOUR_COORDS_PAD;
+        free(C->c[0]);
+        double *block = malloc(4 * len * sizeof *block);
+        if (!block) {
+            fprintf(stderr, "error: out of memory for the candidate coordinates of %zu particle slots\n", n);
+            exit(1);
+        }
+        for (int k = 0; k < 4; k++) C->c[k] = block + (size_t)k * len;
+        C->cap = cap;
+    }
+    double *const x = C->c[0], *const y = C->c[1], *const z = C->c[2], *const H = C->c[3];
+#ifdef OPENMP
+#pragma omp parallel for schedule(static)
+#endif
+    for (size_t i = 0; i < n; i++) {
+        x[i] = P->pos[i][0];
+        y[i] = P->pos[i][1];
+        z[i] = P->pos[i][2];
+        H[i] = P->H[i];
+    }
+    for (size_t i = n; i < n + NEIGHBOUR_COORDS_PAD; i++) x[i] = y[i] = z[i] = H[i] = 0.0;
+}
+
+static inline void neighbour_coords_free(struct neighbour_coords *C)
+{
+    free(C->c[0]);
+    *C = (struct neighbour_coords){{NULL, NULL, NULL, NULL}, 0};
+}
+
+/* Outcomes of candidates c0 .. c0 + n - 1 (n in 1..64) of a particle at (xi, yi, zi) with support
+ * radius Hi, bit k for candidate c0 + k: |x_i - x_j|^2 < max(H_i, H_j)^2, evaluated as the scalar
+ * test does (dx^2 + dy^2 + dz^2 in that order; in 2D every z is 0, and its term adds +0 there). */
+static inline __attribute__((always_inline)) uint64_t neighbour_mask(const struct neighbour_coords *C, size_t c0,
+                                                                     unsigned n, double xi, double yi, double zi,
+                                                                     double Hi)
+{
+    const double *const x = C->c[0] + c0, *const y = C->c[1] + c0, *const H = C->c[3] + c0;
+#if DIM == 3
+    const double *const z = C->c[2] + c0;
+#else
+    (void)zi;
+#endif
+    uint64_t m = 0;
+#ifdef __SSE2__
+    const __m128d vx = _mm_set1_pd(xi), vy = _mm_set1_pd(yi), vH = _mm_set1_pd(Hi);
+#if DIM == 3
+    const __m128d vz = _mm_set1_pd(zi);
+#endif
+    for (unsigned k = 0; k < n; k += 2) {
+        const __m128d dx = _mm_sub_pd(vx, _mm_loadu_pd(x + k)), dy = _mm_sub_pd(vy, _mm_loadu_pd(y + k));
+        __m128d r2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
+#if DIM == 3
+        const __m128d dz = _mm_sub_pd(vz, _mm_loadu_pd(z + k));
+        r2 = _mm_add_pd(r2, _mm_mul_pd(dz, dz));
+#endif
+        const __m128d Hm = _mm_max_pd(vH, _mm_loadu_pd(H + k)); /* Hi > H_j ? Hi : H_j */
+        m |= (uint64_t)_mm_movemask_pd(_mm_cmplt_pd(r2, _mm_mul_pd(Hm, Hm))) << k;
+    }
+    return m & (UINT64_MAX >> (64 - n));
+#else
+    for (unsigned k = 0; k < n; k++) {
+        const double dx = xi - x[k], dy = yi - y[k];
+        double r2 = dx * dx + dy * dy;
+#if DIM == 3
+        const double dz = zi - z[k];
+        r2 += dz * dz;
+#endif
+        const double Hm = Hi > H[k] ? Hi : H[k];
+        m |= (uint64_t)(r2 < Hm * Hm) << k;
+    }
+    return m;
+#endif
+}
+
 /* What a neighbour loop runs over. */
 struct neighbour_loop {
-    const struct cell_grid *G; /* cells, locals and ghosts sorted by cell */
-    const struct particles *P; /* positions and support radii H of every local and ghost slot */
-    void *ctx;                 /* handed to every pair call */
-    struct pair_bits *bits;    /* neighbour_loop_units(G) of them, for NEIGHBOUR_RECORD and _REPLAY */
+    const struct cell_grid *G;        /* cells, locals and ghosts sorted by cell */
+    const struct particles *P;        /* positions and support radii H of every local and ghost slot */
+    void *ctx;                        /* handed to every pair call */
+    struct pair_bits *bits;           /* neighbour_loop_units(G) of them, for NEIGHBOUR_RECORD and _REPLAY */
+    const struct neighbour_coords *C; /* P's positions and H by component, for NEIGHBOUR_RECORD */
 };
 
 /* Units of the loop (each with its own pair_bits): slabs of two layers with OPENMP, else one. */
@@ -142,10 +238,11 @@ static inline __attribute__((always_inline)) void visit_pair(const struct neighb
  * With same = 1 the ranges are one cell's locals and each pair is met once. `mode` (enum
  * neighbour_mode) says how the candidates [same ? i + 1 : b0, b1) of each i are found: tested,
  * tested with the outcomes appended to bits 64 at a time, or taken from bits; the pairs are
- * visited in order, to the pair function or in batches. The recording is the testing loop with
- * the outcomes gathered on the side: written without the branch on each candidate (outcomes
- * first, then the set bits visited), the 2D SPH density pass took 10-20 % longer on an AMD
- * EPYC, the extra work outweighing the mispredictions it saves. */
+ * visited in order, to the pair function or in batches. The recording tests 64 candidates at
+ * a time, two per instruction (neighbour_mask), and visits the set bits as the replay does;
+ * written so with the scalar test (outcomes first, then the set bits visited), the 2D SPH
+ * density pass took 10-20 % longer on an AMD EPYC than the branchy test below, which is kept as
+ * NEIGHBOUR_TEST, the reference the unit tests compare the recording with. */
 static inline __attribute__((always_inline)) void cell_pairs(const struct neighbour_loop *L, neighbour_pair_fn pair,
                                                              neighbour_batch_fn batch, int kind, int mode,
                                                              struct pair_bits *bits, size_t a0, size_t a1,
@@ -160,28 +257,26 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
     for (size_t i = a0; i < a1; i++) {
         const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
         const size_t j0 = same ? i + 1 : b0;
-        if (mode != NEIGHBOUR_REPLAY) { /* test each candidate: |x_i - x_j| < max(H_i, H_j) */
-            const double Hi = P->H[i];
-            for (size_t c0 = j0; c0 < b1; c0 += 64) {
-                const size_t c1 = b1 - c0 < 64 ? b1 : c0 + 64;
-                uint64_t m = 0;
-                for (size_t j = c0; j < c1; j++) {
-                    const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
-                    const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-                    const double Hm = Hi > P->H[j] ? Hi : P->H[j];
-                    if (r2 < Hm * Hm) {
-                        m |= UINT64_C(1) << (j - c0);
-                        visit_pair(L, pair, batch, kind, &b, i, j, dx, r2, both);
-                    }
-                }
-                if (mode == NEIGHBOUR_RECORD) pos = pair_bits_put(w, pos, m, (unsigned)(c1 - c0));
+        const double Hi = P->H[i];
+        if (mode == NEIGHBOUR_TEST) { /* test each candidate: |x_i - x_j| < max(H_i, H_j) */
+            for (size_t j = j0; j < b1; j++) {
+                const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
+                const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                const double Hm = Hi > P->H[j] ? Hi : P->H[j];
+                if (r2 < Hm * Hm) visit_pair(L, pair, batch, kind, &b, i, j, dx, r2, both);
             }
             continue;
         }
-        for (size_t c0 = j0; c0 < b1; c0 += 64) {
+        for (size_t c0 = j0; c0 < b1; c0 += 64) { /* 64 candidates at a time: tested and kept, or taken */
             const unsigned n = b1 - c0 < 64 ? (unsigned)(b1 - c0) : 64;
-            const uint64_t taken = pair_bits_take(w, pos, n);
-            pos += n;
+            uint64_t taken;
+            if (mode == NEIGHBOUR_RECORD) {
+                taken = neighbour_mask(L->C, c0, n, xi, yi, zi, Hi);
+                pos = pair_bits_put(w, pos, taken, n);
+            } else {
+                taken = pair_bits_take(w, pos, n);
+                pos += n;
+            }
             for (uint64_t m = taken; m; m &= m - 1) {
                 const size_t j = c0 + (size_t)__builtin_ctzll(m);
                 const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};

@@ -25,6 +25,7 @@
 
 struct surften_params;
 struct pair_bits;
+struct neighbour_coords;
 
 /* Everything one run holds. */
 struct sim {
@@ -57,6 +58,7 @@ struct sim {
     size_t H_inv_cap;           /* slots of H_inv */
     struct pair_bits *bits;     /* the density pass's candidate outcomes, one per loop unit (src/forces.c) */
     int nbits;                  /* entries of bits */
+    struct neighbour_coords *coords; /* positions and H by component for the density pass's test (src/forces.c) */
 };
 
 /* Add the wall seconds since t0 to phase p of the step. */
@@ -87,7 +89,7 @@ double sim_global_max_H(struct sim *S);
 /* src/smoothing.c: neighbour number of particle i from its kernel sum, N = c_d H^d omega. */
 double sim_neighbour_number(const struct particles *P, size_t i);
 
-/* src/forces.c: free the density pass's candidate outcomes (struct sim's bits). */
+/* src/forces.c: free the density pass's candidate outcomes and coordinates (struct sim's bits, coords). */
 void sim_free_pair_bits(struct sim *S);
 
 /* src/forces.c: cell grid over the local particles and ghosts within S->width. */

@@ -10,7 +10,8 @@
  * two threads touch one particle could also show up in the sums. A recording loop and its
  * replays (pair by pair and batched) must give the testing loop's visits and sums to the bit,
  * also on a clump whose cells hold more than the 64 candidates a row of bits takes at once;
- * the bit stream itself is checked against the outcomes put into it. */
+ * the bit stream itself is checked against the outcomes put into it, and the recording's
+ * vectorised candidate test against the scalar one on candidates at the support radius. */
 #include <math.h>
 #include <mpi.h>
 #include <stdio.h>
@@ -132,8 +133,10 @@ static void check_replay(const char *what, const struct cell_grid *G, const stru
     struct visits V = visits_new(P), VR = visits_new(P), VP = visits_new(P), VB = visits_new(P);
     const int units = neighbour_loop_units(G);
     struct pair_bits *bits = calloc((size_t)units, sizeof *bits);
-    const struct neighbour_loop L = {G, P, &V, NULL}, LR = {G, P, &VR, bits}, LP = {G, P, &VP, bits},
-                                LB = {G, P, &VB, bits};
+    struct neighbour_coords C = {{NULL, NULL, NULL, NULL}, 0};
+    neighbour_coords_fill(&C, P, nslots);
+    const struct neighbour_loop L = {G, P, &V, NULL, NULL}, LR = {G, P, &VR, bits, &C}, LP = {G, P, &VP, bits, NULL},
+                                LB = {G, P, &VB, bits, NULL};
     NEIGHBOUR_LOOP(&L, record_pair, 0);
     NEIGHBOUR_LOOP_MODE(&LR, record_pair, NULL, 0, NEIGHBOUR_RECORD);
     NEIGHBOUR_LOOP_MODE(&LP, record_pair, NULL, 0, NEIGHBOUR_REPLAY);
@@ -149,7 +152,61 @@ static void check_replay(const char *what, const struct cell_grid *G, const stru
     check_small(name, visits_differ(&V, &VB, nslots), 0);
     for (int u = 0; u < units; u++) free(bits[u].w);
     free(bits);
+    neighbour_coords_free(&C);
     visits_free(&V), visits_free(&VR), visits_free(&VP), visits_free(&VB);
+}
+
+/* The recording's candidate test (neighbour_mask, two candidates per instruction) against the
+ * scalar test of NEIGHBOUR_TEST, bit for bit: every block length 1..64 at every start offset
+ * 0..3 of the arrays, on candidates with random H around the test particle's, a quarter of them
+ * placed exactly at max(H_i, H_j) from it along x (no interaction) or one ulp inside (interaction;
+ * the radii are dyadic, so the distances and their squares are exact). */
+static void check_mask(void)
+{
+    enum { M = 64 + 4 };
+    struct particles P;
+    particles_init(&P, 0, 0);
+    particles_reserve(&P, M + 1);
+    P.n_local = M + 1;
+    const size_t t = M; /* the test particle, in the last slot */
+    for (int k = 0; k < 3; k++) P.pos[t][k] = k < DIM ? 0.5 : 0.0;
+    P.H[t] = 0.125;
+    for (size_t j = 0; j < M; j++) {
+        P.H[j] = 0.125 * (0.5 + (double)(rand() % 64) / 64.0); /* above and below H_t, dyadic */
+        const double Hm = P.H[t] > P.H[j] ? P.H[t] : P.H[j];
+        for (int k = 0; k < 3; k++) P.pos[j][k] = k < DIM ? 0.5 + 2.0 * Hm * (uniform() - 0.5) : 0.0;
+        if (j % 4 == 0) { /* on the support radius, or one ulp inside it */
+            P.pos[j][0] = P.pos[t][0] + Hm;
+            P.pos[j][1] = P.pos[t][1];
+            P.pos[j][2] = P.pos[t][2];
+            if (j % 8 == 4) P.pos[j][0] = nextafter(P.pos[j][0], 0.0);
+        }
+    }
+    struct neighbour_coords C = {{NULL, NULL, NULL, NULL}, 0};
+    neighbour_coords_fill(&C, &P, M + 1);
+    int wrong = 0, hits = 0, edge = 0;
+    const double xi = P.pos[t][0], yi = P.pos[t][1], zi = P.pos[t][2], Hi = P.H[t];
+    for (size_t c0 = 0; c0 < 4; c0++)
+        for (unsigned n = 1; n <= 64; n++) {
+            const uint64_t m = neighbour_mask(&C, c0, n, xi, yi, zi, Hi);
+            for (unsigned k = 0; k < 64; k++) {
+                const size_t j = c0 + k;
+                int want = 0;
+                if (k < n) {
+                    const double dx[3] = {xi - P.pos[j][0], yi - P.pos[j][1], zi - P.pos[j][2]};
+                    const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                    const double Hm = Hi > P.H[j] ? Hi : P.H[j];
+                    want = r2 < Hm * Hm;
+                    if (n == 64 && c0 == 0) hits += want, edge += j % 4 == 0 && want;
+                }
+                wrong += (int)((m >> k) & 1) != want;
+            }
+        }
+    check_small("candidate mask: outcomes that differ from the scalar test (n = 1..64, offsets 0..3)", wrong, 0);
+    /* the exact-radius candidates must be out and the one-ulp-inside ones in (8 of the 64) */
+    check_true("candidate mask: both outcomes occur, the ulp-inside edge candidates in", hits > 8 && hits < 64 && edge == 8);
+    neighbour_coords_free(&C);
+    particles_free(&P);
 }
 
 /* The bit stream alone: random runs of 1..64 outcomes put one after another (crossing word
@@ -270,7 +327,7 @@ static void check_box(int periodic)
 
     struct visits V = {&P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
                        calloc(P.n_local + P.n_ghost, sizeof(double))};
-    const struct neighbour_loop L = {&G, &P, &V, NULL};
+    const struct neighbour_loop L = {&G, &P, &V, NULL, NULL};
     NEIGHBOUR_LOOP(&L, record_pair, 0);
 
     /* every unordered pair of IDs against brute force */
@@ -336,7 +393,7 @@ static void check_box(int periodic)
      * the same sums to the bit, because the pairs come in the same order */
     struct visits VB = {&P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
                         calloc(P.n_local + P.n_ghost, sizeof(double))};
-    const struct neighbour_loop LB = {&G, &P, &VB, NULL};
+    const struct neighbour_loop LB = {&G, &P, &VB, NULL, NULL};
     NEIGHBOUR_LOOP_BATCHED(&LB, record_pair, record_batch, 0);
     int batch_diff = 0;
     for (size_t k = 0; k < (size_t)N * N; k++) batch_diff += V.count[k] != VB.count[k] || V.both[k] != VB.both[k];
@@ -362,6 +419,7 @@ int main(int argc, char **argv)
     srand(12345);
     check_clump();
     check_bits();
+    check_mask();
     MPI_Finalize();
     return check_status();
 }
