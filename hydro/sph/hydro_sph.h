@@ -50,7 +50,7 @@
 #endif
 #define HYDRO_HAS_GRADIENT_LOOP 0
 #define HYDRO_GRADIENT_BATCHED 0
-#define HYDRO_FORCE_BATCHED 0
+#define HYDRO_FORCE_BATCHED 1
 
 /* SPH's data per particle. */
 struct hydro_part {
@@ -137,24 +137,45 @@ static inline void hydro_init_force(struct particles *P, const struct run_params
 #endif
 }
 
-/* Pressure (16) and viscous (17) accelerations of pair (i, j). */
-static inline void hydro_force_pair(struct particles *P, const struct run_params *rp, size_t i, size_t j,
-                                    const struct pair_geom *g, int both)
+/* What pair (i, j) adds to both particles' sums, before it is added: the accelerations of
+ * i and j per unit dx (ai, aj), (u_i - u_j) . dx and grad_i W_ij's factor gbar (the
+ * divergence terms are V udotr gbar), and with SPH_TRANSPORT_VELOCITY the shift's factor vv. */
+struct sph_pair_terms {
+    double ai, aj, udotr, gbar;
+#ifdef SPH_TRANSPORT_VELOCITY
+    double vv;
+#endif
+};
+
+/* nu_i + nu_j of pair (i, j), eq. (17)'s viscosity sum (0 without VISCOSITY). */
+static inline double sph_nu_sum(const struct particles *P, const struct run_params *rp, size_t i, size_t j)
 {
-    struct hydro_part *hp = P->hydro;
+    return rp->nu[P->phase[i]] + rp->nu[P->phase[j]];
+}
+
+/* The terms of pair (i, j) with separation dx, r, 1/r, the kernels' dW/dr and nu_sum = sph_nu_sum:
+ * eq. (16)'s pressure force (or Adami's form) and eq. (17)'s viscosity. Branch-free but for the
+ * compiled-in options, so that a batch of pairs runs it lane by lane (hydro/sph/sph_batch.c,
+ * which gathers nu_sum beforehand: a gather through the phase index keeps the lane loop from
+ * vectorising). */
+static inline __attribute__((always_inline)) void sph_pair_terms_of(const struct particles *P,
+                                                                    const struct run_params *rp, size_t i, size_t j,
+                                                                    const double *dx, double r, double r_inv,
+                                                                    double dWi, double dWj, double nu_sum,
+                                                                    struct sph_pair_terms *t)
+{
+    (void)rp; /* used only by some of the compiled-in options */
+    const struct hydro_part *hp = P->hydro;
     const double Vi = hp[i].V, Vj = hp[j].V;
     /* grad_i W_ij = gbar * (x_i - x_j): mean of the two kernels' gradients */
-    const double gbar = 0.5 * (g->dWi + g->dWj) * g->r_inv;
+    const double gbar = 0.5 * (dWi + dWj) * r_inv;
     /* pressure force on i per unit dx: eq. (16) times -V_i, or Adami's form */
 #if defined(SPH_TRANSPORT_VELOCITY) || defined(SPH_DENSITY_WEIGHTED_PRESSURE)
     const double ri = P->rho[i], rj = P->rho[j];
     const double vv = (Vi * Vi + Vj * Vj) * gbar;
 #ifdef SPH_TRANSPORT_VELOCITY
     const double p0 = rp->BackgroundPressure; /* moves the particles instead (shift) */
-    for (int k = 0; k < DIM; k++) {
-        hp[i].shift[k] -= p0 * vv * hp[i].m_inv * g->dx[k];
-        if (both) hp[j].shift[k] += p0 * vv * hp[j].m_inv * g->dx[k];
-    }
+    t->vv = vv;
 #else
     const double p0 = 0.0;
 #endif
@@ -164,38 +185,85 @@ static inline void hydro_force_pair(struct particles *P, const struct run_params
 #endif
     double ai = fp * hp[i].m_inv, aj = fp * hp[j].m_inv;
     double udotr = 0.0;
-    for (int k = 0; k < DIM; k++) udotr += (P->vel_pred[i][k] - P->vel_pred[j][k]) * g->dx[k];
+    for (int k = 0; k < DIM; k++) udotr += (P->vel_pred[i][k] - P->vel_pred[j][k]) * dx[k];
 #ifdef VISCOSITY
     /* eq. (17): acceleration of i per unit m_j and dx, h_ij = (H_i + H_j) / (2 gamma_K); for
      * H_j = H_i that is i's own h ((H + H) / 2 = H exactly), whose regulariser is kept */
     const double eps = P->H[i] == P->H[j] ? hp[i].visc_eps : sph_visc_eps(0.5 * (P->H[i] + P->H[j]));
-    const double nu_sum = rp->nu[P->phase[i]] + rp->nu[P->phase[j]];
-    const double visc = 2.0 * (DIM + 2) * nu_sum * udotr * gbar / ((P->rho[i] + P->rho[j]) * (g->r * g->r + eps));
+    const double visc = 2.0 * (DIM + 2) * nu_sum * udotr * gbar / ((P->rho[i] + P->rho[j]) * (r * r + eps));
     ai += P->mass[j] * visc;
     aj += P->mass[i] * visc;
 #else
+    (void)r, (void)nu_sum;
+#endif
+    t->ai = ai;
+    t->aj = aj;
+    t->udotr = udotr;
+    t->gbar = gbar;
+}
+
+static inline __attribute__((always_inline)) void sph_pair_terms(const struct particles *P, const struct run_params *rp,
+                                                                 size_t i, size_t j, const struct pair_geom *g,
+                                                                 struct sph_pair_terms *t)
+{
+    sph_pair_terms_of(P, rp, i, j, g->dx, g->r, g->r_inv, g->dWi, g->dWj, sph_nu_sum(P, rp, i, j), t);
+}
+
+/* Add pair (i, j)'s terms t to i's sums, and to j's when both. */
+static inline __attribute__((always_inline)) void sph_pair_add(struct particles *P, const struct run_params *rp,
+                                                               size_t i, size_t j, const struct pair_geom *g,
+                                                               const struct sph_pair_terms *t, int both)
+{
+    struct hydro_part *hp = P->hydro;
+    const double Vi = hp[i].V, Vj = hp[j].V;
+#ifdef SPH_TRANSPORT_VELOCITY
+    const double p0 = rp->BackgroundPressure;
+    for (int k = 0; k < DIM; k++) {
+        hp[i].shift[k] -= p0 * t->vv * hp[i].m_inv * g->dx[k];
+        if (both) hp[j].shift[k] += p0 * t->vv * hp[j].m_inv * g->dx[k];
+    }
+#else
     (void)rp;
 #endif
-    for (int k = 0; k < DIM; k++) P->acc[i][k] += ai * g->dx[k];
-    hp[i].div_v -= Vj * udotr * gbar;
+    for (int k = 0; k < DIM; k++) P->acc[i][k] += t->ai * g->dx[k];
+    hp[i].div_v -= Vj * t->udotr * t->gbar;
     if (both) {
-        for (int k = 0; k < DIM; k++) P->acc[j][k] -= aj * g->dx[k];
-        hp[j].div_v -= Vi * udotr * gbar;
+        for (int k = 0; k < DIM; k++) P->acc[j][k] -= t->aj * g->dx[k];
+        hp[j].div_v -= Vi * t->udotr * t->gbar;
     }
 }
 
-/* The pair terms of a batch (src/pair_batch.h), before they are applied: SPH's are
- * computed per pair by hydro_force_apply. */
-static inline void hydro_force_batch(struct particles *P, const struct run_params *rp, struct pair_batch *b)
+/* Pressure (16) and viscous (17) accelerations of pair (i, j). */
+static inline void hydro_force_pair(struct particles *P, const struct run_params *rp, size_t i, size_t j,
+                                    const struct pair_geom *g, int both)
 {
-    (void)P, (void)rp, (void)b;
+    struct sph_pair_terms t;
+    sph_pair_terms(P, rp, i, j, g, &t);
+    sph_pair_add(P, rp, i, j, g, &t, both);
 }
 
-/* Add pair k of batch b (geometry g): exactly hydro_force_pair. */
+/* The terms of every pair of a batch (src/pair_batch.h; geometry done) into its term slots:
+ * sph_pair_terms lane by lane, vectorised. In hydro/sph/sph_batch.c. */
+void sph_force_batch(const struct particles *P, const struct run_params *rp, struct pair_batch *b);
+
+static inline void hydro_force_batch(struct particles *P, const struct run_params *rp, struct pair_batch *b)
+{
+    sph_force_batch(P, rp, b);
+}
+
+/* Add pair k of batch b (geometry g, terms from sph_force_batch): what hydro_force_pair adds. */
 static inline void hydro_force_apply(struct particles *P, const struct run_params *rp, const struct pair_batch *b,
                                      int k, const struct pair_geom *g, int both)
 {
-    hydro_force_pair(P, rp, b->i[k], b->j[k], g, both);
+    struct sph_pair_terms t;
+    t.ai = b->term[0][k];
+    t.aj = b->term[1][k];
+    t.udotr = b->term[2][k];
+    t.gbar = b->term[3][k];
+#ifdef SPH_TRANSPORT_VELOCITY
+    t.vv = b->term[4][k];
+#endif
+    sph_pair_add(P, rp, b->i[k], b->j[k], g, &t, both);
 }
 
 static inline void hydro_end_force(struct particles *P, const struct run_params *rp, size_t i)
