@@ -51,7 +51,7 @@ enum neighbour_mode {
     NEIGHBOUR_REPLAY, /* visit the pairs the last recording kept, without testing */
 };
 
-/* The candidates' outcomes of one unit of the loop (one slab with OPENMP, else the whole
+/* The candidates' outcomes of one unit of the loop (one tile with OPENMP, else the whole
  * grid), one bit each in visiting order. */
 struct pair_bits {
     uint64_t *w;   /* the bits: candidate k in bit k % 64 of w[k / 64] */
@@ -209,11 +209,20 @@ struct neighbour_loop {
     const struct neighbour_coords *C; /* P's positions and H by component, for NEIGHBOUR_RECORD */
 };
 
-/* Units of the loop (each with its own pair_bits): slabs of two layers with OPENMP, else one. */
+/* Units of the loop (each with its own pair_bits): with OPENMP the tiles of 2 x 2 cells over the
+ * grid's last two axes (x, y in 2D; y, z in 3D, each tile running the whole x range), else one. */
+static inline void neighbour_loop_tiles(const struct cell_grid *G, int *na, int *nb)
+{
+    *na = (G->n[DIM - 2] + 1) / 2;
+    *nb = (G->n[DIM - 1] + 1) / 2;
+}
+
 static inline int neighbour_loop_units(const struct cell_grid *G)
 {
 #ifdef OPENMP
-    return (G->n[DIM - 1] + 1) / 2;
+    int na, nb;
+    neighbour_loop_tiles(G, &na, &nb);
+    return na * nb;
 #else
     (void)G;
     return 1;
@@ -313,34 +322,39 @@ static inline __attribute__((always_inline)) void cell_work(const struct neighbo
     }
 }
 
-/* All pairs owned by the cells of layers [l0, l1) along the grid's last axis (y in 2D, z in 3D),
- * unit `unit` of the loop (its pair_bits). */
-static inline __attribute__((always_inline)) void layer_work(const struct neighbour_loop *L, neighbour_pair_fn pair,
+/* All pairs owned by the cells with index a in [a0, a1) along the grid's second-last axis and b in
+ * [b0, b1) along its last (y, x in 2D; z, y in 3D, with every x), unit `unit` of the loop (its
+ * pair_bits), in cell order: last axis slowest, x fastest. */
+static inline __attribute__((always_inline)) void block_work(const struct neighbour_loop *L, neighbour_pair_fn pair,
                                                              neighbour_batch_fn batch, int kind, int mode, int unit,
-                                                             int l0, int l1)
+                                                             int a0, int a1, int b0, int b1)
 {
     const struct cell_grid *G = L->G;
     struct pair_bits *bits = mode == NEIGHBOUR_TEST ? NULL : &L->bits[unit];
     if (bits) pair_bits_rewind(bits, mode == NEIGHBOUR_RECORD);
 #if DIM == 3
-    for (int cz = l0; cz < l1; cz++)
-        for (int cy = 0; cy < G->n[1]; cy++)
+    for (int cz = b0; cz < b1; cz++)
+        for (int cy = a0; cy < a1; cy++)
             for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, batch, kind, mode, bits, cx, cy, cz);
 #else
-    for (int cy = l0; cy < l1; cy++)
-        for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, batch, kind, mode, bits, cx, cy, 0);
+    for (int cy = b0; cy < b1; cy++)
+        for (int cx = a0; cx < a1; cx++) cell_work(L, pair, batch, kind, mode, bits, cx, cy, 0);
+    (void)G;
 #endif
 }
 
-/* Visit every interacting pair once. With OPENMP the cell layers along the last axis are
- * grouped in slabs of two, taken in two colours (even slabs, then odd): a cell touches
- * particles of its own layer and the next one on either side, so slab s reaches layers
- * 2s-1 .. 2s+2 and never meets what slab s+2 reaches (from 2s+3). Threads take whole slabs,
- * which keeps each thread's particles contiguous in memory, and need no locks; every
- * particle is touched by at most one slab of each colour, in a fixed cell order, so its
- * sums are added in the same order at any thread count.
+/* Visit every interacting pair once. With OPENMP the grid is cut into tiles of 2 x 2 cells over
+ * its last two axes (in 3D, columns of 2 x 2 cells along x), taken in four colours (the tile's
+ * two indices even or odd): a cell touches particles of its own cell and the next one on
+ * either side, so tile (s, t) reaches cells 2s-1 .. 2s+2 and 2t-1 .. 2t+2, and never meets what
+ * a tile of its colour reaches (from two tiles, four cells, on). Threads take whole tiles and
+ * need no locks; every particle is touched by at most one tile of each colour, in a fixed cell
+ * order, so its sums are added in the same order at any thread count. Tiles rather than slabs of
+ * whole layers, so that a small grid still shares out evenly: the KH jet at N = 48 has 14
+ * layers, 7 slabs of two, which two threads split 2 + 2 and 2 + 1 (at most 1.75x). Without
+ * OPENMP the cells run in plain order, as one unit.
  *
- * The slabs are shared out by an orphaned `omp for` (its closing barrier separates the
+ * The tiles are shared out by an orphaned `omp for` (its closing barrier separates the
  * colours), so the caller opens the parallel region: run it as NEIGHBOUR_LOOP(L, pair, kind)
  * where pair and kind are constants, and the outlined region sees them as constants (a region
  * opened in here would take them as variables and lose the inlining). Outside a parallel
@@ -349,16 +363,22 @@ static inline __attribute__((always_inline)) void neighbour_loop(const struct ne
                                                                  neighbour_pair_fn pair, neighbour_batch_fn batch,
                                                                  int kind, int mode)
 {
-    const int layers = L->G->n[DIM - 1];
+    const int na = L->G->n[DIM - 2], nb = L->G->n[DIM - 1];
 #ifdef OPENMP
-    const int nslab = (layers + 1) / 2;
-    for (int colour = 0; colour < 2; colour++) {
+    int ta, tb;
+    neighbour_loop_tiles(L->G, &ta, &tb);
+    for (int colour = 0; colour < 4; colour++) {
+        const int pa = colour & 1, pb = colour >> 1;
+        const int ca = (ta - pa + 1) / 2, cb = (tb - pb + 1) / 2; /* tiles of this colour along each axis */
 #pragma omp for schedule(dynamic, 1)
-        for (int slab = colour; slab < nslab; slab += 2)
-            layer_work(L, pair, batch, kind, mode, slab, 2 * slab, 2 * slab + 2 < layers ? 2 * slab + 2 : layers);
+        for (int k = 0; k < ca * cb; k++) {
+            const int s = pa + 2 * (k % ca), t = pb + 2 * (k / ca); /* the tile's indices */
+            const int a1 = 2 * s + 2 < na ? 2 * s + 2 : na, b1 = 2 * t + 2 < nb ? 2 * t + 2 : nb;
+            block_work(L, pair, batch, kind, mode, t * ta + s, 2 * s, a1, 2 * t, b1);
+        }
     }
 #else
-    layer_work(L, pair, batch, kind, mode, 0, 0, layers);
+    block_work(L, pair, batch, kind, mode, 0, 0, na, 0, nb);
 #endif
 }
 

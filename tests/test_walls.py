@@ -407,7 +407,7 @@ def test_moving_wall_drives_couette_flow(tmp_path, method, bound):
 
 def test_threads_with_walls_match_serial_and_repeat(tmp_path):
     """OPENMP with walls (MFM, gravity, an impact): the wall-state loop's sums follow the same
-    two-colour slabs as the other loops, so 1 and 2 threads agree bit for bit and match the
+    four-colour tiles as the other loops, so 1 and 2 threads agree bit for bit and match the
     serial build to round-off."""
     kw = dict(g=(0.1, -1.0), vy0=-0.5, n_snap=1)
     _, serial, _ = channel_case(tmp_path / "serial", "mfm", 16, 0.02, **kw)
