@@ -322,9 +322,9 @@ static inline __attribute__((always_inline)) void cell_work(const struct neighbo
     }
 }
 
-/* All pairs owned by the cells with index a in [a0, a1) along the grid's second-last axis and b in
- * [b0, b1) along its last (y, x in 2D; z, y in 3D, with every x), unit `unit` of the loop (its
- * pair_bits), in cell order: last axis slowest, x fastest. */
+/* All pairs owned by the cells with index a in [a0, a1) along the grid's second-last axis (x in
+ * 2D, y in 3D) and b in [b0, b1) along its last (y in 2D, z in 3D; in 3D with every x), unit
+ * `unit` of the loop (its pair_bits), in cell order: last axis slowest, x fastest. */
 static inline __attribute__((always_inline)) void block_work(const struct neighbour_loop *L, neighbour_pair_fn pair,
                                                              neighbour_batch_fn batch, int kind, int mode, int unit,
                                                              int a0, int a1, int b0, int b1)

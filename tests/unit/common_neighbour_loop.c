@@ -6,7 +6,7 @@
  * each local end it has (a local-local pair once with both = 1; a pair through a periodic
  * image once from each end with both = 0, j being the other's ghost), no other pair is
  * visited, and the kernel sum omega_i = sum_j W(r_ij, H_i) the loop adds up matches the
- * brute-force sum. With OPENMP the loop runs on all threads, so a slab colouring that let
+ * brute-force sum. With OPENMP the loop runs on all threads, so a tile colouring that let
  * two threads touch one particle could also show up in the sums. A recording loop and its
  * replays (pair by pair and batched) must give the testing loop's visits and sums to the bit,
  * also on a clump whose cells hold more than the 64 candidates a row of bits takes at once;
