@@ -157,10 +157,13 @@ static inline void neighbour_coords_free(struct neighbour_coords *C)
 
 /* Outcomes of candidates c0 .. c0 + n - 1 (n in 1..64) of a particle at (xi, yi, zi) with support
  * radius Hi, bit k for candidate c0 + k: |x_i - x_j|^2 < max(H_i, H_j)^2, evaluated as the scalar
- * test does (dx^2 + dy^2 + dz^2 in that order; in 2D every z is 0, and its term adds +0 there). */
+ * test does (dx^2 + dy^2 + dz^2 in that order; in 2D every z is 0, and its term adds +0 there).
+ * r2_out[k] gets candidate c0 + k's squared distance (lanes up to n rounded up to even; room for
+ * 64 + NEIGHBOUR_COORDS_PAD): the recording hands it to the pair work instead of computing it
+ * again, the same bits the replay's own product gives. */
 static inline __attribute__((always_inline)) uint64_t neighbour_mask(const struct neighbour_coords *C, size_t c0,
                                                                      unsigned n, double xi, double yi, double zi,
-                                                                     double Hi)
+                                                                     double Hi, double r2_out[64])
 {
     const double *const x = C->c[0] + c0, *const y = C->c[1] + c0, *const H = C->c[3] + c0;
 #if DIM == 3
@@ -181,6 +184,7 @@ static inline __attribute__((always_inline)) uint64_t neighbour_mask(const struc
         const __m128d dz = _mm_sub_pd(vz, _mm_loadu_pd(z + k));
         r2 = _mm_add_pd(r2, _mm_mul_pd(dz, dz));
 #endif
+        _mm_storeu_pd(r2_out + k, r2);
         const __m128d Hm = _mm_max_pd(vH, _mm_loadu_pd(H + k)); /* Hi > H_j ? Hi : H_j */
         m |= (uint64_t)_mm_movemask_pd(_mm_cmplt_pd(r2, _mm_mul_pd(Hm, Hm))) << k;
     }
@@ -193,6 +197,7 @@ static inline __attribute__((always_inline)) uint64_t neighbour_mask(const struc
         const double dz = zi - z[k];
         r2 += dz * dz;
 #endif
+        r2_out[k] = r2;
         const double Hm = Hi > H[k] ? Hi : H[k];
         m |= (uint64_t)(r2 < Hm * Hm) << k;
     }
@@ -279,8 +284,9 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
         for (size_t c0 = j0; c0 < b1; c0 += 64) { /* 64 candidates at a time: tested and kept, or taken */
             const unsigned n = b1 - c0 < 64 ? (unsigned)(b1 - c0) : 64;
             uint64_t taken;
+            double r2s[64 + NEIGHBOUR_COORDS_PAD]; /* the recording's squared distances, lane k for candidate c0 + k */
             if (mode == NEIGHBOUR_RECORD) {
-                taken = neighbour_mask(L->C, c0, n, xi, yi, zi, Hi);
+                taken = neighbour_mask(L->C, c0, n, xi, yi, zi, Hi, r2s);
                 pos = pair_bits_put(w, pos, taken, n);
             } else {
                 taken = pair_bits_take(w, pos, n);
@@ -289,7 +295,7 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
             for (uint64_t m = taken; m; m &= m - 1) {
                 const size_t j = c0 + (size_t)__builtin_ctzll(m);
                 const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
-                const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                const double r2 = mode == NEIGHBOUR_RECORD ? r2s[j - c0] : dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
                 visit_pair(L, pair, batch, kind, &b, i, j, dx, r2, both);
             }
         }
