@@ -245,7 +245,7 @@ static void sim_free(struct sim *S)
     cells_free(&S->G);
     particles_free(&S->P);
     free(S->H_inv);
-    sim_free_pair_bits(S);
+    sim_free_neighbour_scratch(S);
     for (int m = 0; m < MODULE_COUNT; m++) {
         if (S->mparams[m] && modules[m]->release) modules[m]->release(S->mparams[m]);
         free(S->mparams[m]);

@@ -65,7 +65,7 @@ static void sim_reserve_pair_bits(struct sim *S)
     S->nbits = n;
 }
 
-void sim_free_pair_bits(struct sim *S)
+void sim_free_neighbour_scratch(struct sim *S)
 {
     if (S->coords) neighbour_coords_free(S->coords);
     free(S->coords);

@@ -158,9 +158,9 @@ static inline void neighbour_coords_free(struct neighbour_coords *C)
 /* Outcomes of candidates c0 .. c0 + n - 1 (n in 1..64) of a particle at (xi, yi, zi) with support
  * radius Hi, bit k for candidate c0 + k: |x_i - x_j|^2 < max(H_i, H_j)^2, evaluated as the scalar
  * test does (dx^2 + dy^2 + dz^2 in that order; in 2D every z is 0, and its term adds +0 there).
- * r2_out[k] gets candidate c0 + k's squared distance (lanes up to n rounded up to even; room for
- * 64 + NEIGHBOUR_COORDS_PAD): the recording hands it to the pair work instead of computing it
- * again, the same bits the replay's own product gives. */
+ * r2_out[k] gets candidate c0 + k's squared distance (for k below n rounded up to even, at most 64):
+ * the recording hands it to the pair work instead of computing it again, the same bits the
+ * replay's own product gives. */
 static inline __attribute__((always_inline)) uint64_t neighbour_mask(const struct neighbour_coords *C, size_t c0,
                                                                      unsigned n, double xi, double yi, double zi,
                                                                      double Hi, double r2_out[64])
@@ -284,7 +284,7 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
         for (size_t c0 = j0; c0 < b1; c0 += 64) { /* 64 candidates at a time: tested and kept, or taken */
             const unsigned n = b1 - c0 < 64 ? (unsigned)(b1 - c0) : 64;
             uint64_t taken;
-            double r2s[64 + NEIGHBOUR_COORDS_PAD]; /* the recording's squared distances, lane k for candidate c0 + k */
+            double r2s[64]; /* the recording's squared distances, lane k for candidate c0 + k */
             if (mode == NEIGHBOUR_RECORD) {
                 taken = neighbour_mask(L->C, c0, n, xi, yi, zi, Hi, r2s);
                 pos = pair_bits_put(w, pos, taken, n);

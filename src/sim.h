@@ -89,8 +89,8 @@ double sim_global_max_H(struct sim *S);
 /* src/smoothing.c: neighbour number of particle i from its kernel sum, N = c_d H^d omega. */
 double sim_neighbour_number(const struct particles *P, size_t i);
 
-/* src/forces.c: free the density pass's candidate outcomes and coordinates (struct sim's bits, coords). */
-void sim_free_pair_bits(struct sim *S);
+/* src/forces.c: free what the density pass keeps for the loops after it (struct sim's bits, coords). */
+void sim_free_neighbour_scratch(struct sim *S);
 
 /* src/forces.c: cell grid over the local particles and ghosts within S->width. */
 void sim_prepare_neighbours(struct sim *S);

@@ -158,11 +158,10 @@ static inline double sph_nu_sum(const struct particles *P, const struct run_para
  * compiled-in options, so that a batch of pairs runs it lane by lane (hydro/sph/sph_batch.c,
  * which gathers nu_sum beforehand: a gather through the phase index keeps the lane loop from
  * vectorising). */
-static inline __attribute__((always_inline)) void sph_pair_terms_of(const struct particles *P,
-                                                                    const struct run_params *rp, size_t i, size_t j,
-                                                                    const double *dx, double r, double r_inv,
-                                                                    double dWi, double dWj, double nu_sum,
-                                                                    struct sph_pair_terms *t)
+static inline __attribute__((always_inline)) void sph_pair_terms(const struct particles *P, const struct run_params *rp,
+                                                                 size_t i, size_t j, const double *dx, double r,
+                                                                 double r_inv, double dWi, double dWj, double nu_sum,
+                                                                 struct sph_pair_terms *t)
 {
     (void)rp; /* used only by some of the compiled-in options */
     const struct hydro_part *hp = P->hydro;
@@ -202,13 +201,6 @@ static inline __attribute__((always_inline)) void sph_pair_terms_of(const struct
     t->gbar = gbar;
 }
 
-static inline __attribute__((always_inline)) void sph_pair_terms(const struct particles *P, const struct run_params *rp,
-                                                                 size_t i, size_t j, const struct pair_geom *g,
-                                                                 struct sph_pair_terms *t)
-{
-    sph_pair_terms_of(P, rp, i, j, g->dx, g->r, g->r_inv, g->dWi, g->dWj, sph_nu_sum(P, rp, i, j), t);
-}
-
 /* Add pair (i, j)'s terms t to i's sums, and to j's when both. */
 static inline __attribute__((always_inline)) void sph_pair_add(struct particles *P, const struct run_params *rp,
                                                                size_t i, size_t j, const struct pair_geom *g,
@@ -238,7 +230,7 @@ static inline void hydro_force_pair(struct particles *P, const struct run_params
                                     const struct pair_geom *g, int both)
 {
     struct sph_pair_terms t;
-    sph_pair_terms(P, rp, i, j, g, &t);
+    sph_pair_terms(P, rp, i, j, g->dx, g->r, g->r_inv, g->dWi, g->dWj, sph_nu_sum(P, rp, i, j), &t);
     sph_pair_add(P, rp, i, j, g, &t, both);
 }
 

@@ -27,7 +27,7 @@ SPH_BATCH_CLONES void sph_force_batch(const struct particles *P, const struct ru
     for (int k = 0; k < n; k++) {
         const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
         struct sph_pair_terms t;
-        sph_pair_terms_of(P, rp, b->i[k], b->j[k], dx, b->r[k], b->r_inv[k], b->dWi[k], b->dWj[k], nu_sum[k], &t);
+        sph_pair_terms(P, rp, b->i[k], b->j[k], dx, b->r[k], b->r_inv[k], b->dWi[k], b->dWj[k], nu_sum[k], &t);
         ai[k] = t.ai;
         aj[k] = t.aj;
         udotr[k] = t.udotr;

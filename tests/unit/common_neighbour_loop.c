@@ -188,7 +188,7 @@ static void check_mask(void)
     const double xi = P.pos[t][0], yi = P.pos[t][1], zi = P.pos[t][2], Hi = P.H[t];
     for (size_t c0 = 0; c0 < 4; c0++)
         for (unsigned n = 1; n <= 64; n++) {
-            double r2s[64 + NEIGHBOUR_COORDS_PAD];
+            double r2s[64];
             const uint64_t m = neighbour_mask(&C, c0, n, xi, yi, zi, Hi, r2s);
             for (unsigned k = 0; k < 64; k++) {
                 const size_t j = c0 + k;
