@@ -57,6 +57,11 @@ DEFAULT_TMAX = 5.0
 
 # ---------------------------------------------------------------- the exact state and the IC
 
+def setup_density_ratio(setup):
+    """The run's density_ratio option (DENSITY_RATIO where the setup does not set it)."""
+    return getattr(setup, "density_ratio", DENSITY_RATIO)
+
+
 def phase_constants(density_ratio=DENSITY_RATIO):
     """Return (rho0, mu) of liquid and gas at the liquid-to-gas density ratio."""
     rho = (RHO[0], RHO[0] / density_ratio)
@@ -118,7 +123,7 @@ def flags(setup):
 def params(setup):
     """Parameter-file tags of the tank."""
     geom = tank_geometry(setup.N, setup.hdx, setup.kernel)[2]
-    rho, mu = phase_constants(getattr(setup, "density_ratio", DENSITY_RATIO))
+    rho, mu = phase_constants(setup_density_ratio(setup))
     return {
         "TimeBegin": 0.0,
         "TimeMax": setup.tmax,
@@ -141,12 +146,12 @@ def params(setup):
 
 def make_ic(setup):
     """The tank of make()."""
-    return make(setup.N, setup.dims, setup.hdx, setup.kernel, getattr(setup, "density_ratio", DENSITY_RATIO))
+    return make(setup.N, setup.dims, setup.hdx, setup.kernel, setup_density_ratio(setup))
 
 
 def analyse(outdir, setup):
     """pressure_profile_error (all, liquid, gas) and the largest speed of each phase."""
-    return measure(outdir, getattr(setup, "density_ratio", DENSITY_RATIO))
+    return measure(outdir, setup_density_ratio(setup))
 
 
 # ---------------------------------------------------------------- analysis
