@@ -32,6 +32,12 @@ VISCOSITY                       # Newtonian viscosity, PhaseDynamicViscosity per
                                 # sees p - p0, the uniform p0 only moves the particles (no lattice
                                 # elasticity); the oscillating drop uses it. Unstable on the KH jet.
 
+# ---- time integration ----
+#INDIVIDUAL_TIMESTEPS           # power-of-two time bins: each particle steps as its own criterion allows
+                                # (=K: at most 2^K sub-steps per bin cycle; 4 for the bare flag); fluxes
+                                # exchanged in pairs, momentum conserved to round-off; docs/timebins.md.
+                                # Off by default: 1.1x on the MFM KH jet, none for SPH (measured there)
+
 # ---- parallelism ----
 #OPENMP                        # threads inside each MPI rank (set OMP_NUM_THREADS)
 

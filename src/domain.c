@@ -448,6 +448,44 @@ PARALLEL_FOR
     P->n_ghost = nrecv;
 }
 
+void domain_refresh_ghost_field(struct domain *D, struct particles *P, void *array, size_t elem)
+{
+    char *const a = array;
+    const size_t nrem = D->nsend - D->nself;
+    char *send = xrealloc(NULL, nrem * elem + 1);
+    for (size_t s = 0; s < D->nsend; s++)
+        if (!is_self_record(D, s))
+            memcpy(send + (s < D->self_send ? s : s - D->nself) * elem, a + D->send_idx[s] * elem, elem);
+    int *scount = xrealloc(NULL, 4 * sizeof(int) * (size_t)D->nranks), *rcount = scount + D->nranks,
+        *sdispl = rcount + D->nranks, *rdispl = sdispl + D->nranks;
+    size_t nrecv = 0, nsent = 0;
+    for (int r = 0; r < D->nranks; r++) { /* the counts of the last ghost exchange, in bytes */
+        scount[r] = D->send_count[r] * (int)elem;
+        rcount[r] = D->recv_count[r] * (int)elem;
+        sdispl[r] = (int)(nsent * elem);
+        rdispl[r] = (int)(nrecv * elem);
+        nsent += (size_t)D->send_count[r];
+        nrecv += (size_t)D->recv_count[r];
+    }
+    char *recv = xrealloc(NULL, nrecv * elem + 1);
+    MPI_Alltoallv(send, scount, sdispl, MPI_BYTE, recv, rcount, rdispl, MPI_BYTE, D->comm);
+    if (nrecv + D->nself != P->n_ghost) {
+        fprintf(stderr, "domain: ghost field refresh received %zu values for %zu ghosts\n", nrecv + D->nself,
+                P->n_ghost);
+        MPI_Abort(D->comm, 1);
+    }
+    for (size_t k = 0; k < P->n_ghost; k++) { /* as fill_ghost places the records */
+        const size_t src = D->ghost_order[k], slot = P->n_local + k;
+        if (src >= D->self_recv && src - D->self_recv < D->nself)
+            memcpy(a + slot * elem, a + D->send_idx[D->self_send + (src - D->self_recv)] * elem, elem);
+        else
+            memcpy(a + slot * elem, recv + (src < D->self_recv ? src : src - D->nself) * elem, elem);
+    }
+    free(send);
+    free(recv);
+    free(scount);
+}
+
 void domain_refresh_ghosts(struct domain *D, struct particles *P)
 {
     pack_ghosts(D, P);

@@ -79,6 +79,10 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width);
 /* Copy the current fields of every ghost's original into the ghost again. */
 void domain_refresh_ghosts(struct domain *D, struct particles *P);
 
+/* The ghosts' values of one field (array: P's array of it, elem bytes per particle) from their
+ * owners, over the last ghost exchange's pattern (collective). */
+void domain_refresh_ghost_field(struct domain *D, struct particles *P, void *array, size_t elem);
+
 /* Bounds of this rank's region. */
 void domain_region(const struct domain *D, double lo[3], double hi[3]);
 

@@ -90,8 +90,11 @@ static void restart_state_of(const struct sim *S, struct restart_state *rs)
     double cpu, rss;
     resource_totals(S, &cpu, &rss);
     *rs = (struct restart_state){S->step, S->t, S->next_out, S->snap, S->width, S->L.cpu_before + cpu,
-                                 S->L.wall_before + MPI_Wtime() - S->L.wall_start, {0}};
+                                 S->L.wall_before + MPI_Wtime() - S->L.wall_start, {0}, S->updates, 0};
     memcpy(rs->phase_seconds, S->L.t_total, sizeof rs->phase_seconds);
+#ifdef INDIVIDUAL_TIMESTEPS
+    rs->bins_depth = S->tb_kcap;
+#endif
 }
 
 static int write_restart(struct sim *S)
@@ -140,8 +143,11 @@ static int run(struct sim *S, int *interrupted)
     double dt = 0.0;
     while (S->t < t_end - eps) {
         const double wall0 = MPI_Wtime();
-        const double dt_phys = sim_global_timestep(S);
         const double t_stop = fmin(S->next_out, t_end);
+#ifdef INDIVIDUAL_TIMESTEPS
+        if ((status = sim_cycle(S, t_stop, &dt))) return status;
+#else
+        const double dt_phys = sim_global_timestep(S);
         dt = fmin(dt_phys, t_stop - S->t);
         /* a step that cannot advance the run stops it, whatever MinSizeTimestep is */
         struct run_failure F = {.kind = FAILURE_TIMESTEP_FLOOR, .has_value = 1, .value = dt_phys};
@@ -149,6 +155,7 @@ static int run(struct sim *S, int *interrupted)
                                 sizeof F.message))
             return sim_fail_run(S, S->rank == 0, &F);
         if ((status = sim_step(S, dt, t_stop))) return status;
+#endif
         sim_conserved_sums(S, &c);
         /* a snapshot at every output time TimeBegin + k TimeBetSnapshot, and one at TimeMax */
         if (S->t >= S->next_out - eps || S->t >= t_end - eps) {
@@ -246,6 +253,9 @@ static void sim_free(struct sim *S)
     particles_free(&S->P);
     free(S->H_inv);
     sim_free_neighbour_scratch(S);
+#ifdef INDIVIDUAL_TIMESTEPS
+    sim_timebins_free(S);
+#endif
     for (int m = 0; m < MODULE_COUNT; m++) {
         if (S->mparams[m] && modules[m]->release) modules[m]->release(S->mparams[m]);
         free(S->mparams[m]);
@@ -310,14 +320,20 @@ int driver_run(const char *paramfile, int flags, MPI_Comm comm)
     S->L.wall_particles = (long long)cnt_all[3];
     const char *word = status ? "failed (see the run's stderr)" : interrupted ? "interrupted (restart written)" : "ok";
     if (status && S->failure.kind == FAILURE_NONE) record_failure(S, FAILURE_ERROR, word);
-    log_summary(&S->L, S->rp.OutputDir, word, &S->failure, S->step, S->ntot, S->nranks, S->ntot * (long long)S->step,
-                cpu, rss);
+    log_summary(&S->L, S->rp.OutputDir, word, &S->failure, S->step, S->ntot, S->nranks, S->updates, cpu,
+                rss);
     log_close(&S->L);
     outdir_close(S->rp.OutputDir, S->comm);
     if (S->rank == 0 && status == 0 && !interrupted) {
         const double whole = S->L.cpu_before + cpu; /* over the resumed parts too */
-        printf("done: %ld steps, %lld particle updates, %.2f CPU s, %.3g updates per CPU second\n", S->step,
-               S->ntot * (long long)S->step, whole, whole > 0 ? S->ntot * (double)S->step / whole : 0.0);
+        const long long updates = S->updates;
+        printf("done: %ld steps, %lld particle updates, %.2f CPU s, %.3g updates per CPU second\n", S->step, updates,
+               whole, whole > 0 ? (double)updates / whole : 0.0);
+#ifdef INDIVIDUAL_TIMESTEPS
+        printf("individual time steps: %ld cycles, %ld rolled back, %.3g of the particle updates of one global "
+               "step per sub-step\n", S->tb_cycles, S->tb_rollbacks,
+               S->step > 0 ? (double)updates / ((double)S->ntot * (double)S->step) : 0.0);
+#endif
     }
     sim_free(S);
     int broken = io_library_broken(), any_broken = 0;

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "common.h"
 #include "gravity.h"
@@ -16,6 +17,7 @@
 #include "pair_batch.h"
 #include "sim.h"
 #include "surface_tension/surface_tension.h"
+#include "timebins.h"
 #include "walls.h"
 
 /* 1/H of every local and ghost slot, for the pair loops (a division per particle, not per pair),
@@ -78,7 +80,47 @@ void sim_free_neighbour_scratch(struct sim *S)
 
 /* The loops of a step; LOOP_WALL: the wall particles' state from the fluid (BOX_BND_PARTICLES,
  * src/walls.h). */
-enum loop_kind { LOOP_DENSITY, LOOP_WALL, LOOP_GRADIENT, LOOP_FORCE };
+enum loop_kind { LOOP_DENSITY, LOOP_WALL, LOOP_GRADIENT, LOOP_FORCE, LOOP_LIMIT, LOOP_CROSS };
+
+#ifdef INDIVIDUAL_TIMESTEPS
+/* The limiter's passes on pair (i, j): LOOP_LIMIT moves each to at most one bin slower than the
+ * other's bin at the start of the sweep (in P->need: a sweep's outcome does not depend on the order
+ * of its pairs); LOOP_CROSS marks both (need = 1) where their bins differ. */
+static inline __attribute__((always_inline)) void limit_pair(struct sim *S, int kind, size_t i, size_t j, int both)
+{
+    struct particles *P = &S->P;
+    unsigned char *r = P->need;
+    if (kind == LOOP_CROSS) {
+        if (P->bin[i] != P->bin[j]) {
+            r[i] = 1;
+            if (both) r[j] = 1;
+        }
+        return;
+    }
+    int moved = 0;
+    if (P->bin[i] > r[j] + 1) P->bin[i] = r[j] + 1, moved = 1;
+    if (both && P->bin[j] > r[i] + 1) P->bin[j] = r[i] + 1, moved = 1;
+    if (moved) {
+#ifdef OPENMP
+#pragma omp atomic write
+#endif
+        S->tb_changed = 1;
+    }
+}
+
+/* A pair of the force loop two or more bins apart breaks the cycle's bookkeeping (its slower member
+ * would take the impulse over the wrong step): noted, and the cycle is rolled back. */
+static inline __attribute__((always_inline)) void check_bins_pair(struct sim *S, size_t i, size_t j)
+{
+    const int d = S->P.bin[i] - S->P.bin[j];
+    if (d > 1 || d < -1) {
+#ifdef OPENMP
+#pragma omp atomic write
+#endif
+        S->tb_violation = 1;
+    }
+}
+#endif
 
 /* The force of a pair with a wall particle in it (BOX_BND_PARTICLES): a wall face, the fluid's
  * curvature seeing the mirrored colour; two walls do not interact. Returns 1 where the pair had
@@ -106,6 +148,13 @@ static inline __attribute__((always_inline)) void pair_interact(void *ctx, int k
 {
     struct sim *S = ctx;
     struct particles *P = &S->P;
+#ifdef INDIVIDUAL_TIMESTEPS
+    if (kind == LOOP_LIMIT || kind == LOOP_CROSS) {
+        limit_pair(S, kind, i, j, both);
+        return;
+    }
+    if (kind == LOOP_FORCE) check_bins_pair(S, i, j);
+#endif
     /* without the method's gradients the loop is surface tension's, and most of its pairs (those
      * within one phase) add nothing: skipped before their geometry is computed */
     if (kind == LOOP_GRADIENT && !HYDRO_HAS_GRADIENT_LOOP && !surften_gradient_pair_has_terms(P, i, j)) return;
@@ -151,6 +200,9 @@ static inline __attribute__((always_inline)) void batch_apply(struct sim *S, con
                                                               int both)
 {
     struct pair_geom g;
+#ifdef INDIVIDUAL_TIMESTEPS
+    check_bins_pair(S, f->i[m], f->j[m]);
+#endif
     pair_batch_get(f, m, &g);
     hydro_force_apply(&S->P, &S->rp, f, m, &g, both);
     surften_force_pair(&S->P, &S->rp, S->st, f->i[m], f->j[m], &g, both);
@@ -229,7 +281,11 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
         sim_reserve_pair_bits(S);
         sim_fill_coords(S);
     }
-    const struct neighbour_loop L = {&S->G, &S->P, S, S->bits, S->coords};
+    struct neighbour_loop L = {&S->G, &S->P, S, S->bits, S->coords, NULL, NULL};
+#ifdef INDIVIDUAL_TIMESTEPS
+    L.live = kind == LOOP_GRADIENT ? S->live_gradient : kind == LOOP_FORCE ? S->live_force : NULL;
+    if (kind == LOOP_FORCE && S->tb_cross) L.cross = S->P.bin;
+#endif
     /* the density pass tests the candidates and records the outcomes; the loops after it in
      * the same force computation (same cells, positions and H) replay them */
     switch (kind) {
@@ -247,6 +303,8 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
         else
             NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_FORCE, NEIGHBOUR_REPLAY);
         break;
+    case LOOP_LIMIT: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_LIMIT, NEIGHBOUR_REPLAY); break;
+    case LOOP_CROSS: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_CROSS, NEIGHBOUR_REPLAY); break;
     }
 }
 
@@ -301,7 +359,13 @@ static void gradients(struct sim *S)
     struct particles *P = &S->P;
     const double t0 = MPI_Wtime();
     sim_run_hook(S, HOOK_INIT_GRADIENT);
+#ifdef INDIVIDUAL_TIMESTEPS
+    S->live_gradient = S->tb_partial ? P->need : NULL; /* the gradients the active particles' fluxes read */
+#endif
     sim_neighbour_loop(S, LOOP_GRADIENT);
+#ifdef INDIVIDUAL_TIMESTEPS
+    S->live_gradient = NULL;
+#endif
     sim_run_hook(S, HOOK_END_GRADIENT);
     timer_add(S, T_GRADIENT, t0);
     const double tg = MPI_Wtime();
@@ -332,15 +396,102 @@ PARALLEL_FOR
 #endif
 }
 
-/* Force loop: accelerations of every local particle. */
+#ifdef INDIVIDUAL_TIMESTEPS
+/* Room for the accelerations of the n local particles in S->acc_keep. */
+static void reserve_acc_keep(struct sim *S, size_t n)
+{
+    if (S->acc_keep_cap >= n) return;
+    free(S->acc_keep);
+    S->acc_keep_cap = n + n / 4 + 16;
+    S->acc_keep = malloc(S->acc_keep_cap * sizeof *S->acc_keep);
+    if (!S->acc_keep) {
+        fprintf(stderr, "error: out of memory for the accelerations of %zu particles\n", n);
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+}
+#endif
+
+/* Force loop: accelerations of every local particle. With INDIVIDUAL_TIMESTEPS the shares of
+ * pairs with a faster neighbour go to acc_fast (zeroed here), and in a partial computation only
+ * the pairs with an active member run: an inactive particle keeps the acc of its step. */
 static void forces(struct sim *S)
 {
     const double t0 = MPI_Wtime();
+#ifdef INDIVIDUAL_TIMESTEPS
+    struct particles *P = &S->P;
+    const size_t n = P->n_local;
+    if (S->tb_partial) reserve_acc_keep(S, n);
+PARALLEL_FOR
+    for (size_t i = 0; i < n; i++) {
+        for (int k = 0; k < 3; k++) {
+            if (S->tb_partial) S->acc_keep[i][k] = P->acc[i][k];
+            if (!S->tb_partial || P->need[i]) P->acc_fast[i][k] = 0.0; /* the others keep their faster
+                                                                         neighbours' last sub-step's */
+        }
+    }
+    S->live_force = S->tb_partial ? P->active : NULL;
+#endif
     sim_run_hook(S, HOOK_INIT_FORCE);
     sim_neighbour_loop(S, LOOP_FORCE);
     sim_run_hook(S, HOOK_END_FORCE);
+#ifdef INDIVIDUAL_TIMESTEPS
+    S->live_force = NULL;
+    if (S->tb_partial) {
+PARALLEL_FOR
+        for (size_t i = 0; i < n; i++)
+            if (!P->active[i])
+                for (int k = 0; k < 3; k++) P->acc[i][k] = S->acc_keep[i][k];
+    }
+#endif
     timer_add(S, T_FORCE, t0);
 }
+
+#ifdef INDIVIDUAL_TIMESTEPS
+void sim_timebins_limit(struct sim *S)
+{
+    const double t0 = MPI_Wtime();
+    struct particles *P = &S->P;
+    const size_t n = P->n_local + P->n_ghost;
+    for (int changed = 1; changed;) { /* sweeps until no particle moves on any rank */
+        domain_refresh_ghost_field(&S->D, P, P->bin, sizeof *P->bin);
+        for (size_t i = 0; i < n; i++) P->need[i] = (unsigned char)P->bin[i];
+        S->tb_changed = 0;
+        sim_neighbour_loop(S, LOOP_LIMIT);
+        MPI_Allreduce(&S->tb_changed, &changed, 1, MPI_INT, MPI_MAX, S->comm);
+    }
+    memset(P->need, 0, n); /* the ghosts' bins are their owners' (the last sweep moved none) */
+    sim_neighbour_loop(S, LOOP_CROSS);
+    timer_add(S, T_TIMESTEP, t0);
+}
+
+void sim_timebins_reclassify(struct sim *S)
+{
+    const double t0 = MPI_Wtime();
+    struct particles *P = &S->P;
+    const size_t n = P->n_local;
+    reserve_acc_keep(S, n);
+    /* the total of every pair's share (the last computation's split by the bins it had) */
+PARALLEL_FOR
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++) {
+            S->acc_keep[i][k] = P->acc[i][k] + P->acc_fast[i][k];
+            P->acc_fast[i][k] = 0.0;
+        }
+    /* the pairs of two bins (of the particles the limiter marked as having such a pair): their
+     * shares are routed again by the current bins, and acc is what is left of the total */
+    sim_run_hook(S, HOOK_INIT_FORCE); /* the methods' per-loop set-up (MFM's face tables: a resumed run has
+                                         had no force loop yet) */
+    S->live_force = P->need;
+    S->tb_cross = 1;
+    sim_neighbour_loop(S, LOOP_FORCE);
+    S->tb_cross = 0;
+    S->live_force = NULL;
+PARALLEL_FOR
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++) P->acc[i][k] = S->acc_keep[i][k] - P->acc_fast[i][k];
+    timer_add(S, T_FORCE, t0);
+}
+#endif
 
 /* The quantities a step computes, in the order it computes them. */
 static const char *const STEP_QUANTITY[] = {"position", "smoothing length", "density", "pressure", "acceleration",
@@ -405,6 +556,18 @@ static int check_finite(struct sim *S)
     }
     return sim_fail_run(S, mine, &F);
 }
+
+#ifdef INDIVIDUAL_TIMESTEPS
+void sim_neighbour_state(struct sim *S)
+{
+    sim_prepare_neighbours(S);
+    sim_density(S);
+    double tg = MPI_Wtime();
+    domain_refresh_ghosts(&S->D, &S->P);
+    timer_add(S, T_GHOSTS, tg);
+    gradients(S);
+}
+#endif
 
 /* Density, gradients and forces at the current positions; 0 or the exit status of a failure. */
 int sim_compute_forces(struct sim *S)

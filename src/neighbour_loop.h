@@ -212,6 +212,10 @@ struct neighbour_loop {
     void *ctx;                        /* handed to every pair call */
     struct pair_bits *bits;           /* neighbour_loop_units(G) of them, for NEIGHBOUR_RECORD and _REPLAY */
     const struct neighbour_coords *C; /* P's positions and H by component, for NEIGHBOUR_RECORD */
+    const unsigned char *live;        /* INDIVIDUAL_TIMESTEPS: a recording or replay visits only the pairs
+                                         with live[i] or live[j] set (every slot's), all of them for NULL */
+    const int *cross;                 /* INDIVIDUAL_TIMESTEPS: where not NULL, only the pairs with
+                                         cross[i] != cross[j] (the time bins, every slot's) */
 };
 
 /* Units of the loop (each with its own pair_bits): with OPENMP the tiles of 2 x 2 cells over the
@@ -292,6 +296,26 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
                 taken = pair_bits_take(w, pos, n);
                 pos += n;
             }
+#ifdef INDIVIDUAL_TIMESTEPS
+            const unsigned char *const live = L->live;
+            if (live && !live[i]) { /* only the candidates that are live themselves */
+                uint64_t keep = 0;
+                for (uint64_t m = taken; m; m &= m - 1) {
+                    const unsigned k = (unsigned)__builtin_ctzll(m);
+                    keep |= (uint64_t)live[c0 + k] << k;
+                }
+                taken &= keep;
+            }
+            if (L->cross) { /* only the pairs of two bins */
+                const int bi = L->cross[i];
+                uint64_t keep = 0;
+                for (uint64_t m = taken; m; m &= m - 1) {
+                    const unsigned k = (unsigned)__builtin_ctzll(m);
+                    keep |= (uint64_t)(L->cross[c0 + k] != bi) << k;
+                }
+                taken &= keep;
+            }
+#endif
             for (uint64_t m = taken; m; m &= m - 1) {
                 const size_t j = c0 + (size_t)__builtin_ctzll(m);
                 const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};

@@ -38,6 +38,12 @@ void particles_init(struct particles *P, size_t hydro_size, size_t surften_size)
     add_field(P, (void **)&P->wall_normal, sizeof *P->wall_normal);
     add_field(P, (void **)&P->wall_gap, sizeof *P->wall_gap);
 #endif
+#ifdef INDIVIDUAL_TIMESTEPS
+    add_field(P, (void **)&P->bin, sizeof *P->bin);
+    add_field(P, (void **)&P->active, sizeof *P->active);
+    add_field(P, (void **)&P->need, sizeof *P->need);
+    add_field(P, (void **)&P->acc_fast, sizeof *P->acc_fast);
+#endif
     add_field(P, &P->hydro, hydro_size);
     add_field(P, &P->surften, surften_size);
 }

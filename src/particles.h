@@ -50,6 +50,12 @@ struct particles {
                               INFINITY where there is none (no wall in its support, SPH, free slip) and for
                               the walls; it shortens the viscous step limit (src/timestep.h) */
 #endif
+#ifdef INDIVIDUAL_TIMESTEPS
+    int *bin;              /* time bin k: the particle steps base 2^k (src/timebins.h) */
+    unsigned char *active; /* 1 when the particle's step ends at the current sub-step */
+    unsigned char *need;   /* 1 when the particle or a neighbour is active (its gradients are needed) */
+    double (*acc_fast)[3]; /* acceleration from neighbours in a faster bin, this sub-step [length/time^2] */
+#endif
     void *hydro;           /* the method's per-particle block (struct hydro_part) */
     void *surften;         /* the surface-tension block (struct surften_part), or NULL */
 

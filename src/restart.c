@@ -201,6 +201,8 @@ static const char *check_state(const struct restart_state *s, const struct run_p
         return "the run's cost so far is negative or not finite";
     for (int p = 0; p < T_NPHASES; p++)
         if (!(s->phase_seconds[p] >= 0.0) || !isfinite(s->phase_seconds[p])) return "a phase time is bad";
+    if (s->updates < 0) return "the particle-update count is negative";
+    if (s->bins_depth < 0 || s->bins_depth > 16) return "the time-bin depth is out of range";
     return NULL;
 }
 

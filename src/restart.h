@@ -33,6 +33,8 @@ struct restart_state {
     double cpu_seconds;                    /* CPU seconds of all ranks */
     double wall_seconds;                   /* wall seconds */
     double phase_seconds[T_NPHASES];       /* rank 0's wall seconds per loop */
+    long long updates;                     /* particle updates so far (all ranks) */
+    int bins_depth;                        /* INDIVIDUAL_TIMESTEPS: the deepest bin the next cycle may use (else 0) */
 };
 
 /* One parameter that a resumed run must keep: its tag and its value as text. */

@@ -153,6 +153,10 @@ static int resume_setup(struct sim *S, int periodic)
     S->L.cpu_before = rs.cpu_seconds;
     S->L.wall_before = rs.wall_seconds;
     S->L.step_start = rs.step;
+    S->updates = rs.updates;
+#ifdef INDIVIDUAL_TIMESTEPS
+    S->tb_kcap = rs.bins_depth;
+#endif
     S->L.t_start = rs.t;
     memcpy(S->L.t_total, rs.phase_seconds, sizeof S->L.t_total);
     S->last_restart = MPI_Wtime();

@@ -59,6 +59,20 @@ struct sim {
     struct pair_bits *bits;     /* the density pass's candidate outcomes, one per loop unit (src/forces.c) */
     int nbits;                  /* entries of bits */
     struct neighbour_coords *coords; /* positions and H by component for the density pass's test (src/forces.c) */
+    long long updates;          /* particle force computations done by this process (all ranks) */
+#ifdef INDIVIDUAL_TIMESTEPS
+    int tb_partial;             /* 1 while a force computation serves only the active particles (src/timebins.c) */
+    int tb_violation;           /* set by a density pass that met an active pair two or more bins apart */
+    int tb_changed;             /* set by a limiter sweep that moved a particle to a faster bin */
+    int tb_cross;               /* 1 while the force loop visits only the pairs of two bins */
+    const unsigned char *live_gradient, *live_force; /* the loops' pair filters (NULL: every pair) */
+    double (*acc_keep)[3];      /* the inactive particles' accelerations over a force loop */
+    size_t acc_keep_cap;        /* slots of acc_keep */
+    char *tb_save;              /* the local particles at the start of the cycle, packed, for a roll-back */
+    size_t tb_save_cap;         /* bytes of tb_save */
+    int tb_kcap;                /* deepest bin the next cycle may use */
+    long tb_cycles, tb_rollbacks; /* cycles done, and cycles rolled back */
+#endif
 };
 
 /* Add the wall seconds since t0 to phase p of the step. */
@@ -99,8 +113,31 @@ void sim_density_pass(struct sim *S);
 /* src/forces.c: density, gradients and forces at the current positions; 0 or exit status 3. */
 int sim_compute_forces(struct sim *S);
 
+#ifdef INDIVIDUAL_TIMESTEPS
+/* src/forces.c: the neighbour limiter over the last density pass's pairs, swept until no particle
+ * moves on any rank: no particle more than one bin slower than a neighbour; then P->need marks the
+ * particles with a neighbour in another bin (the ghosts' bins are their owners'). Collective. */
+void sim_timebins_limit(struct sim *S);
+/* src/forces.c: split the accelerations of the last force computation (all particles active) by
+ * the current bins: the shares of pairs with a faster neighbour go from acc to acc_fast. */
+void sim_timebins_reclassify(struct sim *S);
+/* src/forces.c: the cells, ghosts, density and gradients at the current positions, without the
+ * force loop (the state a restart carries, and the pairs the limiter needs). */
+void sim_neighbour_state(struct sim *S);
+/* src/timebins.c: one cycle of individual steps from S->t (every particle synchronised), ending at
+ * t_stop at the latest, its length in *length; 0 or the exit status of a failure. */
+int sim_cycle(struct sim *S, double t_stop, double *length);
+/* src/timebins.c: free the cycle's buffers. */
+void sim_timebins_free(struct sim *S);
+#endif
+
+/* src/step.c: the largest step particle i allows (the engine's limits, every module's, MaxSizeTimestep). */
+double sim_particle_step(const struct sim *S, size_t i);
 /* src/step.c: global time step, the smallest limit of all particles [time] (collective). */
 double sim_global_timestep(struct sim *S);
+/* src/step.c: periodic wrap, re-balance where needed, and migration of the particles that left
+ * this rank's domain. */
+void sim_update_domains(struct sim *S);
 /* src/step.c: advance one step of size dt, ending at t_stop when dt reaches it; 0 or exit status 3. */
 int sim_step(struct sim *S, double dt, double t_stop);
 /* src/step.c: global sums for conservation.txt (collective). */

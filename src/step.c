@@ -13,6 +13,14 @@
 /* Re-balance the domains when the largest rank holds this much more than the mean. */
 #define REBALANCE_THRESHOLD 1.10
 
+double sim_particle_step(const struct sim *S, size_t i)
+{
+    double dt = fmin(S->rp.MaxSizeTimestep, timestep_particle(&S->P, &S->rp, i));
+    for (int m = 0; m < MODULE_COUNT; m++)
+        if (modules[m]->timestep) dt = fmin(dt, modules[m]->timestep(&S->P, &S->rp, S->mparams[m], i));
+    return dt;
+}
+
 /* Global time step: the smallest limit of all particles. */
 double sim_global_timestep(struct sim *S)
 {
@@ -23,9 +31,7 @@ double sim_global_timestep(struct sim *S)
 #endif
     for (size_t i = 0; i < S->P.n_local; i++) {
         if (walls_is_wall(&S->P, i)) continue; /* walls move as prescribed */
-        dt = fmin(dt, timestep_particle(&S->P, &S->rp, i));
-        for (int m = 0; m < MODULE_COUNT; m++)
-            if (modules[m]->timestep) dt = fmin(dt, modules[m]->timestep(&S->P, &S->rp, S->mparams[m], i));
+        dt = fmin(dt, sim_particle_step(S, i));
     }
     MPI_Allreduce(&dt, &dtg, 1, MPI_DOUBLE, MPI_MIN, S->comm);
     timer_add(S, T_TIMESTEP, t0);
@@ -81,6 +87,15 @@ void sim_conserved_sums(const struct sim *S, struct conserved *c)
     for (int k = 0; k < 3; k++) c->wall_force[k] = glob[6 + k];
 }
 
+void sim_update_domains(struct sim *S)
+{
+    const double t0 = MPI_Wtime();
+    domain_wrap(&S->D, &S->P);
+    if (domain_imbalance(&S->D, &S->P) > REBALANCE_THRESHOLD) domain_decompose(&S->D, &S->P);
+    domain_migrate(&S->D, &S->P);
+    timer_add(S, T_DOMAIN, t0);
+}
+
 /* Advance one step of size dt; 0 or the exit status of a failure. */
 int sim_step(struct sim *S, double dt, double t_stop)
 {
@@ -90,11 +105,8 @@ int sim_step(struct sim *S, double dt, double t_stop)
     timer_add(S, T_INTEGRATE, t0);
     S->t = (dt == t_stop - S->t) ? t_stop : S->t + dt;
     S->step++;
-    t0 = MPI_Wtime();
-    domain_wrap(&S->D, &S->P);
-    if (domain_imbalance(&S->D, &S->P) > REBALANCE_THRESHOLD) domain_decompose(&S->D, &S->P);
-    domain_migrate(&S->D, &S->P);
-    timer_add(S, T_DOMAIN, t0);
+    sim_update_domains(S);
+    S->updates += S->ntot;
     const int status = sim_compute_forces(S);
     if (status) return status;
     t0 = MPI_Wtime();

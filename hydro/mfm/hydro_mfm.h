@@ -68,6 +68,7 @@
 #include "pair_batch.h"
 #include "particles.h"
 #include "runparams.h"
+#include "timebins.h"
 
 #define HYDRO_NAME "MFM (Meshless Finite Mass, Hopkins 2015; HLLC for the Tait EOS)"
 #define HYDRO_HAS_GRADIENT_LOOP 1
@@ -467,9 +468,12 @@ static inline __attribute__((always_inline)) void hydro_force_pair(struct partic
     const struct hydro_part *hp = P->hydro;
     double F[DIM];
     if (!mfm_pair_force(P, rp, i, j, g, F)) return;
-    for (int k = 0; k < DIM; k++) P->acc[i][k] += F[k] * hp[i].m_inv;
-    if (both)
-        for (int k = 0; k < DIM; k++) P->acc[j][k] -= F[k] * hp[j].m_inv;
+    double *const ai = pair_acc(P, i, j);
+    for (int k = 0; k < DIM; k++) ai[k] += F[k] * hp[i].m_inv;
+    if (both) {
+        double *const aj = pair_acc(P, j, i);
+        for (int k = 0; k < DIM; k++) aj[k] -= F[k] * hp[j].m_inv;
+    }
 }
 
 /* The force of every pair of batch b (mfm_batch.c): F on i in b->term[0..DIM-1] and in
@@ -495,9 +499,12 @@ static inline __attribute__((always_inline)) void hydro_force_apply(struct parti
     } else {
         for (int c = 0; c < DIM; c++) F[c] = b->term[c][k];
     }
-    for (int c = 0; c < DIM; c++) P->acc[i][c] += F[c] * hp[i].m_inv;
-    if (both)
-        for (int c = 0; c < DIM; c++) P->acc[j][c] -= F[c] * hp[j].m_inv;
+    double *const ai = pair_acc(P, i, j);
+    for (int c = 0; c < DIM; c++) ai[c] += F[c] * hp[i].m_inv;
+    if (both) {
+        double *const aj = pair_acc(P, j, i);
+        for (int c = 0; c < DIM; c++) aj[c] -= F[c] * hp[j].m_inv;
+    }
 }
 
 static inline void hydro_end_force(struct particles *P, const struct run_params *rp, size_t i)

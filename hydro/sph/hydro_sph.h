@@ -40,6 +40,7 @@
 #include "pair_batch.h"
 #include "particles.h"
 #include "runparams.h"
+#include "timebins.h"
 
 #if defined(SPH_TRANSPORT_VELOCITY)
 #define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17, Adami et al. 2013 transport velocity)"
@@ -217,10 +218,12 @@ static inline __attribute__((always_inline)) void sph_pair_add(struct particles 
 #else
     (void)rp;
 #endif
-    for (int k = 0; k < DIM; k++) P->acc[i][k] += t->ai * g->dx[k];
+    double *const ai = pair_acc(P, i, j);
+    for (int k = 0; k < DIM; k++) ai[k] += t->ai * g->dx[k];
     hp[i].div_v -= Vj * t->udotr * t->gbar;
     if (both) {
-        for (int k = 0; k < DIM; k++) P->acc[j][k] -= t->aj * g->dx[k];
+        double *const aj = pair_acc(P, j, i);
+        for (int k = 0; k < DIM; k++) aj[k] -= t->aj * g->dx[k];
         hp[j].div_v -= Vi * t->udotr * t->gbar;
     }
 }

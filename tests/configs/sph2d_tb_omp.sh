@@ -1,0 +1,8 @@
+# test configuration sph2d_tb_omp: individual time steps with threads
+HYDRO_SPH
+BOX_SPATIAL_DIMENSION=2
+BOX_PERIODIC
+KERNEL_FUNCTION=7
+VISCOSITY
+OPENMP
+INDIVIDUAL_TIMESTEPS
