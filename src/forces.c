@@ -80,26 +80,23 @@ void sim_free_neighbour_scratch(struct sim *S)
 
 /* The loops of a step; LOOP_WALL: the wall particles' state from the fluid (BOX_BND_PARTICLES,
  * src/walls.h). */
-enum loop_kind { LOOP_DENSITY, LOOP_WALL, LOOP_GRADIENT, LOOP_FORCE, LOOP_LIMIT, LOOP_CROSS };
+enum loop_kind { LOOP_DENSITY, LOOP_WALL, LOOP_GRADIENT, LOOP_FORCE, LOOP_LIMIT };
 
 #ifdef INDIVIDUAL_TIMESTEPS
-/* The limiter's passes on pair (i, j): LOOP_LIMIT moves each to at most one bin slower than the
- * other's bin at the start of the sweep (in P->need: a sweep's outcome does not depend on the order
- * of its pairs); LOOP_CROSS marks both (need = 1) where their bins differ. */
-static inline __attribute__((always_inline)) void limit_pair(struct sim *S, int kind, size_t i, size_t j, int both)
+/* The limiter on pair (i, j): each moves to at most one bin slower than the other (bins only fall,
+ * and repeated sweeps reach k_i = min over j of k_j + hops(i, j) whatever the order of the pairs, so
+ * at any thread count), and both are marked (P->need = 1) where their bins then differ: the marks of
+ * a sweep that moved nobody are those of the final bins. */
+static inline __attribute__((always_inline)) void limit_pair(struct sim *S, size_t i, size_t j, int both)
 {
     struct particles *P = &S->P;
-    unsigned char *r = P->need;
-    if (kind == LOOP_CROSS) {
-        if (P->bin[i] != P->bin[j]) {
-            r[i] = 1;
-            if (both) r[j] = 1;
-        }
-        return;
-    }
     int moved = 0;
-    if (P->bin[i] > r[j] + 1) P->bin[i] = r[j] + 1, moved = 1;
-    if (both && P->bin[j] > r[i] + 1) P->bin[j] = r[i] + 1, moved = 1;
+    if (P->bin[i] > P->bin[j] + 1) P->bin[i] = P->bin[j] + 1, moved = 1;
+    if (both && P->bin[j] > P->bin[i] + 1) P->bin[j] = P->bin[i] + 1, moved = 1;
+    if (P->bin[i] != P->bin[j]) {
+        P->need[i] = 1;
+        if (both) P->need[j] = 1;
+    }
     if (moved) {
 #ifdef OPENMP
 #pragma omp atomic write
@@ -149,8 +146,8 @@ static inline __attribute__((always_inline)) void pair_interact(void *ctx, int k
     struct sim *S = ctx;
     struct particles *P = &S->P;
 #ifdef INDIVIDUAL_TIMESTEPS
-    if (kind == LOOP_LIMIT || kind == LOOP_CROSS) {
-        limit_pair(S, kind, i, j, both);
+    if (kind == LOOP_LIMIT) {
+        limit_pair(S, i, j, both);
         return;
     }
     if (kind == LOOP_FORCE) check_bins_pair(S, i, j);
@@ -281,10 +278,24 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
         sim_reserve_pair_bits(S);
         sim_fill_coords(S);
     }
-    struct neighbour_loop L = {&S->G, &S->P, S, S->bits, S->coords, NULL, NULL};
+    struct neighbour_loop L = {&S->G, &S->P, S, S->bits, S->coords, NULL, NULL, NULL};
 #ifdef INDIVIDUAL_TIMESTEPS
     L.live = kind == LOOP_GRADIENT ? S->live_gradient : kind == LOOP_FORCE ? S->live_force : NULL;
     if (kind == LOOP_FORCE && S->tb_cross) L.cross = S->P.bin;
+    if (L.live) { /* which cells have a live particle, so that the replay skips the pairs of those without */
+        const size_t ncell = (size_t)S->G.n[0] * S->G.n[1] * S->G.n[2];
+        if (S->cell_live_cap < ncell) {
+            free(S->cell_live);
+            S->cell_live_cap = ncell + ncell / 4 + 16;
+            S->cell_live = malloc(S->cell_live_cap);
+            if (!S->cell_live) {
+                fprintf(stderr, "error: out of memory for the live flags of %zu cells\n", ncell);
+                MPI_Abort(MPI_COMM_WORLD, 1);
+            }
+        }
+        neighbour_cells_live(&S->G, L.live, S->cell_live);
+        L.cell_live = S->cell_live;
+    }
 #endif
     /* the density pass tests the candidates and records the outcomes; the loops after it in
      * the same force computation (same cells, positions and H) replay them */
@@ -304,7 +315,6 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
             NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_FORCE, NEIGHBOUR_REPLAY);
         break;
     case LOOP_LIMIT: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_LIMIT, NEIGHBOUR_REPLAY); break;
-    case LOOP_CROSS: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_CROSS, NEIGHBOUR_REPLAY); break;
     }
 }
 
@@ -454,13 +464,12 @@ void sim_timebins_limit(struct sim *S)
     const size_t n = P->n_local + P->n_ghost;
     for (int changed = 1; changed;) { /* sweeps until no particle moves on any rank */
         domain_refresh_ghost_field(&S->D, P, P->bin, sizeof *P->bin);
-        for (size_t i = 0; i < n; i++) P->need[i] = (unsigned char)P->bin[i];
+        memset(P->need, 0, n);
         S->tb_changed = 0;
         sim_neighbour_loop(S, LOOP_LIMIT);
         MPI_Allreduce(&S->tb_changed, &changed, 1, MPI_INT, MPI_MAX, S->comm);
     }
-    memset(P->need, 0, n); /* the ghosts' bins are their owners' (the last sweep moved none) */
-    sim_neighbour_loop(S, LOOP_CROSS);
+    /* the ghosts' bins are their owners' (the last sweep moved none) */
     timer_add(S, T_TIMESTEP, t0);
 }
 

@@ -216,7 +216,27 @@ struct neighbour_loop {
                                          with live[i] or live[j] set (every slot's), all of them for NULL */
     const int *cross;                 /* INDIVIDUAL_TIMESTEPS: where not NULL, only the pairs with
                                          cross[i] != cross[j] (the time bins, every slot's) */
+    const unsigned char *cell_live;   /* with live, per cell: bit 0 some local, bit 1 some ghost of the cell
+                                         live (neighbour_cells_live); a replay skips the cell pairs with none */
 };
+
+#ifdef INDIVIDUAL_TIMESTEPS
+/* Fill flags[c] (one per cell of G) from live (every slot): bit 0 where a local of cell c is live,
+ * bit 1 where a ghost is. */
+static inline void neighbour_cells_live(const struct cell_grid *G, const unsigned char *live, unsigned char *flags)
+{
+    const size_t ncell = (size_t)G->n[0] * G->n[1] * G->n[2];
+#ifdef OPENMP
+#pragma omp parallel for schedule(static)
+#endif
+    for (size_t c = 0; c < ncell; c++) {
+        unsigned char f = 0;
+        for (size_t i = G->lstart[c]; i < G->lstart[c + 1] && !(f & 1); i++) f |= live[i] ? 1 : 0;
+        for (size_t i = G->gstart[c]; i < G->gstart[c + 1] && !(f & 2); i++) f |= live[i] ? 2 : 0;
+        flags[c] = f;
+    }
+}
+#endif
 
 /* Units of the loop (each with its own pair_bits): with OPENMP the tiles of 2 x 2 cells over the
  * grid's last two axes (x, y in 2D; y, z in 3D, each tile running the whole x range), else one. */
@@ -264,7 +284,7 @@ static inline __attribute__((always_inline)) void visit_pair(const struct neighb
 static inline __attribute__((always_inline)) void cell_pairs(const struct neighbour_loop *L, neighbour_pair_fn pair,
                                                              neighbour_batch_fn batch, int kind, int mode,
                                                              struct pair_bits *bits, size_t a0, size_t a1,
-                                                             size_t b0, size_t b1, int both, int same)
+                                                             size_t b0, size_t b1, int both, int same, int skip)
 {
     const struct particles *P = L->P;
     struct pair_batch b;
@@ -272,6 +292,15 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
     if (mode == NEIGHBOUR_RECORD) pair_bits_reserve(bits, (a1 - a0) * (b1 - b0)); /* all candidates */
     uint64_t *const w = mode == NEIGHBOUR_TEST ? NULL : bits->w;
     size_t pos = mode == NEIGHBOUR_TEST ? 0 : bits->pos;
+#ifdef INDIVIDUAL_TIMESTEPS
+    if (mode == NEIGHBOUR_REPLAY && skip) { /* no live particle on either side: past their candidates */
+        const size_t na = a1 - a0;
+        bits->pos = pos + (same ? na * (na - 1) / 2 : na * (b1 - b0));
+        return;
+    }
+#else
+    (void)skip;
+#endif
     for (size_t i = a0; i < a1; i++) {
         const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
         const size_t j0 = same ? i + 1 : b0;
@@ -339,16 +368,25 @@ static inline __attribute__((always_inline)) void cell_work(const struct neighbo
     const size_t c = ((size_t)cz * G->n[1] + cy) * G->n[0] + cx;
     const size_t l0 = G->lstart[c], l1 = G->lstart[c + 1];
     const size_t g0 = G->gstart[c], g1 = G->gstart[c + 1];
-    cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, l0, l1, 1, 1);
-    cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, g0, g1, 0, 0);
+    /* a replay with a live filter skips the cell pairs without a live particle (cf: the flags of a cell) */
+#ifdef INDIVIDUAL_TIMESTEPS
+    const unsigned char *const cf = L->cell_live;
+#else
+    const unsigned char *const cf = NULL;
+#endif
+    const int fc = cf ? cf[c] : 3;
+    cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, l0, l1, 1, 1, !(fc & 1));
+    cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, g0, g1, 0, 0, !fc);
     for (int s = 0; s < G->nstencil; s++) {
         const int nx = cx + G->stencil[s][0], ny = cy + G->stencil[s][1], nz = cz + G->stencil[s][2];
         if (nx < 0 || ny < 0 || nz < 0 || nx >= G->n[0] || ny >= G->n[1] || nz >= G->n[2]) continue;
         const size_t d = ((size_t)nz * G->n[1] + ny) * G->n[0] + nx;
         const size_t m0 = G->lstart[d], m1 = G->lstart[d + 1];
-        cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, m0, m1, 1, 0);
-        cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0);
-        cell_pairs(L, pair, batch, kind, mode, bits, m0, m1, g0, g1, 0, 0);
+        const int fd = cf ? cf[d] : 3;
+        cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, m0, m1, 1, 0, !((fc | fd) & 1));
+        cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0,
+                   !(fc & 1) && !(fd & 2));
+        cell_pairs(L, pair, batch, kind, mode, bits, m0, m1, g0, g1, 0, 0, !(fd & 1) && !(fc & 2));
     }
 }
 

@@ -66,6 +66,8 @@ struct sim {
     int tb_changed;             /* set by a limiter sweep that moved a particle to a faster bin */
     int tb_cross;               /* 1 while the force loop visits only the pairs of two bins */
     const unsigned char *live_gradient, *live_force; /* the loops' pair filters (NULL: every pair) */
+    unsigned char *cell_live;   /* per cell, where a filtered loop's live particles are (src/neighbour_loop.h) */
+    size_t cell_live_cap;       /* entries of cell_live */
     double (*acc_keep)[3];      /* the inactive particles' accelerations over a force loop */
     size_t acc_keep_cap;        /* slots of acc_keep */
     char *tb_save;              /* the local particles at the start of the cycle, packed, for a roll-back */

@@ -50,6 +50,9 @@ void sim_timebins_free(struct sim *S)
 {
     free(S->acc_keep);
     free(S->tb_save);
+    free(S->cell_live);
+    S->cell_live = NULL;
+    S->cell_live_cap = 0;
     S->acc_keep = NULL;
     S->tb_save = NULL;
     S->acc_keep_cap = S->tb_save_cap = 0;

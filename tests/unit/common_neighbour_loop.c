@@ -126,36 +126,47 @@ static void visits_free(struct visits *V) { free(V->count), free(V->both), free(
 
 #ifdef INDIVIDUAL_TIMESTEPS
 /* A replay's filters (src/neighbour_loop.h) against the full replay's visits V: with `live` it visits
- * exactly the pairs with a live member, with `cross` exactly those of two bins; live and the bins
- * follow from the IDs, so ghosts have their originals'. */
+ * exactly the pairs with a live member (live scattered by ID, and live in one region only, where the
+ * cell flags skip whole cell pairs), with `cross` exactly those of two bins. Live and the bins follow
+ * from the IDs, so ghosts have their originals'. */
 static void check_filters(const char *what, const struct cell_grid *G, const struct particles *P,
                           struct pair_bits *bits, const struct visits *V)
 {
+    static const char *const names[3] = {"scattered live", "regional live", "cross-bin"};
     const size_t nslots = P->n_local + P->n_ghost;
-    unsigned char *live = malloc(nslots);
+    unsigned char *by_id = calloc(N, 1), *live = malloc(nslots), *all = malloc(nslots);
+    unsigned char *cells = malloc((size_t)G->n[0] * G->n[1] * G->n[2]);
     int *bin = malloc(nslots * sizeof *bin);
-    for (size_t s = 0; s < nslots; s++) live[s] = P->id[s] % 3 == 0, bin[s] = (int)(P->id[s] % 5) / 2;
-    for (int f = 0; f < 2; f++) {
+    for (size_t s = 0; s < P->n_local; s++) by_id[P->id[s]] = P->pos[s][0] < 0.35;
+    memset(all, 1, nslots);
+    for (int f = 0; f < 3; f++) {
+        for (size_t s = 0; s < nslots; s++) {
+            const uint64_t id = P->id[s];
+            live[s] = f == 0 ? id % 3 == 0 : by_id[id];
+            bin[s] = (int)(id % 5) / 2;
+        }
+        neighbour_cells_live(G, f < 2 ? live : all, cells);
         struct visits VF = visits_new(P);
-        const struct neighbour_loop LF = {G, P, &VF, bits, NULL, f == 0 ? live : NULL, f == 1 ? bin : NULL};
+        const struct neighbour_loop LF = {G, P, &VF, bits, NULL, f < 2 ? live : all, f == 2 ? bin : NULL, cells};
         NEIGHBOUR_LOOP_MODE(&LF, record_pair, record_batch, 0, NEIGHBOUR_REPLAY);
         int wrong = 0;
         size_t kept = 0;
         for (size_t a = 0; a < N; a++)
             for (size_t b = 0; b < N; b++) {
-                const int keep = f == 0 ? a % 3 == 0 || b % 3 == 0 : (int)(a % 5) / 2 != (int)(b % 5) / 2;
+                const int keep = f == 0 ? a % 3 == 0 || b % 3 == 0
+                                 : f == 1 ? by_id[a] || by_id[b]
+                                          : (int)(a % 5) / 2 != (int)(b % 5) / 2;
                 const size_t k = a * N + b;
                 wrong += VF.count[k] != (keep ? V->count[k] : 0) || VF.both[k] != (keep ? V->both[k] : 0);
                 kept += (size_t)VF.count[k];
             }
         char name[160];
         snprintf(name, sizeof name, "%s: replay with the %s filter (%zu pairs kept), visits that differ", what,
-                 f == 0 ? "live" : "cross-bin", kept);
+                 names[f], kept);
         check_small(name, wrong, 0);
         visits_free(&VF);
     }
-    free(live);
-    free(bin);
+    free(by_id), free(live), free(all), free(cells), free(bin);
 }
 #endif
 
@@ -170,8 +181,8 @@ static void check_replay(const char *what, const struct cell_grid *G, const stru
     struct pair_bits *bits = calloc((size_t)units, sizeof *bits);
     struct neighbour_coords C = {{NULL, NULL, NULL, NULL}, 0};
     neighbour_coords_fill(&C, P, nslots);
-    const struct neighbour_loop L = {G, P, &V, NULL, NULL, NULL, NULL}, LR = {G, P, &VR, bits, &C, NULL, NULL},
-                                LP = {G, P, &VP, bits, NULL, NULL, NULL}, LB = {G, P, &VB, bits, NULL, NULL, NULL};
+    const struct neighbour_loop L = {G, P, &V, NULL, NULL, NULL, NULL, NULL}, LR = {G, P, &VR, bits, &C, NULL, NULL, NULL},
+                                LP = {G, P, &VP, bits, NULL, NULL, NULL, NULL}, LB = {G, P, &VB, bits, NULL, NULL, NULL, NULL};
     NEIGHBOUR_LOOP(&L, record_pair, 0);
     NEIGHBOUR_LOOP_MODE(&LR, record_pair, NULL, 0, NEIGHBOUR_RECORD);
     NEIGHBOUR_LOOP_MODE(&LP, record_pair, NULL, 0, NEIGHBOUR_REPLAY);
@@ -366,7 +377,7 @@ static void check_box(int periodic)
 
     struct visits V = {&P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
                        calloc(P.n_local + P.n_ghost, sizeof(double))};
-    const struct neighbour_loop L = {&G, &P, &V, NULL, NULL, NULL, NULL};
+    const struct neighbour_loop L = {&G, &P, &V, NULL, NULL, NULL, NULL, NULL};
     NEIGHBOUR_LOOP(&L, record_pair, 0);
 
     /* every unordered pair of IDs against brute force */
@@ -432,7 +443,7 @@ static void check_box(int periodic)
      * the same sums to the bit, because the pairs come in the same order */
     struct visits VB = {&P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
                         calloc(P.n_local + P.n_ghost, sizeof(double))};
-    const struct neighbour_loop LB = {&G, &P, &VB, NULL, NULL, NULL, NULL};
+    const struct neighbour_loop LB = {&G, &P, &VB, NULL, NULL, NULL, NULL, NULL};
     NEIGHBOUR_LOOP_BATCHED(&LB, record_pair, record_batch, 0);
     int batch_diff = 0;
     for (size_t k = 0; k < (size_t)N * N; k++) batch_diff += V.count[k] != VB.count[k] || V.both[k] != VB.both[k];
