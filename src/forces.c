@@ -106,16 +106,25 @@ static inline __attribute__((always_inline)) void limit_pair(struct sim *S, size
 }
 
 /* A pair of the force loop two or more bins apart breaks the cycle's bookkeeping (its slower member
- * would take the impulse over the wrong step): noted, and the cycle is rolled back. */
-static inline __attribute__((always_inline)) void check_bins_pair(struct sim *S, size_t i, size_t j)
+ * would take the impulse over the wrong step): noted, with the slower member (where it is local) and
+ * the bin it may take when the rolled-back cycle runs again (one above the faster's). Rare: the
+ * record is kept under a lock. */
+static void note_violation(struct sim *S, size_t slow, int bin, int local)
+{
+#ifdef OPENMP
+#pragma omp critical(mfmsph_bin_caps)
+#endif
+    {
+        S->tb_violation = 1;
+        if (local) timebins_add_cap(S, S->P.id[slow], bin);
+    }
+}
+
+static inline __attribute__((always_inline)) void check_bins_pair(struct sim *S, size_t i, size_t j, int both)
 {
     const int d = S->P.bin[i] - S->P.bin[j];
-    if (d > 1 || d < -1) {
-#ifdef OPENMP
-#pragma omp atomic write
-#endif
-        S->tb_violation = 1;
-    }
+    if (d > 1) note_violation(S, i, S->P.bin[j] + 1, 1);
+    if (d < -1) note_violation(S, j, S->P.bin[i] + 1, both);
 }
 #endif
 
@@ -150,7 +159,7 @@ static inline __attribute__((always_inline)) void pair_interact(void *ctx, int k
         limit_pair(S, i, j, both);
         return;
     }
-    if (kind == LOOP_FORCE) check_bins_pair(S, i, j);
+    if (kind == LOOP_FORCE) check_bins_pair(S, i, j, both);
 #endif
     /* without the method's gradients the loop is surface tension's, and most of its pairs (those
      * within one phase) add nothing: skipped before their geometry is computed */
@@ -198,7 +207,7 @@ static inline __attribute__((always_inline)) void batch_apply(struct sim *S, con
 {
     struct pair_geom g;
 #ifdef INDIVIDUAL_TIMESTEPS
-    check_bins_pair(S, f->i[m], f->j[m]);
+    check_bins_pair(S, f->i[m], f->j[m], both);
 #endif
     pair_batch_get(f, m, &g);
     hydro_force_apply(&S->P, &S->rp, f, m, &g, both);

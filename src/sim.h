@@ -26,6 +26,7 @@
 struct surften_params;
 struct pair_bits;
 struct neighbour_coords;
+struct bin_cap;
 
 /* Everything one run holds. */
 struct sim {
@@ -73,6 +74,9 @@ struct sim {
     char *tb_save;              /* the local particles at the start of the cycle, packed, for a roll-back */
     size_t tb_save_cap;         /* bytes of tb_save */
     int tb_kcap;                /* deepest bin the next cycle may use */
+    struct bin_cap *tb_caps;    /* particles a rolled-back cycle found too slow, and the bin each may take
+                                   when the cycle runs again (src/timebins.c) */
+    size_t tb_ncaps, tb_caps_cap; /* entries used and allocated */
     long tb_cycles, tb_rollbacks; /* cycles done, and cycles rolled back */
 #endif
 };
@@ -129,6 +133,9 @@ void sim_neighbour_state(struct sim *S);
 /* src/timebins.c: one cycle of individual steps from S->t (every particle synchronised), ending at
  * t_stop at the latest, its length in *length; 0 or the exit status of a failure. */
 int sim_cycle(struct sim *S, double t_stop, double *length);
+/* src/timebins.c: note that the particle with this ID may take at most bin `bin` when the cycle runs
+ * again (not thread-safe: callers in a parallel region hold a lock). */
+void timebins_add_cap(struct sim *S, uint64_t id, int bin);
 /* src/timebins.c: free the cycle's buffers. */
 void sim_timebins_free(struct sim *S);
 #endif

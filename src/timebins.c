@@ -46,8 +46,49 @@ static void *grow(void *buf, size_t *cap, size_t bytes, const char *what)
     return buf;
 }
 
+void timebins_add_cap(struct sim *S, uint64_t id, int bin)
+{
+    if (S->tb_ncaps == S->tb_caps_cap) {
+        S->tb_caps_cap = 2 * S->tb_caps_cap + 16;
+        S->tb_caps = realloc(S->tb_caps, S->tb_caps_cap * sizeof *S->tb_caps);
+        if (!S->tb_caps) {
+            fprintf(stderr, "error: out of memory for %zu bin caps\n", S->tb_caps_cap);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+    }
+    S->tb_caps[S->tb_ncaps++] = (struct bin_cap){id, bin < 0 ? 0 : bin};
+}
+
+static int cap_order(const void *a, const void *b)
+{
+    const struct bin_cap *x = a, *y = b;
+    return x->id != y->id ? (x->id < y->id ? -1 : 1) : (x->bin > y->bin) - (x->bin < y->bin);
+}
+
+/* Each local particle's bin at most its cap (the smallest noted for its ID). */
+static void apply_caps(struct sim *S)
+{
+    if (S->tb_ncaps == 0) return;
+    qsort(S->tb_caps, S->tb_ncaps, sizeof *S->tb_caps, cap_order);
+    struct particles *P = &S->P;
+    for (size_t i = 0; i < P->n_local; i++) {
+        const struct bin_cap key = {P->id[i], -1};
+        size_t lo = 0, hi = S->tb_ncaps; /* the first entry with id >= the particle's */
+        while (lo < hi) {
+            const size_t mid = (lo + hi) / 2;
+            if (cap_order(&S->tb_caps[mid], &key) < 0) lo = mid + 1;
+            else hi = mid;
+        }
+        if (lo < S->tb_ncaps && S->tb_caps[lo].id == P->id[i] && S->tb_caps[lo].bin < P->bin[i])
+            P->bin[i] = S->tb_caps[lo].bin;
+    }
+}
+
 void sim_timebins_free(struct sim *S)
 {
+    free(S->tb_caps);
+    S->tb_caps = NULL;
+    S->tb_ncaps = S->tb_caps_cap = 0;
     free(S->acc_keep);
     free(S->tb_save);
     free(S->cell_live);
@@ -124,21 +165,30 @@ PARALLEL_FOR
 }
 
 /* 1 where an active particle, its step done, allows less than its bin's step for the next one
- * (its whole acceleration acc + acc_fast seen by the criterion). */
-static int step_too_long(struct sim *S, double base)
+ * (its whole acceleration acc + acc_fast seen by the criterion). Each such particle is noted with the
+ * bin its step allows (with the margin), or bin -1 where it allows less than base: then *below_base
+ * is set on every rank. */
+static int step_too_long(struct sim *S, double base, int *below_base)
 {
     struct particles *P = &S->P;
-    int bad = 0;
-    for (size_t i = 0; i < P->n_local && !bad; i++) {
+    int bad[2] = {0, 0}, any[2];
+    for (size_t i = 0; i < P->n_local; i++) {
         if (!P->active[i]) continue;
         double a[3];
         for (int k = 0; k < 3; k++) a[k] = P->acc[i][k], P->acc[i][k] += P->acc_fast[i][k];
-        bad = sim_particle_step(S, i) < bin_step(P, i, base);
+        const double dt = sim_particle_step(S, i);
         for (int k = 0; k < 3; k++) P->acc[i][k] = a[k];
+        if (dt >= bin_step(P, i, base)) continue;
+        const double r = TIMEBINS_MARGIN * dt / base;
+        int k = 0;
+        while (k < P->bin[i] && r >= (double)(2L << k)) k++;
+        bad[0] = 1;
+        if (r < 1.0) bad[1] = 1;
+        timebins_add_cap(S, P->id[i], k);
     }
-    int any;
-    MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, S->comm);
-    return any;
+    MPI_Allreduce(bad, any, 2, MPI_INT, MPI_MAX, S->comm);
+    *below_base = any[1];
+    return any[0];
 }
 
 /* Bins for a cycle of at most 2^kcap sub-steps of base from dt (each local particle's step), the
@@ -153,6 +203,7 @@ static int assign_bins(struct sim *S, const double *dt, double base, int kcap)
         P->bin[i] = k;
     }
     if (kcap == 0) return 0;
+    apply_caps(S); /* what a rolled-back try of this cycle found */
     sim_timebins_limit(S);
     int kmax = 0, kall;
     for (size_t i = 0; i < P->n_local; i++) kmax = P->bin[i] > kmax ? P->bin[i] : kmax;
@@ -167,6 +218,7 @@ int sim_cycle(struct sim *S, double t_stop, double *length)
     size_t dt_cap = 0;
     int status = 0;
     if (S->nforce == 0) sim_neighbour_state(S); /* resumed: the pairs of the restart's state */
+    int tries = 0; /* of this cycle with the same depth and more caps */
     for (;;) {
         const double t0 = S->t;
         const long step0 = S->step;
@@ -201,7 +253,7 @@ int sim_cycle(struct sim *S, double t_stop, double *length)
         kick(P, base, K > 0, 1);
         timer_add(S, T_INTEGRATE, t_in);
         const long nsub = 1L << K;
-        int rolled = 0;
+        int rolled = 0, below_base = 0;
         long long active = 0;
         for (long s = 1; s <= nsub && !rolled; s++) {
             t_in = MPI_Wtime();
@@ -226,7 +278,7 @@ int sim_cycle(struct sim *S, double t_stop, double *length)
             kick(P, base, K > 0, s == nsub);
             timer_add(S, T_INTEGRATE, t_in);
             if (s == nsub) break;
-            if (step_too_long(S, base)) {
+            if (step_too_long(S, base, &below_base)) {
                 rolled = 1;
                 break;
             }
@@ -246,17 +298,26 @@ int sim_cycle(struct sim *S, double t_stop, double *length)
                         P->acc_fast[i][k] = 0.0;
                     }
             S->tb_kcap = S->tb_kcap < TIMEBINS_DEPTH ? S->tb_kcap + 1 : TIMEBINS_DEPTH;
+            S->tb_ncaps = 0;
             *length = base * (double)nsub;
             S->tb_cycles++;
             break;
         }
-        /* roll back to t0 and run the cycle again with one bin fewer */
+        /* roll back to t0 and run the cycle again: with the same depth and the particles that were too
+         * slow capped to the bins they need (TIMEBINS_TRIES times at most), or, where a particle needs
+         * less than the base step, with one bin fewer and no caps */
         restore_particles(S, nsaved);
         for (size_t i = 0; i < P->n_local; i++) P->bin[i] = 0;
         S->t = t0;
         S->step = step0;
-        S->tb_kcap = K - 1;
         S->tb_rollbacks++;
+        if (below_base || ++tries >= TIMEBINS_TRIES) {
+            S->tb_kcap = K - 1;
+            S->tb_ncaps = 0;
+            tries = 0;
+        } else {
+            S->tb_kcap = K;
+        }
         sim_update_domains(S);
         if ((status = sim_compute_forces(S))) break;
     }

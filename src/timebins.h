@@ -18,6 +18,7 @@
 #define MFMSPH_TIMEBINS_H
 
 #include <stddef.h>
+#include <stdint.h>
 #include "common.h"
 #include "particles.h"
 
@@ -39,10 +40,19 @@
 #endif
 #endif
 
+/* A particle that a cycle found too slow (by ID), and the slowest bin it may take when the cycle
+ * runs again. */
+struct bin_cap {
+    uint64_t id;
+    int bin;
+};
+
 /* A cycle's base step is this fraction of the smallest step the particles allow, and a
  * particle goes to bin k only when it allows base 2^k / TIMEBINS_MARGIN: headroom, so that a
  * step that shrinks slowly does not roll every cycle back. */
 #define TIMEBINS_MARGIN 0.97
+/* Tries of one cycle at one depth (each with the caps the earlier ones found) before one bin fewer. */
+#define TIMEBINS_TRIES 4
 
 /* The acceleration sum that particle `self`'s share of a pair with `other` goes to: acc_fast
  * when other is in a faster bin (the pair's impulse then lasts other's step), else acc. */

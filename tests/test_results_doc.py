@@ -64,3 +64,19 @@ def test_scaling_section_shows_both_layouts_and_the_ceiling(tmp_path):
     page = results_doc.render(str(tmp_path))
     assert "| a | 64 | 1.60 (1.50–1.70) | 1.80 (1.80–1.80) | 2.00 (1.90–2.10) | yes |" in page
     assert "| b |" not in page and "Two cores against one, abcdef0" in page
+
+
+def test_timebins_section_shows_each_method_and_a_failure(tmp_path):
+    """A synthetic `benchmarks.timebins_gain` result: one row per method with its update ratio, the
+    timing pairs' median and range and how many metrics held; a failed method shows its error."""
+    folder = tmp_path / "timebins" / "gain_N10"
+    folder.mkdir(parents=True)
+    ok = {"updates_ratio": 1.6, "side_by_side_cpu_ratio": 1.1,
+          "timing": {"ratio_median": 1.12, "ratio_min": 1.1, "ratio_max": 1.15},
+          "comparison": {"a": {"within": True}, "b": {"within": False}}}
+    (folder / "timebins_gain.json").write_text(json.dumps(
+        {"N": 10, "tmax": 3e-4, "command": "c", "machine": {"cpu": "CPU", "cores": 2},
+         "methods": {"mfm": ok, "sph": {"error": "run failed"}}}))
+    page = results_doc.render(str(tmp_path))
+    assert "| MFM | 1.60 | 1.12 (1.10–1.15) | 1.10 | 1 of 2 |" in page
+    assert "| SPH | failed: run failed |" in page
