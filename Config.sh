@@ -36,7 +36,7 @@ VISCOSITY                       # Newtonian viscosity, PhaseDynamicViscosity per
 #INDIVIDUAL_TIMESTEPS           # power-of-two time bins: each particle steps as its own criterion allows
                                 # (=K: at most 2^K sub-steps per bin cycle; 4 for the bare flag); fluxes
                                 # exchanged in pairs, momentum conserved to round-off; docs/timebins.md.
-                                # Off by default: 1.1x on the MFM KH jet, none for SPH (measured there)
+                                # Off by default: on the KH jet MFM 1.08x, SPH 0.66x (benchmarks/results/timebins)
 
 # ---- parallelism ----
 #OPENMP                        # threads inside each MPI rank (set OMP_NUM_THREADS)
