@@ -17,8 +17,9 @@
  *      snapshot, or a restart) sees each particle's whole acceleration.
  * An active particle whose criterion, inside the cycle, allows less than its bin's step, or an
  * active pair two bins apart, rolls the cycle back: the particles as they were at its start are
- * restored and the cycle runs again with one bin fewer (after a cycle that completes, the next
- * may use one bin more). */
+ * restored and the cycle runs again at the same depth with those particles capped to the bins
+ * they need (struct bin_cap), up to TIMEBINS_TRIES tries, then with one bin fewer (after a cycle
+ * that completes, the next may use one bin more). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

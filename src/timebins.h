@@ -13,7 +13,7 @@
  * sub-steps, so that momentum is exchanged exactly in pairs (pair_acc below). A particle whose
  * criterion, at the end of one of its steps inside the cycle, asks for less than its bin, or a
  * pair that comes within reach two bins apart, rolls the cycle back to its start and runs it
- * again with one bin fewer (src/timebins.c). */
+ * again, those particles capped to the bins they need (src/timebins.c). */
 #ifndef MFMSPH_TIMEBINS_H
 #define MFMSPH_TIMEBINS_H
 
@@ -30,7 +30,9 @@
 #error "INDIVIDUAL_TIMESTEPS does not work with SPH_TRANSPORT_VELOCITY yet: remove one of them from Config.sh"
 #endif
 /* The deepest bin: a cycle is at most 2^TIMEBINS_DEPTH sub-steps (the flag's value, 4 for a bare flag). */
-#if (INDIVIDUAL_TIMESTEPS + 0) > 0
+#if (INDIVIDUAL_TIMESTEPS + 0) < 0
+#error "INDIVIDUAL_TIMESTEPS=K takes K from 1 to 16 (the deepest bin, 2^K sub-steps)"
+#elif (INDIVIDUAL_TIMESTEPS + 0) > 0
 #define TIMEBINS_DEPTH (INDIVIDUAL_TIMESTEPS + 0)
 #else
 #define TIMEBINS_DEPTH 4
