@@ -114,6 +114,7 @@ def run_once(setup, exe, params_file, side, k):
         raise RuntimeError(f"{side} run of {setup.run_dir}: status {s.get('status')!r}")
     return {"side": side, "pair": k, "cpu_seconds": s["cpu_seconds"], "wall_seconds": s["wall_seconds"],
             "steps": s["steps"], "n_particles": s["n_particles"], "max_rss_bytes": s.get("max_rss_bytes"),
+            "particle_updates": s.get("particle_updates"),
             "load_before": before, "load_after": after}
 
 

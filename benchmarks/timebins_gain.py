@@ -37,7 +37,8 @@ from .build import build, config_text
 from .launch import mpirun_command, run_logged
 from .params import write_params
 from .paths import REPO_ROOT, portable_json
-from .provenance import load_average, machine
+from .perf_baseline import run_once
+from .provenance import machine
 from .runner import make_setup, run_flags, run_params
 from .scenes import scene_module
 
@@ -107,26 +108,11 @@ def compare_metrics(metrics):
     return out
 
 
-def load_1min():
-    """The 1-minute load average, or None."""
-    load = load_average()
-    return load[0] if load else None
-
-
 def timing(outdir, method, N, tmax, pairs):
-    """Alternating global, binned runs to tmax, one at a time; the pair ratios and their spread."""
+    """Alternating global, binned runs to tmax, one at a time (perf_baseline.run_once); the pair
+    ratios and their spread."""
     setup, exes, params = prepare(os.path.join(outdir, "timing"), method, N, tmax, False)
-    runs = []
-    for k in range(pairs):
-        for side in ("global", "binned"):
-            before = load_1min()
-            s = run_side(setup, exes[side], params[side], side, False, False)
-            runs.append({"side": side, "pair": k, "cpu_seconds": s["cpu_seconds"], "steps": s["steps"],
-                         "particle_updates": s["particle_updates"], "load_before": before,
-                         "load_after": load_1min()})
-            shutil.rmtree(os.path.join(setup.run_dir, f"output_{side}_{k}"), ignore_errors=True)
-            os.rename(os.path.join(setup.run_dir, "output_" + side),
-                      os.path.join(setup.run_dir, f"output_{side}_{k}"))
+    runs = [run_once(setup, exes[side], params[side], side, k) for k in range(pairs) for side in ("global", "binned")]
     cpu = {side: [r["cpu_seconds"] for r in runs if r["side"] == side] for side in ("global", "binned")}
     ratios = [g / b for g, b in zip(cpu["global"], cpu["binned"])]
     upd = {side: next(r["particle_updates"] for r in runs if r["side"] == side) for side in ("global", "binned")}

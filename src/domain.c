@@ -361,18 +361,29 @@ PARALLEL_FOR
     }
 }
 
+/* Where record k in received order comes from: 1 for this rank's own (*at: its index in send_idx),
+ * 0 for another rank's (*at: its index in the receive buffer). */
+static int ghost_source(const struct domain *D, size_t k, size_t *at)
+{
+    if (k >= D->self_recv && k - D->self_recv < D->nself) {
+        *at = D->self_send + (k - D->self_recv);
+        return 1;
+    }
+    *at = k < D->self_recv ? k : k - D->nself;
+    return 0;
+}
+
 /* Ghost slot `slot` from record k in received order (the lower ranks' records, this rank's
  * own, the higher ranks'): this rank's own straight from its local slot with the shift applied
  * (the same sum a packed record gets), the others' from the receive buffer. */
 static void fill_ghost(const struct domain *D, struct particles *P, size_t slot, size_t k)
 {
-    if (k >= D->self_recv && k - D->self_recv < D->nself) {
-        const size_t s = D->self_send + (k - D->self_recv);
-        particles_copy(P, slot, D->send_idx[s]);
-        for (int c = 0; c < 3; c++) P->pos[slot][c] += image_shift(D, D->send_image[s][c]);
+    size_t at;
+    if (ghost_source(D, k, &at)) {
+        particles_copy(P, slot, D->send_idx[at]);
+        for (int c = 0; c < 3; c++) P->pos[slot][c] += image_shift(D, D->send_image[at][c]);
     } else {
-        const size_t r = k < D->self_recv ? k : k - D->nself;
-        particles_unpack(P, slot, D->recvbuf + r * D->record_size);
+        particles_unpack(P, slot, D->recvbuf + at * D->record_size);
     }
 }
 
@@ -475,11 +486,9 @@ void domain_refresh_ghost_field(struct domain *D, struct particles *P, void *arr
         MPI_Abort(D->comm, 1);
     }
     for (size_t k = 0; k < P->n_ghost; k++) { /* as fill_ghost places the records */
-        const size_t src = D->ghost_order[k], slot = P->n_local + k;
-        if (src >= D->self_recv && src - D->self_recv < D->nself)
-            memcpy(a + slot * elem, a + D->send_idx[D->self_send + (src - D->self_recv)] * elem, elem);
-        else
-            memcpy(a + slot * elem, recv + (src < D->self_recv ? src : src - D->nself) * elem, elem);
+        size_t at;
+        const int self = ghost_source(D, D->ghost_order[k], &at);
+        memcpy(a + (P->n_local + k) * elem, self ? a + D->send_idx[at] * elem : recv + at * elem, elem);
     }
     free(send);
     free(recv);

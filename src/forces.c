@@ -293,15 +293,7 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
     if (kind == LOOP_FORCE && S->tb_cross) L.cross = S->P.bin;
     if (L.live) { /* which cells have a live particle, so that the replay skips the pairs of those without */
         const size_t ncell = (size_t)S->G.n[0] * S->G.n[1] * S->G.n[2];
-        if (S->cell_live_cap < ncell) {
-            free(S->cell_live);
-            S->cell_live_cap = ncell + ncell / 4 + 16;
-            S->cell_live = malloc(S->cell_live_cap);
-            if (!S->cell_live) {
-                fprintf(stderr, "error: out of memory for the live flags of %zu cells\n", ncell);
-                MPI_Abort(MPI_COMM_WORLD, 1);
-            }
-        }
+        S->cell_live = timebins_grow(S->cell_live, &S->cell_live_cap, ncell, "the cells' live flags");
         neighbour_cells_live(&S->G, L.live, S->cell_live);
         L.cell_live = S->cell_live;
     }
@@ -419,14 +411,7 @@ PARALLEL_FOR
 /* Room for the accelerations of the n local particles in S->acc_keep. */
 static void reserve_acc_keep(struct sim *S, size_t n)
 {
-    if (S->acc_keep_cap >= n) return;
-    free(S->acc_keep);
-    S->acc_keep_cap = n + n / 4 + 16;
-    S->acc_keep = malloc(S->acc_keep_cap * sizeof *S->acc_keep);
-    if (!S->acc_keep) {
-        fprintf(stderr, "error: out of memory for the accelerations of %zu particles\n", n);
-        MPI_Abort(MPI_COMM_WORLD, 1);
-    }
+    S->acc_keep = timebins_grow(S->acc_keep, &S->acc_keep_cap, n * sizeof *S->acc_keep, "the kept accelerations");
 }
 #endif
 
@@ -575,20 +560,7 @@ static int check_finite(struct sim *S)
     return sim_fail_run(S, mine, &F);
 }
 
-#ifdef INDIVIDUAL_TIMESTEPS
 void sim_neighbour_state(struct sim *S)
-{
-    sim_prepare_neighbours(S);
-    sim_density(S);
-    double tg = MPI_Wtime();
-    domain_refresh_ghosts(&S->D, &S->P);
-    timer_add(S, T_GHOSTS, tg);
-    gradients(S);
-}
-#endif
-
-/* Density, gradients and forces at the current positions; 0 or the exit status of a failure. */
-int sim_compute_forces(struct sim *S)
 {
     sim_prepare_neighbours(S);
     sim_density(S);
@@ -597,6 +569,12 @@ int sim_compute_forces(struct sim *S)
     timer_add(S, T_GHOSTS, tg);
     wall_state(S);
     gradients(S);
+}
+
+/* Density, gradients and forces at the current positions; 0 or the exit status of a failure. */
+int sim_compute_forces(struct sim *S)
+{
+    sim_neighbour_state(S);
     forces(S);
     S->ghost_sum += (double)S->P.n_ghost;
     S->nforce++;

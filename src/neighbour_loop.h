@@ -258,6 +258,14 @@ static inline int neighbour_loop_units(const struct cell_grid *G)
 #endif
 }
 
+#ifdef INDIVIDUAL_TIMESTEPS
+/* Whether pair (i, j) passes the loop's filters: a live member (live), and two bins (cross). */
+static inline __attribute__((always_inline)) int pair_passes(const struct neighbour_loop *L, size_t i, size_t j)
+{
+    return (!L->live || L->live[i] || L->live[j]) && (!L->cross || L->cross[i] != L->cross[j]);
+}
+#endif
+
 /* Hand pair (i, j) on: to the pair function, or into batch b (passed on when it is full). */
 static inline __attribute__((always_inline)) void visit_pair(const struct neighbour_loop *L, neighbour_pair_fn pair,
                                                              neighbour_batch_fn batch, int kind, struct pair_batch *b,
@@ -325,28 +333,11 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
                 taken = pair_bits_take(w, pos, n);
                 pos += n;
             }
-#ifdef INDIVIDUAL_TIMESTEPS
-            const unsigned char *const live = L->live;
-            if (live && !live[i]) { /* only the candidates that are live themselves */
-                uint64_t keep = 0;
-                for (uint64_t m = taken; m; m &= m - 1) {
-                    const unsigned k = (unsigned)__builtin_ctzll(m);
-                    keep |= (uint64_t)live[c0 + k] << k;
-                }
-                taken &= keep;
-            }
-            if (L->cross) { /* only the pairs of two bins */
-                const int bi = L->cross[i];
-                uint64_t keep = 0;
-                for (uint64_t m = taken; m; m &= m - 1) {
-                    const unsigned k = (unsigned)__builtin_ctzll(m);
-                    keep |= (uint64_t)(L->cross[c0 + k] != bi) << k;
-                }
-                taken &= keep;
-            }
-#endif
             for (uint64_t m = taken; m; m &= m - 1) {
                 const size_t j = c0 + (size_t)__builtin_ctzll(m);
+#ifdef INDIVIDUAL_TIMESTEPS
+                if (!pair_passes(L, i, j)) continue;
+#endif
                 const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
                 const double r2 = mode == NEIGHBOUR_RECORD ? r2s[j - c0] : dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
                 visit_pair(L, pair, batch, kind, &b, i, j, dx, r2, both);

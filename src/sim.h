@@ -68,9 +68,9 @@ struct sim {
     int tb_cross;               /* 1 while the force loop visits only the pairs of two bins */
     const unsigned char *live_gradient, *live_force; /* the loops' pair filters (NULL: every pair) */
     unsigned char *cell_live;   /* per cell, where a filtered loop's live particles are (src/neighbour_loop.h) */
-    size_t cell_live_cap;       /* entries of cell_live */
+    size_t cell_live_cap;       /* bytes of cell_live */
     double (*acc_keep)[3];      /* the inactive particles' accelerations over a force loop */
-    size_t acc_keep_cap;        /* slots of acc_keep */
+    size_t acc_keep_cap;        /* bytes of acc_keep */
     char *tb_save;              /* the local particles at the start of the cycle, packed, for a roll-back */
     size_t tb_save_cap;         /* bytes of tb_save */
     int tb_kcap;                /* deepest bin the next cycle may use */
@@ -116,6 +116,9 @@ void sim_free_neighbour_scratch(struct sim *S);
 void sim_prepare_neighbours(struct sim *S);
 /* src/forces.c: one density pass, the kernel sums of every local particle. */
 void sim_density_pass(struct sim *S);
+/* src/forces.c: the cells, ghosts, density, walls' state and gradients at the current positions,
+ * what the force loop reads (without it: a resumed binned run's pairs for its limiter). */
+void sim_neighbour_state(struct sim *S);
 /* src/forces.c: density, gradients and forces at the current positions; 0 or exit status 3. */
 int sim_compute_forces(struct sim *S);
 
@@ -127,15 +130,15 @@ void sim_timebins_limit(struct sim *S);
 /* src/forces.c: split the accelerations of the last force computation (all particles active) by
  * the current bins: the shares of pairs with a faster neighbour go from acc to acc_fast. */
 void sim_timebins_reclassify(struct sim *S);
-/* src/forces.c: the cells, ghosts, density and gradients at the current positions, without the
- * force loop (the state a restart carries, and the pairs the limiter needs). */
-void sim_neighbour_state(struct sim *S);
 /* src/timebins.c: one cycle of individual steps from S->t (every particle synchronised), ending at
  * t_stop at the latest, its length in *length; 0 or the exit status of a failure. */
 int sim_cycle(struct sim *S, double t_stop, double *length);
 /* src/timebins.c: note that the particle with this ID may take at most bin `bin` when the cycle runs
  * again (not thread-safe: callers in a parallel region hold a lock). */
 void timebins_add_cap(struct sim *S, uint64_t id, int bin);
+/* src/timebins.c: buf (cap bytes) grown to at least `bytes`, its contents not kept; exits on failure
+ * naming `what`. */
+void *timebins_grow(void *buf, size_t *cap, size_t bytes, const char *what);
 /* src/timebins.c: free the cycle's buffers. */
 void sim_timebins_free(struct sim *S);
 #endif

@@ -33,8 +33,7 @@
 
 #ifdef INDIVIDUAL_TIMESTEPS
 
-/* Grow buffer *buf to at least `bytes`; exits on failure naming `what`. */
-static void *grow(void *buf, size_t *cap, size_t bytes, const char *what)
+void *timebins_grow(void *buf, size_t *cap, size_t bytes, const char *what)
 {
     if (*cap >= bytes) return buf;
     free(buf);
@@ -104,7 +103,7 @@ void sim_timebins_free(struct sim *S)
 static void save_particles(struct sim *S, size_t *nsaved)
 {
     struct particles *P = &S->P;
-    S->tb_save = grow(S->tb_save, &S->tb_save_cap, P->n_local * P->record_size + 1, "the cycle's saved particles");
+    S->tb_save = timebins_grow(S->tb_save, &S->tb_save_cap, P->n_local * P->record_size + 1, "the cycle's saved particles");
     for (size_t i = 0; i < P->n_local; i++) particles_pack(P, i, S->tb_save + i * P->record_size);
     *nsaved = P->n_local;
 }
@@ -225,7 +224,7 @@ int sim_cycle(struct sim *S, double t_stop, double *length)
         const long step0 = S->step;
         const size_t n = P->n_local;
         double t_in = MPI_Wtime();
-        dt = grow(dt, &dt_cap, (n + 1) * sizeof *dt, "the particles' steps");
+        dt = timebins_grow(dt, &dt_cap, (n + 1) * sizeof *dt, "the particles' steps");
         double dt_loc = S->rp.MaxSizeTimestep, dt_phys;
         for (size_t i = 0; i < n; i++) dt_loc = fmin(dt_loc, dt[i] = sim_particle_step(S, i));
         MPI_Allreduce(&dt_loc, &dt_phys, 1, MPI_DOUBLE, MPI_MIN, S->comm);
