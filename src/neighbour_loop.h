@@ -10,8 +10,9 @@
  * the innermost loop, as if the loop were written out for it.
  *
  * A loop may instead take its pairs in batches (neighbour_batch_fn, NEIGHBOUR_LOOP_BATCHED):
- * the same pairs in the same order, handed on up to PAIR_BATCH_MAX at a time, so that the
- * work can run over several pairs at once (the MFM force, hydro/mfm/hydro_mfm.h).
+ * the same pairs in the same order, handed on up to PAIR_BATCH_MAX at a time (those of one
+ * cell's cell pairs together while their `both` is the same), so that the work can run over
+ * several pairs at once (the MFM force, hydro/mfm/hydro_mfm.h).
  *
  * The pairs come from the cell grid (src/cells.h): each cell with itself and with its half
  * stencil, local-local pairs once with both = 1, local-ghost pairs with both = 0.
@@ -284,19 +285,18 @@ static inline __attribute__((always_inline)) void visit_pair(const struct neighb
  * With same = 1 the ranges are one cell's locals and each pair is met once. `mode` (enum
  * neighbour_mode) says how the candidates [same ? i + 1 : b0, b1) of each i are found: tested,
  * tested with the outcomes appended to bits 64 at a time, or taken from bits; the pairs are
- * visited in order, to the pair function or in batches. The recording tests 64 candidates at
+ * visited in order, to the pair function or into batch b (the caller's: what it holds is
+ * handed on first where `both` changes, and by the caller at the end of its cells). The recording tests 64 candidates at
  * a time, two per instruction (neighbour_mask), and visits the set bits as the replay does;
  * written so with the scalar test (outcomes first, then the set bits visited), the 2D SPH
  * density pass took 10-20 % longer on an AMD EPYC than the branchy test below, which is kept as
  * NEIGHBOUR_TEST, the reference the unit tests compare the recording with. */
 static inline __attribute__((always_inline)) void cell_pairs(const struct neighbour_loop *L, neighbour_pair_fn pair,
                                                              neighbour_batch_fn batch, int kind, int mode,
-                                                             struct pair_bits *bits, size_t a0, size_t a1,
+                                                             struct pair_bits *bits, struct pair_batch *b, size_t a0, size_t a1,
                                                              size_t b0, size_t b1, int both, int same, int skip)
 {
     const struct particles *P = L->P;
-    struct pair_batch b;
-    b.n = 0;
     if (mode == NEIGHBOUR_RECORD) pair_bits_reserve(bits, (a1 - a0) * (b1 - b0)); /* all candidates */
     uint64_t *const w = mode == NEIGHBOUR_TEST ? NULL : bits->w;
     size_t pos = mode == NEIGHBOUR_TEST ? 0 : bits->pos;
@@ -309,6 +309,10 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
 #else
     (void)skip;
 #endif
+    if (batch && a0 < a1 && b0 < b1) { /* one `both` per batch: what it holds goes first where it changes */
+        if (b->n > 0 && b->both != both) batch(L->ctx, kind, b, b->both);
+        b->both = both;
+    }
     for (size_t i = a0; i < a1; i++) {
         const double xi = P->pos[i][0], yi = P->pos[i][1], zi = P->pos[i][2];
         const size_t j0 = same ? i + 1 : b0;
@@ -318,7 +322,7 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
                 const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
                 const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
                 const double Hm = Hi > P->H[j] ? Hi : P->H[j];
-                if (r2 < Hm * Hm) visit_pair(L, pair, batch, kind, &b, i, j, dx, r2, both);
+                if (r2 < Hm * Hm) visit_pair(L, pair, batch, kind, b, i, j, dx, r2, both);
             }
             continue;
         }
@@ -340,12 +344,11 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
 #endif
                 const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
                 const double r2 = mode == NEIGHBOUR_RECORD ? r2s[j - c0] : dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-                visit_pair(L, pair, batch, kind, &b, i, j, dx, r2, both);
+                visit_pair(L, pair, batch, kind, b, i, j, dx, r2, both);
             }
         }
     }
     if (mode != NEIGHBOUR_TEST) bits->pos = pos;
-    if (batch && b.n > 0) batch(L->ctx, kind, &b, both);
 }
 
 /* All pairs that cell (cx, cy, cz) owns: with itself and with its half stencil.
@@ -353,7 +356,8 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
  * The particles it touches all lie in the cell and its 3^d - 1 neighbours. */
 static inline __attribute__((always_inline)) void cell_work(const struct neighbour_loop *L, neighbour_pair_fn pair,
                                                             neighbour_batch_fn batch, int kind, int mode,
-                                                            struct pair_bits *bits, int cx, int cy, int cz)
+                                                            struct pair_bits *bits, struct pair_batch *b, int cx,
+                                                            int cy, int cz)
 {
     const struct cell_grid *G = L->G;
     const size_t c = ((size_t)cz * G->n[1] + cy) * G->n[0] + cx;
@@ -366,18 +370,18 @@ static inline __attribute__((always_inline)) void cell_work(const struct neighbo
     const unsigned char *const cf = NULL;
 #endif
     const int fc = cf ? cf[c] : 3;
-    cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, l0, l1, 1, 1, !(fc & 1));
-    cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, g0, g1, 0, 0, !fc);
+    cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, l0, l1, 1, 1, !(fc & 1));
+    cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, g0, g1, 0, 0, !fc);
     for (int s = 0; s < G->nstencil; s++) {
         const int nx = cx + G->stencil[s][0], ny = cy + G->stencil[s][1], nz = cz + G->stencil[s][2];
         if (nx < 0 || ny < 0 || nz < 0 || nx >= G->n[0] || ny >= G->n[1] || nz >= G->n[2]) continue;
         const size_t d = ((size_t)nz * G->n[1] + ny) * G->n[0] + nx;
         const size_t m0 = G->lstart[d], m1 = G->lstart[d + 1];
         const int fd = cf ? cf[d] : 3;
-        cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, m0, m1, 1, 0, !((fc | fd) & 1));
-        cell_pairs(L, pair, batch, kind, mode, bits, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0,
+        cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, m0, m1, 1, 0, !((fc | fd) & 1));
+        cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0,
                    !(fc & 1) && !(fd & 2));
-        cell_pairs(L, pair, batch, kind, mode, bits, m0, m1, g0, g1, 0, 0, !(fd & 1) && !(fc & 2));
+        cell_pairs(L, pair, batch, kind, mode, bits, b, m0, m1, g0, g1, 0, 0, !(fd & 1) && !(fc & 2));
     }
 }
 
@@ -391,15 +395,18 @@ static inline __attribute__((always_inline)) void block_work(const struct neighb
     const struct cell_grid *G = L->G;
     struct pair_bits *bits = mode == NEIGHBOUR_TEST ? NULL : &L->bits[unit];
     if (bits) pair_bits_rewind(bits, mode == NEIGHBOUR_RECORD);
+    struct pair_batch b; /* the pairs of the unit's cells, in order (a new batch where `both` changes) */
+    b.n = 0;
 #if DIM == 3
     for (int cz = b0; cz < b1; cz++)
         for (int cy = a0; cy < a1; cy++)
-            for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, batch, kind, mode, bits, cx, cy, cz);
+            for (int cx = 0; cx < G->n[0]; cx++) cell_work(L, pair, batch, kind, mode, bits, &b, cx, cy, cz);
 #else
     for (int cy = b0; cy < b1; cy++)
-        for (int cx = a0; cx < a1; cx++) cell_work(L, pair, batch, kind, mode, bits, cx, cy, 0);
+        for (int cx = a0; cx < a1; cx++) cell_work(L, pair, batch, kind, mode, bits, &b, cx, cy, 0);
     (void)G;
 #endif
+    if (batch && b.n > 0) batch(L->ctx, kind, &b, b.both);
 }
 
 /* Visit every interacting pair once. With OPENMP the grid is cut into tiles of 2 x 2 cells over

@@ -1,6 +1,6 @@
-/* Batches of interacting pairs: the neighbour loop collects the pairs of one cell pair
- * here (in its visiting order), computes their geometry in one pass, and hands the
- * batch to the per-pair physics.
+/* Batches of interacting pairs: the neighbour loop collects the pairs of one cell's cell
+ * pairs here (in its visiting order, a new batch where `both` changes), computes their
+ * geometry in one pass, and hands the batch to the per-pair physics.
  *
  * Why: the per-pair arithmetic done one pair at a time leaves most of the vector units
  * idle. Laid out as a structure of arrays, the same arithmetic over a batch is a loop the
@@ -16,8 +16,9 @@
 #include "kernel.h"
 #include "pair.h"
 
-/* Pairs per batch (a cell pair holds ~10^2 of them in 2D, ~10^3 in 3D; a full batch is
- * handed on and the collection goes on). */
+/* Pairs per batch (a cell's pairs with itself and its half stencil number ~10^2 in 2D,
+ * ~10^3 in 3D; a full batch is handed on and the collection goes on). One batch per cell
+ * pair instead left 13 % of the lanes padding on the 2D shear wave (35 pairs a batch). */
 #define PAIR_BATCH_MAX 128
 /* The vectorised passes run over a whole number of this many lanes (8: two AVX2 vectors of doubles),
  * the last pair repeated into the spare ones, so that no pair takes the slow scalar tail. */
@@ -29,6 +30,7 @@
 struct pair_batch {
     int n;                          /* pairs in the batch */
     int n_lanes;                    /* n rounded up to PAIR_BATCH_LANES (pair_batch_pad) */
+    int both;                       /* whether the pairs update their second particle too (all alike) */
     size_t i[PAIR_BATCH_MAX];       /* first particle (local) of each pair */
     size_t j[PAIR_BATCH_MAX];       /* second particle (local or ghost) */
     double dx[3][PAIR_BATCH_MAX];   /* x_i - x_j [length] */
