@@ -1,7 +1,9 @@
 /* MFM's force over a batch of pairs (src/pair_batch.h; see hydro_mfm.h for the physics).
  *
- * One pass reads the two sides of four pairs at a time (struct mfm_side, gathered field by
- * field from the particles) and computes, lane by lane and without branches, the common
+ * One pass reads the two sides of four pairs at a time (struct mfm_side: the fields of
+ * hydro_part first turned into one array per field, eight lanes at a time, by
+ * mfm_sides_gather; H, p and v gathered field by field) and computes, lane by lane and
+ * without branches, the common
  * path of mfm_pair_force: face, limited reconstruction, the impedances by their series,
  * the weak-wave HLLC, the viscous stress.
  * Its arithmetic is mfm_pair_force's, operation for operation (the same inline functions on
@@ -12,6 +14,7 @@
  * and baseline x86-64 and picked at run time (an AVX-512 version measured no faster):
  * without FMA contraction (ISO C mode) every version gives the same bits. */
 #include <float.h>
+#include <stddef.h>
 #include "hydro/hydro.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
@@ -19,6 +22,67 @@
 #else
 #define MFM_BATCH_CLONES
 #endif
+
+/* The per-particle fields of the sides that mfm_force_batch reads from hydro_part: those from B up
+ * to alpha_v, taken as MFM_SIDE_CHUNKS runs of four doubles from the start of the record. */
+#define MFM_SIDE_OFF(field) (offsetof(struct hydro_part, field) / sizeof(double))
+enum { MFM_SIDE_CHUNKS = (MFM_SIDE_OFF(alpha_v) + DIM + 3) / 4, MFM_SIDE_FIELDS = 4 * MFM_SIDE_CHUNKS };
+_Static_assert(sizeof(struct hydro_part) % sizeof(double) == 0 && MFM_SIDE_OFF(B) == 0 &&
+                   MFM_SIDE_FIELDS * sizeof(double) <= sizeof(struct hydro_part),
+               "the sides' fields are whole doubles from the start of the record, within it");
+
+/* Lanes whose sides are gathered at a time (a whole number of them in a batch's n_lanes). */
+enum { MFM_SIDE_LANES = PAIR_BATCH_LANES };
+
+/* Four doubles, loaded and stored where they lie (8-byte alignment, any type's storage). */
+typedef double mfm_v4 __attribute__((vector_size(4 * sizeof(double)), aligned(sizeof(double)), may_alias));
+
+/* The first MFM_SIDE_FIELDS doubles of the records of particles idx[0 .. MFM_SIDE_LANES), laid out
+ * one array per field: T[f][l] = field f of particle idx[l]. Four records at a time, as four rows of
+ * four doubles turned into four columns (two shuffles a value), which the compiler keeps as vector
+ * loads, shuffles and stores: the gather it would otherwise make reads one double per instruction. */
+static inline __attribute__((always_inline)) void mfm_sides_gather(const struct hydro_part *hp, const size_t *idx,
+                                                                   double T[MFM_SIDE_FIELDS][MFM_SIDE_LANES])
+{
+    for (int l = 0; l < MFM_SIDE_LANES; l += 4) {
+        const double *const p0 = (const double *)&hp[idx[l]], *const p1 = (const double *)&hp[idx[l + 1]];
+        const double *const p2 = (const double *)&hp[idx[l + 2]], *const p3 = (const double *)&hp[idx[l + 3]];
+        for (int c = 0; c < MFM_SIDE_CHUNKS; c++) {
+            const mfm_v4 r0 = *(const mfm_v4 *)(p0 + 4 * c), r1 = *(const mfm_v4 *)(p1 + 4 * c);
+            const mfm_v4 r2 = *(const mfm_v4 *)(p2 + 4 * c), r3 = *(const mfm_v4 *)(p3 + 4 * c);
+            const mfm_v4 t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6); /* a0 b0 a2 b2 */
+            const mfm_v4 t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7); /* a1 b1 a3 b3 */
+            const mfm_v4 t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6); /* c0 d0 c2 d2 */
+            const mfm_v4 t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7); /* c1 d1 c3 d3 */
+            *(mfm_v4 *)&T[4 * c][l] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);     /* a0 b0 c0 d0 */
+            *(mfm_v4 *)&T[4 * c + 1][l] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5); /* a1 b1 c1 d1 */
+            *(mfm_v4 *)&T[4 * c + 2][l] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7); /* a2 b2 c2 d2 */
+            *(mfm_v4 *)&T[4 * c + 3][l] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7); /* a3 b3 c3 d3 */
+        }
+    }
+}
+
+/* Side l of the gathered fields T (mfm_sides_gather) of particle i: mfm_side_load's values. */
+static inline __attribute__((always_inline)) void mfm_side_gathered(const struct particles *P, size_t i,
+                                                                    const double T[MFM_SIDE_FIELDS][MFM_SIDE_LANES],
+                                                                    int l, struct mfm_side *s)
+{
+    for (int c = 0; c < MFM_NSYM; c++) s->B[c] = T[MFM_SIDE_OFF(B) + c][l];
+    s->V = T[MFM_SIDE_OFF(V)][l];
+    s->sph = T[MFM_SIDE_OFF(sph)][l];
+    s->H = P->H[i];
+    s->p = P->pressure[i];
+    for (int d = 0; d < DIM; d++) {
+        s->grad_p[d] = T[MFM_SIDE_OFF(grad_p) + d][l];
+        for (int c = 0; c < DIM; c++) s->grad_v[d][c] = T[MFM_SIDE_OFF(grad_v) + DIM * d + c][l];
+        s->alpha_v[d] = T[MFM_SIDE_OFF(alpha_v) + d][l];
+        s->v[d] = P->vel_pred[i][d];
+    }
+    s->alpha_p = T[MFM_SIDE_OFF(alpha_p)][l];
+    s->Z = T[MFM_SIDE_OFF(Z)][l];
+    s->zeta = T[MFM_SIDE_OFF(zeta)][l];
+    s->zeta2 = T[MFM_SIDE_OFF(zeta2)][l];
+}
 
 MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct run_params *rp, struct pair_batch *b)
 {
@@ -35,33 +99,39 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
     /* results go to local arrays first: stores that cannot alias what the pass reads */
     double term[DIM][PAIR_BATCH_MAX];
     int flag[PAIR_BATCH_MAX];
-    for (int k = 0; k < n; k++) {
-        struct mfm_side a, o;
-        mfm_side_load(P, b->i[k], &a);
-        mfm_side_load(P, b->j[k], &o);
-        struct pair_geom g;
-        pair_batch_get(b, k, &g);
-        double A[DIM];
-        mfm_side_face_area(&a, &o, &g, A);
-        double A2 = 0.0;
-        for (int d = 0; d < DIM; d++) A2 += A[d] * A[d];
-        const int face = A2 > 0.0;
-        const double A_inv = 1.0 / sqrt(A2);
-        double pL, pR, uL, uR, ui, uj;
-        mfm_face_states(&a, &o, &g, A, A_inv, &pL, &pR, &uL, &uR, &ui, &uj);
-        const struct eos_phase *ei = &eos[phi[k]], *ej = &eos[phj[k]];
-        int nearL, nearR, weak;
-        const double ZL = mfm_impedance_series(pL, a.p, a.Z, a.zeta, a.zeta2, &nearL);
-        const double ZR = mfm_impedance_series(pR, o.p, o.Z, o.zeta, o.zeta2, &nearR);
-        const double ps = mfm_hllc_tait_weak(ei, pL, uL, ZL, ej, pR, uR, ZR, &weak);
-        double F[DIM];
-        for (int d = 0; d < DIM; d++) F[d] = -ps * A[d];
-#ifdef VISCOSITY
-        mfm_viscous_force(&a, &o, mu_face[phi[k] * MAX_PHASES + phj[k]], A, F);
-#endif
-        for (int d = 0; d < DIM; d++) term[d][k] = F[d];
-        const int ok = nearL & nearR & weak & (fabs(ps) <= DBL_MAX);
-        flag[k] = face ? (ok ? 1 : 2) : 0;
+    for (int k0 = 0; k0 < n; k0 += MFM_SIDE_LANES) {
+        double Ta[MFM_SIDE_FIELDS][MFM_SIDE_LANES], To[MFM_SIDE_FIELDS][MFM_SIDE_LANES];
+        mfm_sides_gather(P->hydro, b->i + k0, Ta);
+        mfm_sides_gather(P->hydro, b->j + k0, To);
+        for (int l = 0; l < MFM_SIDE_LANES; l++) {
+            const int k = k0 + l;
+            struct mfm_side a, o;
+            mfm_side_gathered(P, b->i[k], Ta, l, &a);
+            mfm_side_gathered(P, b->j[k], To, l, &o);
+            struct pair_geom g;
+            pair_batch_get(b, k, &g);
+            double A[DIM];
+            mfm_side_face_area(&a, &o, &g, A);
+            double A2 = 0.0;
+            for (int d = 0; d < DIM; d++) A2 += A[d] * A[d];
+            const int face = A2 > 0.0;
+            const double A_inv = 1.0 / sqrt(A2);
+            double pL, pR, uL, uR, ui, uj;
+            mfm_face_states(&a, &o, &g, A, A_inv, &pL, &pR, &uL, &uR, &ui, &uj);
+            const struct eos_phase *ei = &eos[phi[k]], *ej = &eos[phj[k]];
+            int nearL, nearR, weak;
+            const double ZL = mfm_impedance_series(pL, a.p, a.Z, a.zeta, a.zeta2, &nearL);
+            const double ZR = mfm_impedance_series(pR, o.p, o.Z, o.zeta, o.zeta2, &nearR);
+            const double ps = mfm_hllc_tait_weak(ei, pL, uL, ZL, ej, pR, uR, ZR, &weak);
+            double F[DIM];
+            for (int d = 0; d < DIM; d++) F[d] = -ps * A[d];
+    #ifdef VISCOSITY
+            mfm_viscous_force(&a, &o, mu_face[phi[k] * MAX_PHASES + phj[k]], A, F);
+    #endif
+            for (int d = 0; d < DIM; d++) term[d][k] = F[d];
+            const int ok = nearL & nearR & weak & (fabs(ps) <= DBL_MAX);
+            flag[k] = face ? (ok ? 1 : 2) : 0;
+        }
     }
     for (int k = 0; k < n; k++) {
         for (int d = 0; d < DIM; d++) b->term[d][k] = term[d][k];
