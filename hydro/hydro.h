@@ -19,6 +19,8 @@
  *   hydro_force_pair(P, rp, i, j, g, both) accelerations from pair (i, j)
  *   HYDRO_FORCE_BATCHED                    1 if the force loop hands the method batches of
  *                                          pairs (the two below), 0 for hydro_force_pair
+ *   hydro_force_prepare(P, rp)             before each force loop, once (serial context):
+ *                                          what the method's batches read, from all slots
  *   hydro_force_batch(P, rp, b)            the force terms of every pair of batch b
  *                                          (src/pair_batch.h) at once, kept in the batch
  *   hydro_force_apply(P, rp, b, k, g, both) add pair k of b (geometry g) to the

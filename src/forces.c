@@ -287,6 +287,7 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
         sim_reserve_pair_bits(S);
         sim_fill_coords(S);
     }
+    if (kind == LOOP_FORCE) hydro_force_prepare(&S->P, &S->rp);
     struct neighbour_loop L = {&S->G, &S->P, S, S->bits, S->coords, NULL, NULL, NULL};
 #ifdef INDIVIDUAL_TIMESTEPS
     L.live = kind == LOOP_GRADIENT ? S->live_gradient : kind == LOOP_FORCE ? S->live_force : NULL;

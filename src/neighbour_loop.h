@@ -397,6 +397,7 @@ static inline __attribute__((always_inline)) void block_work(const struct neighb
     if (bits) pair_bits_rewind(bits, mode == NEIGHBOUR_RECORD);
     struct pair_batch b; /* the pairs of the unit's cells, in order (a new batch where `both` changes) */
     b.n = 0;
+    b.both = 1;
 #if DIM == 3
     for (int cz = b0; cz < b1; cz++)
         for (int cy = a0; cy < a1; cy++)

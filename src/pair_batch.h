@@ -76,6 +76,36 @@ static inline void pair_batch_pad(struct pair_batch *b)
  * In pair_batch.c, vectorised. */
 void pair_batch_geom(struct pair_batch *restrict b, const double *restrict H_inv);
 
+/* Four doubles, loaded and stored where they lie (8-byte alignment, any type's storage). */
+typedef double pair_batch_v4 __attribute__((vector_size(4 * sizeof(double)), aligned(sizeof(double)), may_alias));
+
+/* The first 4 nrows doubles of the records (of record_bytes each, whole doubles) of the particles
+ * idx[0 .. PAIR_BATCH_LANES), as one array per field: T[f * PAIR_BATCH_LANES + l] = double f of
+ * record idx[l]. Four records at a time, as four rows of four doubles turned into four columns
+ * (two shuffles a value), which the compiler keeps as vector loads, shuffles and stores: the
+ * gather it makes of a field read lane by lane takes one instruction a double and more. */
+static inline __attribute__((always_inline)) void pair_batch_gather_rows(const void *records, size_t record_bytes,
+                                                                         const size_t *idx, int nrows, double *T)
+{
+    for (int l = 0; l < PAIR_BATCH_LANES; l += 4) {
+        const double *p[4];
+        for (int q = 0; q < 4; q++) p[q] = (const double *)((const char *)records + idx[l + q] * record_bytes);
+        for (int c = 0; c < nrows; c++) {
+            const pair_batch_v4 r0 = *(const pair_batch_v4 *)(p[0] + 4 * c), r1 = *(const pair_batch_v4 *)(p[1] + 4 * c);
+            const pair_batch_v4 r2 = *(const pair_batch_v4 *)(p[2] + 4 * c), r3 = *(const pair_batch_v4 *)(p[3] + 4 * c);
+            const pair_batch_v4 t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6); /* a0 b0 a2 b2 */
+            const pair_batch_v4 t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7); /* a1 b1 a3 b3 */
+            const pair_batch_v4 t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6); /* c0 d0 c2 d2 */
+            const pair_batch_v4 t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7); /* c1 d1 c3 d3 */
+            double *const out = T + 4 * c * PAIR_BATCH_LANES + l;
+            *(pair_batch_v4 *)out = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);                        /* a0 b0 c0 d0 */
+            *(pair_batch_v4 *)(out + PAIR_BATCH_LANES) = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);     /* a1 .. d1 */
+            *(pair_batch_v4 *)(out + 2 * PAIR_BATCH_LANES) = __builtin_shufflevector(t0, t2, 2, 3, 6, 7); /* a2 .. d2 */
+            *(pair_batch_v4 *)(out + 3 * PAIR_BATCH_LANES) = __builtin_shufflevector(t1, t3, 2, 3, 6, 7); /* a3 .. d3 */
+        }
+    }
+}
+
 /* Pair k of the batch as a pair_geom, for the per-pair functions. */
 static inline void pair_batch_get(const struct pair_batch *b, int k, struct pair_geom *g)
 {

@@ -328,6 +328,12 @@ static inline void mfm_face_area(const struct particles *P, size_t i, size_t j, 
     mfm_side_face_area(&a, &b, g, A);
 }
 
+/* Nothing to prepare: the batched force reads the particles' own records. */
+static inline void hydro_force_prepare(const struct particles *P, const struct run_params *rp)
+{
+    (void)P, (void)rp;
+}
+
 static inline void hydro_init_force(struct particles *P, const struct run_params *rp, size_t i)
 {
     if (i == 0) { /* once per force loop (one thread; the pair loop starts after all of them) */

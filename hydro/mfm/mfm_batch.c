@@ -2,7 +2,7 @@
  *
  * One pass reads the two sides of four pairs at a time (struct mfm_side: the fields of
  * hydro_part first turned into one array per field, eight lanes at a time, by
- * mfm_sides_gather; H, p and v gathered field by field) and computes, lane by lane and
+ * pair_batch_gather_rows; H, p and v gathered field by field) and computes, lane by lane and
  * without branches, the common
  * path of mfm_pair_force: face, limited reconstruction, the impedances by their series,
  * the weak-wave HLLC, the viscous stress.
@@ -31,40 +31,9 @@ _Static_assert(sizeof(struct hydro_part) % sizeof(double) == 0 && MFM_SIDE_OFF(B
                    MFM_SIDE_FIELDS * sizeof(double) <= sizeof(struct hydro_part),
                "the sides' fields are whole doubles from the start of the record, within it");
 
-/* Lanes whose sides are gathered at a time (a whole number of them in a batch's n_lanes). */
-enum { MFM_SIDE_LANES = PAIR_BATCH_LANES };
-
-/* Four doubles, loaded and stored where they lie (8-byte alignment, any type's storage). */
-typedef double mfm_v4 __attribute__((vector_size(4 * sizeof(double)), aligned(sizeof(double)), may_alias));
-
-/* The first MFM_SIDE_FIELDS doubles of the records of particles idx[0 .. MFM_SIDE_LANES), laid out
- * one array per field: T[f][l] = field f of particle idx[l]. Four records at a time, as four rows of
- * four doubles turned into four columns (two shuffles a value), which the compiler keeps as vector
- * loads, shuffles and stores: the gather it would otherwise make reads one double per instruction. */
-static inline __attribute__((always_inline)) void mfm_sides_gather(const struct hydro_part *hp, const size_t *idx,
-                                                                   double T[MFM_SIDE_FIELDS][MFM_SIDE_LANES])
-{
-    for (int l = 0; l < MFM_SIDE_LANES; l += 4) {
-        const double *const p0 = (const double *)&hp[idx[l]], *const p1 = (const double *)&hp[idx[l + 1]];
-        const double *const p2 = (const double *)&hp[idx[l + 2]], *const p3 = (const double *)&hp[idx[l + 3]];
-        for (int c = 0; c < MFM_SIDE_CHUNKS; c++) {
-            const mfm_v4 r0 = *(const mfm_v4 *)(p0 + 4 * c), r1 = *(const mfm_v4 *)(p1 + 4 * c);
-            const mfm_v4 r2 = *(const mfm_v4 *)(p2 + 4 * c), r3 = *(const mfm_v4 *)(p3 + 4 * c);
-            const mfm_v4 t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6); /* a0 b0 a2 b2 */
-            const mfm_v4 t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7); /* a1 b1 a3 b3 */
-            const mfm_v4 t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6); /* c0 d0 c2 d2 */
-            const mfm_v4 t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7); /* c1 d1 c3 d3 */
-            *(mfm_v4 *)&T[4 * c][l] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);     /* a0 b0 c0 d0 */
-            *(mfm_v4 *)&T[4 * c + 1][l] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5); /* a1 b1 c1 d1 */
-            *(mfm_v4 *)&T[4 * c + 2][l] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7); /* a2 b2 c2 d2 */
-            *(mfm_v4 *)&T[4 * c + 3][l] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7); /* a3 b3 c3 d3 */
-        }
-    }
-}
-
-/* Side l of the gathered fields T (mfm_sides_gather) of particle i: mfm_side_load's values. */
+/* Side l of the gathered fields T (pair_batch_gather_rows) of particle i: mfm_side_load's values. */
 static inline __attribute__((always_inline)) void mfm_side_gathered(const struct particles *P, size_t i,
-                                                                    const double T[MFM_SIDE_FIELDS][MFM_SIDE_LANES],
+                                                                    const double T[MFM_SIDE_FIELDS][PAIR_BATCH_LANES],
                                                                     int l, struct mfm_side *s)
 {
     for (int c = 0; c < MFM_NSYM; c++) s->B[c] = T[MFM_SIDE_OFF(B) + c][l];
@@ -99,11 +68,11 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
     /* results go to local arrays first: stores that cannot alias what the pass reads */
     double term[DIM][PAIR_BATCH_MAX];
     int flag[PAIR_BATCH_MAX];
-    for (int k0 = 0; k0 < n; k0 += MFM_SIDE_LANES) {
-        double Ta[MFM_SIDE_FIELDS][MFM_SIDE_LANES], To[MFM_SIDE_FIELDS][MFM_SIDE_LANES];
-        mfm_sides_gather(P->hydro, b->i + k0, Ta);
-        mfm_sides_gather(P->hydro, b->j + k0, To);
-        for (int l = 0; l < MFM_SIDE_LANES; l++) {
+    for (int k0 = 0; k0 < n; k0 += PAIR_BATCH_LANES) {
+        double Ta[MFM_SIDE_FIELDS][PAIR_BATCH_LANES], To[MFM_SIDE_FIELDS][PAIR_BATCH_LANES];
+        pair_batch_gather_rows(P->hydro, sizeof(struct hydro_part), b->i + k0, MFM_SIDE_CHUNKS, &Ta[0][0]);
+        pair_batch_gather_rows(P->hydro, sizeof(struct hydro_part), b->j + k0, MFM_SIDE_CHUNKS, &To[0][0]);
+        for (int l = 0; l < PAIR_BATCH_LANES; l++) {
             const int k = k0 + l;
             struct mfm_side a, o;
             mfm_side_gathered(P, b->i[k], Ta, l, &a);

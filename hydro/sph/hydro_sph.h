@@ -139,39 +139,70 @@ static inline void hydro_init_force(struct particles *P, const struct run_params
 }
 
 /* What pair (i, j) adds to both particles' sums, before it is added: the accelerations of
- * i and j per unit dx (ai, aj), (u_i - u_j) . dx and grad_i W_ij's factor gbar (the
- * divergence terms are V udotr gbar), and with SPH_TRANSPORT_VELOCITY the shift's factor vv. */
+ * i and j per unit dx (ai, aj), the divergence terms V udotr gbar (udotr = (u_i - u_j) . dx,
+ * gbar grad_i W_ij's factor), and with SPH_TRANSPORT_VELOCITY the shift's factor vv. */
 struct sph_pair_terms {
-    double ai, aj, udotr, gbar;
+    double ai, aj;       /* accelerations of i and j per unit dx */
+    double div_i, div_j; /* the divergence terms V_j udotr gbar and V_i udotr gbar */
 #ifdef SPH_TRANSPORT_VELOCITY
     double vv;
 #endif
 };
 
-/* nu_i + nu_j of pair (i, j), eq. (17)'s viscosity sum (0 without VISCOSITY). */
-static inline double sph_nu_sum(const struct particles *P, const struct run_params *rp, size_t i, size_t j)
+/* What the force reads of one particle (a side of a pair), whole doubles in rows of four so
+ * that the batched force can turn the records of four particles into columns
+ * (hydro/sph/sph_batch.c). */
+struct sph_side {
+    double V;        /* volume [length^d] */
+    double m_inv;    /* 1 / mass [1/mass] */
+    double p;        /* pressure [pressure] */
+    double rho;      /* density [mass/length^d] */
+    double mass;     /* mass [mass] */
+    double H;        /* kernel support radius [length] */
+    double nu;       /* the phase's kinematic viscosity [length^2/time] */
+    double visc_eps; /* eq. (17)'s regulariser where H_j = H_i [length^2] (0 without VISCOSITY) */
+    double v[DIM];   /* predicted velocity [length/time] */
+    double pad[(4 - (8 + DIM) % 4) % 4];
+};
+
+/* Side of particle i of P. */
+static inline __attribute__((always_inline)) void sph_side_load(const struct particles *P,
+                                                                const struct run_params *rp, size_t i,
+                                                                struct sph_side *s)
 {
-    return rp->nu[P->phase[i]] + rp->nu[P->phase[j]];
+    const struct hydro_part *hp = P->hydro;
+    s->V = hp[i].V;
+    s->m_inv = hp[i].m_inv;
+    s->p = P->pressure[i];
+    s->rho = P->rho[i];
+    s->mass = P->mass[i];
+    s->H = P->H[i];
+    s->nu = rp->nu[P->phase[i]];
+#ifdef VISCOSITY
+    s->visc_eps = hp[i].visc_eps;
+#else
+    s->visc_eps = 0.0;
+#endif
+    for (int k = 0; k < DIM; k++) s->v[k] = P->vel_pred[i][k];
+    for (size_t k = 0; k < sizeof s->pad / sizeof s->pad[0]; k++) s->pad[k] = 0.0;
 }
 
-/* The terms of pair (i, j) with separation dx, r, 1/r, the kernels' dW/dr and nu_sum = sph_nu_sum:
- * eq. (16)'s pressure force (or Adami's form) and eq. (17)'s viscosity. Branch-free but for the
- * compiled-in options, so that a batch of pairs runs it lane by lane (hydro/sph/sph_batch.c,
- * which gathers nu_sum beforehand: a gather through the phase index keeps the lane loop from
- * vectorising). */
-static inline __attribute__((always_inline)) void sph_pair_terms(const struct particles *P, const struct run_params *rp,
-                                                                 size_t i, size_t j, const double *dx, double r,
-                                                                 double r_inv, double dWi, double dWj, double nu_sum,
-                                                                 struct sph_pair_terms *t)
+/* The terms of pair (a, b) = (i, j) with separation dx, r, 1/r and the kernels' dW/dr: eq. (16)'s
+ * pressure force (or Adami's form) and eq. (17)'s viscosity, with viscosity sum nu_i + nu_j.
+ * Branch-free but for the compiled-in options, so that a batch of pairs runs it lane by lane
+ * (hydro/sph/sph_batch.c). */
+static inline __attribute__((always_inline)) void sph_pair_terms(const struct run_params *rp,
+                                                                 const struct sph_side *a, const struct sph_side *b,
+                                                                 const double *dx, double r, double r_inv, double dWi,
+                                                                 double dWj, struct sph_pair_terms *t)
 {
     (void)rp; /* used only by some of the compiled-in options */
-    const struct hydro_part *hp = P->hydro;
-    const double Vi = hp[i].V, Vj = hp[j].V;
+    const double Vi = a->V, Vj = b->V;
     /* grad_i W_ij = gbar * (x_i - x_j): mean of the two kernels' gradients */
     const double gbar = 0.5 * (dWi + dWj) * r_inv;
     /* pressure force on i per unit dx: eq. (16) times -V_i, or Adami's form */
 #if defined(SPH_TRANSPORT_VELOCITY) || defined(SPH_DENSITY_WEIGHTED_PRESSURE)
-    const double ri = P->rho[i], rj = P->rho[j];
+    const double ri = a->rho, rj = b->rho;
     const double vv = (Vi * Vi + Vj * Vj) * gbar;
 #ifdef SPH_TRANSPORT_VELOCITY
     const double p0 = rp->BackgroundPressure; /* moves the particles instead (shift) */
@@ -179,27 +210,28 @@ static inline __attribute__((always_inline)) void sph_pair_terms(const struct pa
 #else
     const double p0 = 0.0;
 #endif
-    const double fp = -vv * (rj * (P->pressure[i] - p0) + ri * (P->pressure[j] - p0)) / (ri + rj);
+    const double fp = -vv * (rj * (a->p - p0) + ri * (b->p - p0)) / (ri + rj);
 #else
-    const double fp = -Vi * Vj * (P->pressure[i] + P->pressure[j]) * gbar;
+    const double fp = -Vi * Vj * (a->p + b->p) * gbar;
 #endif
-    double ai = fp * hp[i].m_inv, aj = fp * hp[j].m_inv;
+    double ai = fp * a->m_inv, aj = fp * b->m_inv;
     double udotr = 0.0;
-    for (int k = 0; k < DIM; k++) udotr += (P->vel_pred[i][k] - P->vel_pred[j][k]) * dx[k];
+    for (int k = 0; k < DIM; k++) udotr += (a->v[k] - b->v[k]) * dx[k];
 #ifdef VISCOSITY
     /* eq. (17): acceleration of i per unit m_j and dx, h_ij = (H_i + H_j) / (2 gamma_K); for
      * H_j = H_i that is i's own h ((H + H) / 2 = H exactly), whose regulariser is kept */
-    const double eps = P->H[i] == P->H[j] ? hp[i].visc_eps : sph_visc_eps(0.5 * (P->H[i] + P->H[j]));
-    const double visc = 2.0 * (DIM + 2) * nu_sum * udotr * gbar / ((P->rho[i] + P->rho[j]) * (r * r + eps));
-    ai += P->mass[j] * visc;
-    aj += P->mass[i] * visc;
+    const double nu_sum = a->nu + b->nu;
+    const double eps = a->H == b->H ? a->visc_eps : sph_visc_eps(0.5 * (a->H + b->H));
+    const double visc = 2.0 * (DIM + 2) * nu_sum * udotr * gbar / ((a->rho + b->rho) * (r * r + eps));
+    ai += b->mass * visc;
+    aj += a->mass * visc;
 #else
-    (void)r, (void)nu_sum;
+    (void)r;
 #endif
     t->ai = ai;
     t->aj = aj;
-    t->udotr = udotr;
-    t->gbar = gbar;
+    t->div_i = Vj * udotr * gbar;
+    t->div_j = Vi * udotr * gbar;
 }
 
 /* Add pair (i, j)'s terms t to i's sums, and to j's when both. */
@@ -208,7 +240,6 @@ static inline __attribute__((always_inline)) void sph_pair_add(struct particles 
                                                                const struct sph_pair_terms *t, int both)
 {
     struct hydro_part *hp = P->hydro;
-    const double Vi = hp[i].V, Vj = hp[j].V;
 #ifdef SPH_TRANSPORT_VELOCITY
     const double p0 = rp->BackgroundPressure;
     for (int k = 0; k < DIM; k++) {
@@ -220,11 +251,11 @@ static inline __attribute__((always_inline)) void sph_pair_add(struct particles 
 #endif
     double *const ai = pair_acc(P, i, j);
     for (int k = 0; k < DIM; k++) ai[k] += t->ai * g->dx[k];
-    hp[i].div_v -= Vj * t->udotr * t->gbar;
+    hp[i].div_v -= t->div_i;
     if (both) {
         double *const aj = pair_acc(P, j, i);
         for (int k = 0; k < DIM; k++) aj[k] -= t->aj * g->dx[k];
-        hp[j].div_v -= Vi * t->udotr * t->gbar;
+        hp[j].div_v -= t->div_j;
     }
 }
 
@@ -232,13 +263,26 @@ static inline __attribute__((always_inline)) void sph_pair_add(struct particles 
 static inline void hydro_force_pair(struct particles *P, const struct run_params *rp, size_t i, size_t j,
                                     const struct pair_geom *g, int both)
 {
+    struct sph_side a, b;
+    sph_side_load(P, rp, i, &a);
+    sph_side_load(P, rp, j, &b);
     struct sph_pair_terms t;
-    sph_pair_terms(P, rp, i, j, g->dx, g->r, g->r_inv, g->dWi, g->dWj, sph_nu_sum(P, rp, i, j), &t);
+    sph_pair_terms(rp, &a, &b, g->dx, g->r, g->r_inv, g->dWi, g->dWj, &t);
     sph_pair_add(P, rp, i, j, g, &t, both);
 }
 
-/* The terms of every pair of a batch (src/pair_batch.h; geometry done) into its term slots:
- * sph_pair_terms lane by lane, vectorised. In hydro/sph/sph_batch.c. */
+/* The sides of all slots (locals and ghosts) packed for sph_force_batch, before each force loop.
+ * In hydro/sph/sph_batch.c. */
+void sph_force_prepare(const struct particles *P, const struct run_params *rp);
+
+static inline void hydro_force_prepare(const struct particles *P, const struct run_params *rp)
+{
+    sph_force_prepare(P, rp);
+}
+
+/* The terms of every pair of a batch (src/pair_batch.h; geometry done, sides packed by
+ * sph_force_prepare since the sides last changed) into its term slots: sph_pair_terms lane
+ * by lane, vectorised. In hydro/sph/sph_batch.c. */
 void sph_force_batch(const struct particles *P, const struct run_params *rp, struct pair_batch *b);
 
 static inline void hydro_force_batch(struct particles *P, const struct run_params *rp, struct pair_batch *b)
@@ -253,8 +297,8 @@ static inline void hydro_force_apply(struct particles *P, const struct run_param
     struct sph_pair_terms t;
     t.ai = b->term[0][k];
     t.aj = b->term[1][k];
-    t.udotr = b->term[2][k];
-    t.gbar = b->term[3][k];
+    t.div_i = b->term[2][k];
+    t.div_j = b->term[3][k];
 #ifdef SPH_TRANSPORT_VELOCITY
     t.vv = b->term[4][k];
 #endif

@@ -1,11 +1,17 @@
 /* SPH's force terms over a batch of pairs (src/pair_batch.h; the physics in hydro_sph.h).
  *
- * One pass runs sph_pair_terms lane by lane: the per-particle fields of both sides gathered,
- * the pressure, viscous and divergence factors computed four pairs per instruction with AVX2.
+ * One pass runs sph_pair_terms lane by lane: both sides read from records packed before the
+ * loop (struct sph_side, turned into one array per field eight lanes at a time by
+ * pair_batch_gather_rows), the pressure, viscous and divergence factors computed four pairs
+ * per instruction with AVX2.
  * It is sph_pair_terms's arithmetic, operation for operation, and the terms are added to the
  * particles afterwards pair by pair in the batch's order (hydro_force_apply), so every sum is
  * what the pair-at-a-time loop gives, to the bit. Compiled for AVX2 and baseline x86-64 and
  * picked at run time: without FMA contraction (ISO C mode) every version gives the same bits. */
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <mpi.h>
 #include "hydro/hydro.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
@@ -14,33 +20,83 @@
 #define SPH_BATCH_CLONES
 #endif
 
+/* The sides of every slot (local and ghost), packed before each force loop (sph_force_prepare):
+ * process-wide, as the loop that reads them is. */
+static struct sph_side *sph_sides;
+static size_t sph_sides_cap;
+
+void sph_force_prepare(const struct particles *P, const struct run_params *rp)
+{
+    const size_t n = P->n_local + P->n_ghost;
+    if (n > sph_sides_cap) { /* with headroom, as the ghosts vary from step to step */
+        const size_t cap = n + n / 4 + 16;
+        free(sph_sides);
+        sph_sides = malloc(cap * sizeof *sph_sides);
+        if (!sph_sides) {
+            fprintf(stderr, "error: out of memory for the SPH force's records of %zu particles\n", cap);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+        sph_sides_cap = cap;
+    }
+PARALLEL_FOR
+    for (size_t i = 0; i < n; i++) sph_side_load(P, rp, i, &sph_sides[i]);
+}
+
+/* The sides as rows of four doubles (pair_batch_gather_rows), and field f's row index. */
+enum { SPH_SIDE_ROWS = sizeof(struct sph_side) / (4 * sizeof(double)) };
+_Static_assert(sizeof(struct sph_side) == 4 * SPH_SIDE_ROWS * sizeof(double), "a side is whole rows of four doubles");
+#define SPH_SIDE_OFF(field) (offsetof(struct sph_side, field) / sizeof(double))
+
+/* Side l of the gathered fields T: the record sph_side_load made. */
+static inline __attribute__((always_inline)) void sph_side_gathered(const double T[4 * SPH_SIDE_ROWS][PAIR_BATCH_LANES],
+                                                                    int l, struct sph_side *s)
+{
+    s->V = T[SPH_SIDE_OFF(V)][l];
+    s->m_inv = T[SPH_SIDE_OFF(m_inv)][l];
+    s->p = T[SPH_SIDE_OFF(p)][l];
+    s->rho = T[SPH_SIDE_OFF(rho)][l];
+    s->mass = T[SPH_SIDE_OFF(mass)][l];
+    s->H = T[SPH_SIDE_OFF(H)][l];
+    s->nu = T[SPH_SIDE_OFF(nu)][l];
+    s->visc_eps = T[SPH_SIDE_OFF(visc_eps)][l];
+    for (int k = 0; k < DIM; k++) s->v[k] = T[SPH_SIDE_OFF(v) + k][l];
+}
+
 SPH_BATCH_CLONES void sph_force_batch(const struct particles *P, const struct run_params *rp, struct pair_batch *b)
 {
+    (void)P; /* the sides come from sph_sides */
     const int n = b->n_lanes; /* the spare lanes repeat the last pair */
     /* results go to local arrays first: stores that cannot alias what the pass reads */
-    double ai[PAIR_BATCH_MAX], aj[PAIR_BATCH_MAX], udotr[PAIR_BATCH_MAX], gbar[PAIR_BATCH_MAX];
+    double ai[PAIR_BATCH_MAX], aj[PAIR_BATCH_MAX], div_i[PAIR_BATCH_MAX], div_j[PAIR_BATCH_MAX];
 #ifdef SPH_TRANSPORT_VELOCITY
     double vv[PAIR_BATCH_MAX];
 #endif
-    double nu_sum[PAIR_BATCH_MAX]; /* the phases' viscosities first, in a pass of their own */
-    for (int k = 0; k < n; k++) nu_sum[k] = sph_nu_sum(P, rp, b->i[k], b->j[k]);
-    for (int k = 0; k < n; k++) {
-        const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
-        struct sph_pair_terms t;
-        sph_pair_terms(P, rp, b->i[k], b->j[k], dx, b->r[k], b->r_inv[k], b->dWi[k], b->dWj[k], nu_sum[k], &t);
-        ai[k] = t.ai;
-        aj[k] = t.aj;
-        udotr[k] = t.udotr;
-        gbar[k] = t.gbar;
+    for (int k0 = 0; k0 < n; k0 += PAIR_BATCH_LANES) {
+        double Ta[4 * SPH_SIDE_ROWS][PAIR_BATCH_LANES], To[4 * SPH_SIDE_ROWS][PAIR_BATCH_LANES];
+        pair_batch_gather_rows(sph_sides, sizeof(struct sph_side), b->i + k0, SPH_SIDE_ROWS, &Ta[0][0]);
+        pair_batch_gather_rows(sph_sides, sizeof(struct sph_side), b->j + k0, SPH_SIDE_ROWS, &To[0][0]);
+        for (int l = 0; l < PAIR_BATCH_LANES; l++) {
+            const int k = k0 + l;
+            struct sph_side sa, so;
+            sph_side_gathered(Ta, l, &sa);
+            sph_side_gathered(To, l, &so);
+            const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
+            struct sph_pair_terms t;
+            sph_pair_terms(rp, &sa, &so, dx, b->r[k], b->r_inv[k], b->dWi[k], b->dWj[k], &t);
+            ai[k] = t.ai;
+            aj[k] = t.aj;
+            div_i[k] = t.div_i;
+            div_j[k] = t.div_j;
 #ifdef SPH_TRANSPORT_VELOCITY
-        vv[k] = t.vv;
+            vv[k] = t.vv;
 #endif
+        }
     }
     for (int k = 0; k < n; k++) {
         b->term[0][k] = ai[k];
         b->term[1][k] = aj[k];
-        b->term[2][k] = udotr[k];
-        b->term[3][k] = gbar[k];
+        b->term[2][k] = div_i[k];
+        b->term[3][k] = div_j[k];
 #ifdef SPH_TRANSPORT_VELOCITY
         b->term[4][k] = vv[k];
 #endif

@@ -23,6 +23,7 @@ static void forces(struct particles *P, const struct run_params *rp, int batched
         H_inv[i] = 1.0 / P->H[i];
         hydro_init_force(P, rp, i);
     }
+    if (batched) hydro_force_prepare(P, rp); /* the sides the batches read */
     static struct pair_batch b;
     b.n = 0;
     for (size_t i = 0; i < n; i++) {
