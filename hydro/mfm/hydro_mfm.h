@@ -482,8 +482,9 @@ static inline __attribute__((always_inline)) void hydro_force_pair(struct partic
     }
 }
 
-/* The force of every pair of batch b (mfm_batch.c): F on i in b->term[0..DIM-1] and in
- * b->flag 0 (no face), 1 (done) or 2 (a rare path: apply recomputes the pair in full). */
+/* The force of every pair of batch b (mfm_batch.c): F on i over i's mass in b->term[0..DIM-1],
+ * over j's mass in b->term[DIM..2 DIM-1], and in b->flag 0 (no face), 1 (done) or 2 (a rare
+ * path: apply recomputes the pair in full). */
 void mfm_force_batch(const struct particles *P, const struct run_params *rp, struct pair_batch *b);
 
 static inline void hydro_force_batch(struct particles *P, const struct run_params *rp, struct pair_batch *b)
@@ -499,17 +500,25 @@ static inline __attribute__((always_inline)) void hydro_force_apply(struct parti
     if (b->flag[k] == 0) return;
     const struct hydro_part *hp = P->hydro;
     const size_t i = b->i[k], j = b->j[k];
-    double F[DIM];
+    double ai_F[DIM], aj_F[DIM]; /* F / m_i and F / m_j */
     if (b->flag[k] == 2) {
+        double F[DIM];
         if (!mfm_pair_force(P, rp, i, j, g, F)) return;
+        for (int c = 0; c < DIM; c++) {
+            ai_F[c] = F[c] * hp[i].m_inv;
+            aj_F[c] = F[c] * hp[j].m_inv;
+        }
     } else {
-        for (int c = 0; c < DIM; c++) F[c] = b->term[c][k];
+        for (int c = 0; c < DIM; c++) {
+            ai_F[c] = b->term[c][k];
+            aj_F[c] = b->term[DIM + c][k];
+        }
     }
     double *const ai = pair_acc(P, i, j);
-    for (int c = 0; c < DIM; c++) ai[c] += F[c] * hp[i].m_inv;
+    for (int c = 0; c < DIM; c++) ai[c] += ai_F[c];
     if (both) {
         double *const aj = pair_acc(P, j, i);
-        for (int c = 0; c < DIM; c++) aj[c] -= F[c] * hp[j].m_inv;
+        for (int c = 0; c < DIM; c++) aj[c] -= aj_F[c];
     }
 }
 

@@ -27,6 +27,7 @@
  * to alpha_v, taken as MFM_SIDE_CHUNKS runs of four doubles from the start of the record. */
 #define MFM_SIDE_OFF(field) (offsetof(struct hydro_part, field) / sizeof(double))
 enum { MFM_SIDE_CHUNKS = (MFM_SIDE_OFF(alpha_v) + DIM + 3) / 4, MFM_SIDE_FIELDS = 4 * MFM_SIDE_CHUNKS };
+_Static_assert(2 * DIM <= PAIR_BATCH_TERMS, "a batch holds F / m of both sides");
 _Static_assert(sizeof(struct hydro_part) % sizeof(double) == 0 && MFM_SIDE_OFF(B) == 0 &&
                    MFM_SIDE_FIELDS * sizeof(double) <= sizeof(struct hydro_part),
                "the sides' fields are whole doubles from the start of the record, within it");
@@ -66,7 +67,7 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
         phj[k] = P->phase[b->j[k]];
     }
     /* results go to local arrays first: stores that cannot alias what the pass reads */
-    double term[DIM][PAIR_BATCH_MAX];
+    double term[2 * DIM][PAIR_BATCH_MAX]; /* F / m_i, then F / m_j */
     int flag[PAIR_BATCH_MAX];
     for (int k0 = 0; k0 < n; k0 += PAIR_BATCH_LANES) {
         double Ta[MFM_SIDE_FIELDS][PAIR_BATCH_LANES], To[MFM_SIDE_FIELDS][PAIR_BATCH_LANES];
@@ -97,13 +98,17 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
     #ifdef VISCOSITY
             mfm_viscous_force(&a, &o, mu_face[phi[k] * MAX_PHASES + phj[k]], A, F);
     #endif
-            for (int d = 0; d < DIM; d++) term[d][k] = F[d];
+            const double mi = Ta[MFM_SIDE_OFF(m_inv)][l], mj = To[MFM_SIDE_OFF(m_inv)][l];
+            for (int d = 0; d < DIM; d++) {
+                term[d][k] = F[d] * mi;
+                term[DIM + d][k] = F[d] * mj;
+            }
             const int ok = nearL & nearR & weak & (fabs(ps) <= DBL_MAX);
             flag[k] = face ? (ok ? 1 : 2) : 0;
         }
     }
     for (int k = 0; k < n; k++) {
-        for (int d = 0; d < DIM; d++) b->term[d][k] = term[d][k];
+        for (int d = 0; d < 2 * DIM; d++) b->term[d][k] = term[d][k];
         b->flag[k] = flag[k];
     }
 }
