@@ -14,7 +14,6 @@ lie apart (max |x_new - x_REV| / dx and max |u_new - u_REV| / max |u_REV|). Timi
 shared machine are noisy: the ratio of one pair is only as good as the load it ran under.
 """
 
-import json
 import os
 import statistics
 import subprocess
@@ -29,6 +28,7 @@ from .launch import mpirun_command, run_logged
 from .params import write_params
 from .paths import REPO_ROOT
 from .provenance import load_average, machine
+from .records import save_report
 from .runner import make_setup, run_flags, run_params
 from .scenes import scene_module
 
@@ -222,10 +222,5 @@ def command(args):
             case = {"error": str(err).splitlines()[0]}
         result["cases"][name] = case
         print(f"{name}: ratio {fmt(case.get('ratio_median'))}", flush=True)
-    with open(os.path.join(outdir, "perf_vs_baseline.json"), "w") as f:
-        json.dump(result, f, indent=2)
-        f.write("\n")
-    with open(os.path.join(outdir, "perf_vs_baseline.md"), "w") as f:
-        f.write(markdown(result))
-    print(markdown(result))
+    save_report(outdir, "perf_vs_baseline", result, markdown(result))
     return 0

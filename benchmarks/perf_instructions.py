@@ -16,7 +16,6 @@ are compared as there (bitwise or how far apart). Needs valgrind on the PATH.
 """
 
 import argparse
-import json
 import os
 import re
 import shutil
@@ -27,6 +26,7 @@ from analysis.snapshot import list_snapshots, read_snapshot, read_summary
 from .paths import REPO_ROOT
 from .perf_baseline import CASES, baseline_tree, compare_snapshots, prepare_case, revisions
 from .provenance import machine
+from .records import save_report
 
 SHORT_TMAX = {"shear_wave_2d_mfm": 3e-3, "shear_wave_2d_sph": 3e-3, "kh_jet_2d_mfm": 5e-6, "kh_jet_2d_sph": 5e-6,
               "shear_wave_3d_mfm": 8e-4, "shear_wave_3d_sph": 8e-4}
@@ -122,12 +122,7 @@ def main(argv=None):
         except (RuntimeError, ValueError, OSError, IndexError) as err:
             result["cases"][name] = {"error": str(err).splitlines()[0]}
         print(f"{name}: ratio {result['cases'][name].get('ratio', float('nan')):.3f}", flush=True)
-    with open(os.path.join(outdir, "perf_instructions.json"), "w") as f:
-        json.dump(result, f, indent=2)
-        f.write("\n")
-    with open(os.path.join(outdir, "perf_instructions.md"), "w") as f:
-        f.write(markdown(result))
-    print(markdown(result))
+    save_report(outdir, "perf_instructions", result, markdown(result))
     return 0
 
 

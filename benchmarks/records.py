@@ -18,3 +18,13 @@ def save(path, record):
     with open(path, "w") as f:
         json.dump(record, f, indent=2, default=float)
         f.write("\n")
+
+
+def save_report(outdir, stem, result, markdown_text, indent=2):
+    """A command's result as outdir/stem.json and its table as outdir/stem.md; prints the table."""
+    with open(os.path.join(outdir, stem + ".json"), "w") as f:
+        json.dump(result, f, indent=indent, default=float)
+        f.write("\n")
+    with open(os.path.join(outdir, stem + ".md"), "w") as f:
+        f.write(markdown_text)
+    print(markdown_text)

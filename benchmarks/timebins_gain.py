@@ -39,6 +39,7 @@ from .params import write_params
 from .paths import REPO_ROOT, portable_json
 from .perf_baseline import run_once
 from .provenance import machine
+from .records import save_report
 from .runner import make_setup, run_flags, run_params
 from .scenes import scene_module
 
@@ -203,12 +204,7 @@ def main(argv=None):
         except (RuntimeError, ValueError, OSError) as err:
             result["methods"][method] = {"error": str(err).splitlines()[0]}
         print(f"{method}: {json.dumps(result['methods'][method].get('updates_ratio'))}", flush=True)
-    with open(os.path.join(outdir, "timebins_gain.json"), "w") as f:
-        json.dump(portable_json(result, report_dir=outdir), f, indent=1)
-        f.write("\n")
-    with open(os.path.join(outdir, "timebins_gain.md"), "w") as f:
-        f.write(markdown(result))
-    print(markdown(result))
+    save_report(outdir, "timebins_gain", portable_json(result, report_dir=outdir), markdown(result), indent=1)
     return 0
 
 

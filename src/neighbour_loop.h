@@ -10,8 +10,8 @@
  * the innermost loop, as if the loop were written out for it.
  *
  * A loop may instead take its pairs in batches (neighbour_batch_fn, NEIGHBOUR_LOOP_BATCHED):
- * the same pairs in the same order, handed on up to PAIR_BATCH_MAX at a time (those of one
- * cell's cell pairs together while their `both` is the same), so that the work can run over
+ * the same pairs in the same order, handed on up to PAIR_BATCH_MAX at a time (those of a loop
+ * unit's cells together while their `both` is the same), so that the work can run over
  * several pairs at once (the MFM force, hydro/mfm/hydro_mfm.h).
  *
  * The pairs come from the cell grid (src/cells.h): each cell with itself and with its half
@@ -286,15 +286,17 @@ static inline __attribute__((always_inline)) void visit_pair(const struct neighb
  * neighbour_mode) says how the candidates [same ? i + 1 : b0, b1) of each i are found: tested,
  * tested with the outcomes appended to bits 64 at a time, or taken from bits; the pairs are
  * visited in order, to the pair function or into batch b (the caller's: what it holds is
- * handed on first where `both` changes, and by the caller at the end of its cells). The recording tests 64 candidates at
- * a time, two per instruction (neighbour_mask), and visits the set bits as the replay does;
+ * handed on first where `both` changes, and by the caller at the end of its cells). The
+ * recording tests 64 candidates at a time, two per instruction (neighbour_mask), and visits
+ * the set bits as the replay does;
  * written so with the scalar test (outcomes first, then the set bits visited), the 2D SPH
  * density pass took 10-20 % longer on an AMD EPYC than the branchy test below, which is kept as
  * NEIGHBOUR_TEST, the reference the unit tests compare the recording with. */
 static inline __attribute__((always_inline)) void cell_pairs(const struct neighbour_loop *L, neighbour_pair_fn pair,
                                                              neighbour_batch_fn batch, int kind, int mode,
-                                                             struct pair_bits *bits, struct pair_batch *b, size_t a0, size_t a1,
-                                                             size_t b0, size_t b1, int both, int same, int skip)
+                                                             struct pair_bits *bits, struct pair_batch *b, size_t a0,
+                                                             size_t a1, size_t b0, size_t b1, int both, int same,
+                                                             int skip)
 {
     const struct particles *P = L->P;
     if (mode == NEIGHBOUR_RECORD) pair_bits_reserve(bits, (a1 - a0) * (b1 - b0)); /* all candidates */

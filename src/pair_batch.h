@@ -84,6 +84,7 @@ typedef double pair_batch_v4 __attribute__((vector_size(4 * sizeof(double)), ali
  * record idx[l]. Four records at a time, as four rows of four doubles turned into four columns
  * (two shuffles a value), which the compiler keeps as vector loads, shuffles and stores: the
  * gather it makes of a field read lane by lane takes one instruction a double and more. */
+_Static_assert(PAIR_BATCH_LANES % 4 == 0, "the rows are turned four lanes at a time");
 static inline __attribute__((always_inline)) void pair_batch_gather_rows(const void *records, size_t record_bytes,
                                                                          const size_t *idx, int nrows, double *T)
 {
@@ -91,17 +92,20 @@ static inline __attribute__((always_inline)) void pair_batch_gather_rows(const v
         const double *p[4];
         for (int q = 0; q < 4; q++) p[q] = (const double *)((const char *)records + idx[l + q] * record_bytes);
         for (int c = 0; c < nrows; c++) {
-            const pair_batch_v4 r0 = *(const pair_batch_v4 *)(p[0] + 4 * c), r1 = *(const pair_batch_v4 *)(p[1] + 4 * c);
-            const pair_batch_v4 r2 = *(const pair_batch_v4 *)(p[2] + 4 * c), r3 = *(const pair_batch_v4 *)(p[3] + 4 * c);
+            const pair_batch_v4 r0 = *(const pair_batch_v4 *)(p[0] + 4 * c);
+            const pair_batch_v4 r1 = *(const pair_batch_v4 *)(p[1] + 4 * c);
+            const pair_batch_v4 r2 = *(const pair_batch_v4 *)(p[2] + 4 * c);
+            const pair_batch_v4 r3 = *(const pair_batch_v4 *)(p[3] + 4 * c);
             const pair_batch_v4 t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6); /* a0 b0 a2 b2 */
             const pair_batch_v4 t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7); /* a1 b1 a3 b3 */
             const pair_batch_v4 t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6); /* c0 d0 c2 d2 */
             const pair_batch_v4 t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7); /* c1 d1 c3 d3 */
             double *const out = T + 4 * c * PAIR_BATCH_LANES + l;
-            *(pair_batch_v4 *)out = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);                        /* a0 b0 c0 d0 */
-            *(pair_batch_v4 *)(out + PAIR_BATCH_LANES) = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);     /* a1 .. d1 */
-            *(pair_batch_v4 *)(out + 2 * PAIR_BATCH_LANES) = __builtin_shufflevector(t0, t2, 2, 3, 6, 7); /* a2 .. d2 */
-            *(pair_batch_v4 *)(out + 3 * PAIR_BATCH_LANES) = __builtin_shufflevector(t1, t3, 2, 3, 6, 7); /* a3 .. d3 */
+            /* columns: a0 b0 c0 d0, then a1 .. d1, a2 .. d2, a3 .. d3 */
+            *(pair_batch_v4 *)out = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+            *(pair_batch_v4 *)(out + PAIR_BATCH_LANES) = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+            *(pair_batch_v4 *)(out + 2 * PAIR_BATCH_LANES) = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+            *(pair_batch_v4 *)(out + 3 * PAIR_BATCH_LANES) = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
         }
     }
 }

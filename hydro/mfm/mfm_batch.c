@@ -95,9 +95,9 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
             const double ps = mfm_hllc_tait_weak(ei, pL, uL, ZL, ej, pR, uR, ZR, &weak);
             double F[DIM];
             for (int d = 0; d < DIM; d++) F[d] = -ps * A[d];
-    #ifdef VISCOSITY
+#ifdef VISCOSITY
             mfm_viscous_force(&a, &o, mu_face[phi[k] * MAX_PHASES + phj[k]], A, F);
-    #endif
+#endif
             const double mi = Ta[MFM_SIDE_OFF(m_inv)][l], mj = To[MFM_SIDE_OFF(m_inv)][l];
             for (int d = 0; d < DIM; d++) {
                 term[d][k] = F[d] * mi;
