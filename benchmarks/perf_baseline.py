@@ -162,6 +162,16 @@ def fmt(x, spec=".2f"):
     return "–" if x is None else format(x, spec)
 
 
+def difference_text(d):
+    """A table cell for compare_snapshots' record d: bitwise equal, or how far apart (a dash for none)."""
+    if not d:
+        return "–"
+    if d.get("bitwise_equal"):
+        return "bitwise equal"
+    return (f"max dx/dx {d.get('max_position_difference_over_dx', float('nan')):.1e}, "
+            f"du/u {d.get('max_velocity_difference_over_umax', float('nan')):.1e}")
+
+
 def markdown(result):
     """The Markdown table of a baseline comparison."""
     rev = result["revisions"]
@@ -179,10 +189,7 @@ def markdown(result):
         if "error" in c:
             lines.append(f"| {name} | failed: {c['error'][:80]} |" + " |" * 8)
             continue
-        d = c.get("difference", {})
-        same = ("bitwise equal" if d.get("bitwise_equal") else
-                f"max dx/dx {d.get('max_position_difference_over_dx', float('nan')):.1e}, "
-                f"du/u {d.get('max_velocity_difference_over_umax', float('nan')):.1e}") if d else "–"
+        same = difference_text(c.get("difference", {}))
         steps = "/".join(str(s) for s in sorted(set(c["steps"]["baseline"]) | set(c["steps"]["new"])))
         lines.append(f"| {name} | {c['n_particles']} | {steps} | {fmt(c['cpu_seconds_baseline_median'])} | "
                      f"{fmt(c['cpu_seconds_new_median'])} | **{fmt(c['ratio_median'])}** | "

@@ -24,7 +24,7 @@ import subprocess
 from analysis.snapshot import list_snapshots, read_snapshot, read_summary
 
 from .paths import REPO_ROOT
-from .perf_baseline import CASES, baseline_tree, compare_snapshots, prepare_case, revisions
+from .perf_baseline import CASES, baseline_tree, compare_snapshots, difference_text, prepare_case, revisions
 from .provenance import machine
 from .records import save_report
 
@@ -86,9 +86,7 @@ def markdown(result):
         if "error" in c:
             lines.append(f"| {name} | failed: {c['error'][:80]} |" + " |" * 6)
             continue
-        d = c["difference"]
-        same = "bitwise equal" if d["bitwise_equal"] else (
-            f"max dx/dx {d['max_position_difference_over_dx']:.1e}, du/u {d['max_velocity_difference_over_umax']:.1e}")
+        same = difference_text(c["difference"])
         lines.append(f"| {name} | {c['n_particles']} | {c['tmax']:g} | {c['steps_baseline']}/{c['steps_new']} | "
                      f"{c['instructions_baseline']:.4g} | {c['instructions_new']:.4g} | **{c['ratio']:.3f}** | "
                      f"{same} |")
