@@ -116,7 +116,7 @@ $(PY): requirements.txt pyproject.toml
 venv: deps $(PY)
 
 test: venv
-	$(PY) -m pytest -q tests
+	$(PY) -m pytest -q -rs tests
 
 # Small MFM-vs-SPH comparison (2D kh_jet and the oscillating droplet; benchmarks/presets.py
 # 'small'; estimated 0.20 CPU hours, README.md says what it took); prints where report.html and
