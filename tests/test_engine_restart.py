@@ -90,13 +90,19 @@ def test_time_limit_then_resume_is_bitwise(tmp_path, reference, time_limit):
     assert np.array_equal(cons[:, 0], np.arange(len(cons)))  # one row per step, none twice
 
 
+SIGTERM_TMAX = 3.0
+"""End of the SIGTERM test's run: ~5000 steps, several seconds on 2 ranks, so that the signal (sent once
+the log, flushed every 0.5 s, shows 30 steps) lands well before the end (to 1.0 the run had become fast
+enough, after the batched force's row gathers, to end first in fresh-clone CI runs)."""
+
+
 def test_sigterm_then_resume_is_bitwise(tmp_path):
-    ref_proc, ref_out = setup_case(tmp_path / "ref", 2, TimeMax=1.0)
+    ref_proc, ref_out = setup_case(tmp_path / "ref", 2, TimeMax=SIGTERM_TMAX)
     assert ref_proc.returncode == 0
     # the same case again, in the background, interrupted once it is under way
     setup_case(tmp_path / "run", 2, TimeMax=1e-9)  # writes ic.hdf5 and params.txt
     par = tmp_path / "run" / "params.txt"
-    par.write_text(par.read_text().replace("TimeMax 1e-09", "TimeMax 1.0"))
+    par.write_text(par.read_text().replace("TimeMax 1e-09", f"TimeMax {SIGTERM_TMAX}"))
     out = tmp_path / "run" / "out"
     for f in out.glob("*.*"):
         f.unlink()
