@@ -45,21 +45,13 @@ PARALLEL_FOR
 /* The sides as rows of four doubles (pair_batch_gather_rows), and field f's row index. */
 enum { SPH_SIDE_ROWS = sizeof(struct sph_side) / (4 * sizeof(double)) };
 _Static_assert(sizeof(struct sph_side) == 4 * SPH_SIDE_ROWS * sizeof(double), "a side is whole rows of four doubles");
-#define SPH_SIDE_OFF(field) (offsetof(struct sph_side, field) / sizeof(double))
 
-/* Side l of the gathered fields T: the record sph_side_load made. */
+/* Side l of the gathered fields T: the record sph_side_load made (whole doubles, field f in row f). */
 static inline __attribute__((always_inline)) void sph_side_gathered(const double T[4 * SPH_SIDE_ROWS][PAIR_BATCH_LANES],
                                                                     int l, struct sph_side *s)
 {
-    s->V = T[SPH_SIDE_OFF(V)][l];
-    s->m_inv = T[SPH_SIDE_OFF(m_inv)][l];
-    s->p = T[SPH_SIDE_OFF(p)][l];
-    s->rho = T[SPH_SIDE_OFF(rho)][l];
-    s->mass = T[SPH_SIDE_OFF(mass)][l];
-    s->H = T[SPH_SIDE_OFF(H)][l];
-    s->nu = T[SPH_SIDE_OFF(nu)][l];
-    s->visc_eps = T[SPH_SIDE_OFF(visc_eps)][l];
-    for (int k = 0; k < DIM; k++) s->v[k] = T[SPH_SIDE_OFF(v) + k][l];
+    double *const d = (double *)s;
+    for (int f = 0; f < 4 * SPH_SIDE_ROWS; f++) d[f] = T[f][l];
 }
 
 SPH_BATCH_CLONES void sph_force_batch(const struct particles *P, const struct run_params *rp, struct pair_batch *b)
