@@ -12,7 +12,11 @@ SANITIZE ?=
 
 CC      := mpicc
 PKGS    := hdf5-openmpi gsl
-OPT     ?= -O3 -march=x86-64-v2
+# The instruction set: x86-64-v3 (AVX2, FMA, BMI2: Intel Haswell, AMD Zen and later) where the
+# building machine has it, else x86-64-v2; set MARCH (or OPT) for compute nodes unlike it. ISO C
+# mode contracts nothing into FMAs, so both give the same bits.
+MARCH   ?= $(shell printf '' | $(CC) -march=native -dM -E - 2>/dev/null | grep -cE '__(AVX2|BMI2|BMI|FMA|F16C|MOVBE|LZCNT)__ ' | sed -e 's/^7$$/x86-64-v3/' -e 's/^[0-6]$$/x86-64-v2/')
+OPT     ?= -O3 -march=$(MARCH)
 CFLAGS  := -std=c11 -D_DEFAULT_SOURCE $(OPT) -g -Wall -Wextra -Werror=implicit-function-declaration \
            -I$(BUILD) -Isrc -I. $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm

@@ -25,7 +25,7 @@
  * a few bytes per particle (~6 in 2D, ~60 in 3D); a replayed pair recomputes dx and r2 from
  * the positions, so a replaying loop computes to the bit what a testing one does.
  *
- * The recording tests its candidates two at a time (SSE2) on a copy of the positions and H laid
+ * The recording tests its candidates four at a time (AVX; two with SSE2 alone) on a copy of the positions and H laid
  * out one array per component (struct neighbour_coords, filled before the loop): the same
  * operations in the same order as the scalar test, so the same outcomes, without a branch per
  * candidate; the interacting ones are then visited as in a replay. */
@@ -40,7 +40,9 @@
 #include "common.h"
 #include "pair_batch.h"
 #include "particles.h"
-#ifdef __SSE2__
+#ifdef __AVX__
+#include <immintrin.h>
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
@@ -117,7 +119,7 @@ typedef void (*neighbour_batch_fn)(void *ctx, int kind, struct pair_batch *b, in
 /* Positions and support radii of every slot, one array per component, for the recording's
  * candidate test: c[k][slot] is x, y, z (k = 0, 1, 2) and H (k = 3); each array is read up to
  * NEIGHBOUR_COORDS_PAD slots past the last (the lanes past a block's end are masked off). */
-#define NEIGHBOUR_COORDS_PAD 2
+#define NEIGHBOUR_COORDS_PAD 4
 struct neighbour_coords {
     double *c[4]; /* x, y, z [length], H [length] */
     size_t cap;   /* slots allocated, the padding not counted */
@@ -159,7 +161,7 @@ static inline void neighbour_coords_free(struct neighbour_coords *C)
 /* Outcomes of candidates c0 .. c0 + n - 1 (n in 1..64) of a particle at (xi, yi, zi) with support
  * radius Hi, bit k for candidate c0 + k: |x_i - x_j|^2 < max(H_i, H_j)^2, evaluated as the scalar
  * test does (dx^2 + dy^2 + dz^2 in that order; in 2D every z is 0, and its term adds +0 there).
- * r2_out[k] gets candidate c0 + k's squared distance (for k below n rounded up to even, at most 64):
+ * r2_out[k] gets candidate c0 + k's squared distance (for k below n rounded up to the lanes, 4 with AVX, 2 with SSE2; at most 64):
  * the recording hands it to the pair work instead of computing it again, the same bits the
  * replay's own product gives. */
 static inline __attribute__((always_inline)) uint64_t neighbour_mask(const struct neighbour_coords *C, size_t c0,
@@ -173,7 +175,24 @@ static inline __attribute__((always_inline)) uint64_t neighbour_mask(const struc
     (void)zi;
 #endif
     uint64_t m = 0;
-#ifdef __SSE2__
+#ifdef __AVX__
+    const __m256d vx = _mm256_set1_pd(xi), vy = _mm256_set1_pd(yi), vH = _mm256_set1_pd(Hi);
+#if DIM == 3
+    const __m256d vz = _mm256_set1_pd(zi);
+#endif
+    for (unsigned k = 0; k < n; k += 4) {
+        const __m256d dx = _mm256_sub_pd(vx, _mm256_loadu_pd(x + k)), dy = _mm256_sub_pd(vy, _mm256_loadu_pd(y + k));
+        __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+#if DIM == 3
+        const __m256d dz = _mm256_sub_pd(vz, _mm256_loadu_pd(z + k));
+        r2 = _mm256_add_pd(r2, _mm256_mul_pd(dz, dz));
+#endif
+        _mm256_storeu_pd(r2_out + k, r2);
+        const __m256d Hm = _mm256_max_pd(vH, _mm256_loadu_pd(H + k)); /* Hi > H_j ? Hi : H_j */
+        m |= (uint64_t)_mm256_movemask_pd(_mm256_cmp_pd(r2, _mm256_mul_pd(Hm, Hm), _CMP_LT_OQ)) << k;
+    }
+    return m & (UINT64_MAX >> (64 - n));
+#elif defined(__SSE2__)
     const __m128d vx = _mm_set1_pd(xi), vy = _mm_set1_pd(yi), vH = _mm_set1_pd(Hi);
 #if DIM == 3
     const __m128d vz = _mm_set1_pd(zi);
@@ -287,8 +306,8 @@ static inline __attribute__((always_inline)) void visit_pair(const struct neighb
  * tested with the outcomes appended to bits 64 at a time, or taken from bits; the pairs are
  * visited in order, to the pair function or into batch b (the caller's: what it holds is
  * handed on first where `both` changes, and by the caller at the end of its cells). The
- * recording tests 64 candidates at a time, two per instruction (neighbour_mask), and visits
- * the set bits as the replay does;
+ * recording tests 64 candidates at a time, four per instruction (neighbour_mask; two with SSE2
+ * alone), and visits the set bits as the replay does;
  * written so with the scalar test (outcomes first, then the set bits visited), the 2D SPH
  * density pass took 10-20 % longer on an AMD EPYC than the branchy test below, which is kept as
  * NEIGHBOUR_TEST, the reference the unit tests compare the recording with. */
