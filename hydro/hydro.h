@@ -9,6 +9,10 @@
  *                                          density and force (MFM gradients), else 0
  *   hydro_init_density(P, rp, i)           zero the method's density-loop sums
  *   hydro_density_pair(P, rp, i, j, g, both)   density-loop terms of pair (i, j)
+ *   HYDRO_DENSITY_BATCHED                  1 if the density pass hands the method batches of
+ *                                          pairs (hydro_density_batch), 0 for hydro_density_pair
+ *   hydro_density_batch(P, rp, b, both)    the density terms of every pair of batch b (its dx, r,
+ *                                          Wi, Wj known), added as hydro_density_pair adds them
  *   hydro_end_density(P, rp, i)            density, pressure, sound speed, ... of i
  *   hydro_init_gradient / hydro_gradient_pair / hydro_end_gradient   (empty without the loop)
  *   HYDRO_GRADIENT_BATCHED                 1 if the gradient loop hands the method batches of

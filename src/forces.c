@@ -233,7 +233,30 @@ static inline __attribute__((always_inline)) void gradient_batch(struct sim *S, 
     }
 }
 
-/* The work of the batched loops on a batch of pairs (a neighbour_batch_fn): the gradient
+/* The density pass's work on batch b, for a method whose density terms run batched
+ * (HYDRO_DENSITY_BATCHED): r and both kernel values of all lanes at once (with dW/dH of both for
+ * the smoothing-length iteration), then the kernel sums and the method's terms of each pair in the
+ * pairs' order, as pair_interact adds them: the same bits. */
+static inline __attribute__((always_inline)) void density_batch(struct sim *S, struct pair_batch *b, int both)
+{
+    struct particles *P = &S->P;
+    const int with_dH = S->rp.DesNumNgb > 0.0;
+    pair_batch_pad(b);
+    pair_batch_kernels(b, S->H_inv, with_dH);
+    for (int k = 0; k < b->n; k++) {
+        const size_t i = b->i[k], j = b->j[k];
+        P->wsum[i] += b->Wi[k];
+        if (both) P->wsum[j] += b->Wj[k];
+        if (with_dH) {
+            P->dwsum_dH[i] += b->dWi[k];
+            if (both) P->dwsum_dH[j] += b->dWj[k];
+        }
+    }
+    hydro_density_batch(P, &S->rp, b, both);
+}
+
+/* The work of the batched loops on a batch of pairs (a neighbour_batch_fn): the density pass's
+ * (density_batch), the gradient
  * loop's (gradient_batch), or the force loop's for a method whose force runs batched
  * (HYDRO_FORCE_BATCHED): the method's fluxes all at once, then each pair's sums
  * in the order the pairs were met, as pair_interact adds them. With walls the batch's fluxes
@@ -243,6 +266,11 @@ static inline __attribute__((always_inline)) void pair_interact_batch(void *ctx,
                                                                       int both)
 {
     struct sim *S = ctx;
+    if (kind == LOOP_DENSITY) {
+        density_batch(S, b, both);
+        b->n = 0;
+        return;
+    }
     if (kind == LOOP_GRADIENT) {
         gradient_batch(S, b, both);
         b->n = 0;
@@ -302,7 +330,12 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
     /* the density pass tests the candidates and records the outcomes; the loops after it in
      * the same force computation (same cells, positions and H) replay them */
     switch (kind) {
-    case LOOP_DENSITY: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_DENSITY, NEIGHBOUR_RECORD); break;
+    case LOOP_DENSITY:
+        if (HYDRO_DENSITY_BATCHED)
+            NEIGHBOUR_LOOP_MODE(&L, pair_interact, pair_interact_batch, LOOP_DENSITY, NEIGHBOUR_RECORD);
+        else
+            NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_DENSITY, NEIGHBOUR_RECORD);
+        break;
     case LOOP_WALL: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_WALL, NEIGHBOUR_REPLAY); break;
     case LOOP_GRADIENT:
         if (HYDRO_GRADIENT_BATCHED)

@@ -20,3 +20,27 @@ PAIR_BATCH_CLONES void pair_batch_geom(struct pair_batch *restrict b, const doub
         kernel_eval(r, H_inv[b->j[k]], &b->Wj[k], &b->dWj[k]);
     }
 }
+
+/* The kernel value alone: kernel_eval's W, operation for operation. */
+static inline double kernel_W(double r, double H_inv)
+{
+    double W, dW;
+    kernel_eval(r, H_inv, &W, &dW);
+    return W;
+}
+
+PAIR_BATCH_CLONES void pair_batch_kernels(struct pair_batch *restrict b, const double *restrict H_inv, int with_dH)
+{
+    const int n = b->n_lanes;
+    for (int k = 0; k < n; k++) {
+        const double r = sqrt(b->r2[k]);
+        b->r[k] = r;
+        b->Wi[k] = kernel_W(r, H_inv[b->i[k]]);
+        b->Wj[k] = kernel_W(r, H_inv[b->j[k]]);
+    }
+    if (!with_dH) return;
+    for (int k = 0; k < n; k++) {
+        b->dWi[k] = kernel_dW_dH(b->r[k], H_inv[b->i[k]]);
+        b->dWj[k] = kernel_dW_dH(b->r[k], H_inv[b->j[k]]);
+    }
+}

@@ -76,6 +76,12 @@ static inline void pair_batch_pad(struct pair_batch *b)
  * In pair_batch.c, vectorised. */
 void pair_batch_geom(struct pair_batch *restrict b, const double *restrict H_inv);
 
+/* The density pass's geometry of every lane (pair_batch_pad first): r, and W(r, H_i), W(r, H_j) into
+ * Wi, Wj as pair_geom_make_inv computes them; with with_dH also dW/dH at fixed r of both kernels
+ * (kernel_dW_dH) into dWi, dWj in place of the radial derivatives; no 1/r. In pair_batch.c,
+ * vectorised. */
+void pair_batch_kernels(struct pair_batch *restrict b, const double *restrict H_inv, int with_dH);
+
 /* Four doubles, loaded and stored where they lie (8-byte alignment, any type's storage). */
 typedef double pair_batch_v4 __attribute__((vector_size(4 * sizeof(double)), aligned(sizeof(double)), may_alias));
 

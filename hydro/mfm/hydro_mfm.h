@@ -72,6 +72,7 @@
 
 #define HYDRO_NAME "MFM (Meshless Finite Mass, Hopkins 2015; HLLC for the Tait EOS)"
 #define HYDRO_HAS_GRADIENT_LOOP 1
+#define HYDRO_DENSITY_BATCHED 1
 #define HYDRO_GRADIENT_BATCHED 1
 #define HYDRO_FORCE_BATCHED 1
 
@@ -130,6 +131,19 @@ static inline void hydro_density_pair(struct particles *P, const struct run_para
     struct hydro_part *hp = P->hydro;
     mfm_sym_add_outer(hp[i].B, g->dx, g->Wi);
     if (both) mfm_sym_add_outer(hp[j].B, g->dx, g->Wj);
+}
+
+/* hydro_density_pair over batch b, in its order. */
+static inline void hydro_density_batch(struct particles *P, const struct run_params *rp, const struct pair_batch *b,
+                                       int both)
+{
+    (void)rp;
+    struct hydro_part *hp = P->hydro;
+    for (int k = 0; k < b->n; k++) {
+        const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
+        mfm_sym_add_outer(hp[b->i[k]].B, dx, b->Wi[k]);
+        if (both) mfm_sym_add_outer(hp[b->j[k]].B, dx, b->Wj[k]);
+    }
 }
 
 /* Volume, density, EOS, and B = E^-1 with the condition-number guard. */

@@ -50,6 +50,8 @@
 #define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17)"
 #endif
 #define HYDRO_HAS_GRADIENT_LOOP 0
+/* pair by pair: batched, its density pass (kernel sums only) measured 4 % slower (2D and 3D) */
+#define HYDRO_DENSITY_BATCHED 0
 #define HYDRO_GRADIENT_BATCHED 0
 #define HYDRO_FORCE_BATCHED 1
 
@@ -85,6 +87,13 @@ static inline void hydro_density_pair(struct particles *P, const struct run_para
                                       const struct pair_geom *g, int both)
 {
     (void)P, (void)rp, (void)i, (void)j, (void)g, (void)both;
+}
+
+/* No density terms of SPH's own (HYDRO_DENSITY_BATCHED 0: never called). */
+static inline void hydro_density_batch(struct particles *P, const struct run_params *rp, const struct pair_batch *b,
+                                       int both)
+{
+    (void)P, (void)rp, (void)b, (void)both;
 }
 
 /* rho = m omega (number-density form), then the phase's EOS. */

@@ -1,7 +1,9 @@
-/* MFM's batched gradient sums and force (hydro/mfm/mfm_batch.c, src/pair_batch.h) against the
- * pair functions. Gradients: every pair added once by hydro_gradient_pair and once through
- * batches (mfm_gradient_batch), with `both` switching between runs of first particles as it
- * does between the neighbour loop's cell pairs; the raw sums must be the same bytes.
+/* MFM's batched density terms, gradient sums and force (hydro/mfm/mfm_batch.c, src/pair_batch.h)
+ * against the pair functions. Density and gradients: every pair added once by
+ * hydro_density_pair / hydro_gradient_pair and once through batches (pair_batch_kernels and
+ * hydro_density_batch; mfm_gradient_batch), with `both` switching between runs of first
+ * particles as it does between the neighbour loop's cell pairs; the raw sums must be the same
+ * bytes, and the batch's r, W and dW/dH those of the pair geometry.
  * Force:
  * on a jittered lattice, one phase and liquid | gas at density ratio 1000, with velocities
  * from subsonic to several times the liquid's sound speed (so that strong waves, impedances
@@ -70,38 +72,24 @@ static void compare(struct particles *P, const struct run_params *rp, double *ac
  * batches see both kinds and the changes between them. */
 static int test_both(size_t i) { return (i / 7) % 3 != 2; }
 
-/* Number of particles whose raw gradient sums (hydro_part bytes after the pair sums, before
- * hydro_end_gradient) differ between the pair-by-pair and the batched loop; *npairs the pairs
- * seen. Leaves P with the gradients of the batched loop (hydro_end_gradient done). */
-static size_t compare_gradients(struct particles *P, const struct run_params *rp, long *npairs)
+/* What a test does with a full batch (pair_batch_pad done): its geometry and the sums under test. */
+typedef void (*batch_hand_fn)(struct particles *P, const struct run_params *rp, struct pair_batch *b,
+                              const double *H_inv, int both);
+
+/* Every interacting pair (i < j) of P, in order, through batches handed to `hand`, with `both`
+ * switching between runs of first particles (test_both) as it does between the neighbour loop's
+ * cell pairs; returns the pairs seen. */
+static long batch_all_pairs(struct particles *P, const struct run_params *rp, const double *H_inv, batch_hand_fn hand)
 {
     const size_t n = P->n_local;
-    struct hydro_part *hp = P->hydro;
-    struct hydro_part *ref = malloc(n * sizeof *ref);
-    double *H_inv = malloc(n * sizeof *H_inv);
-    for (size_t i = 0; i < n; i++) {
-        hydro_init_gradient(P, rp, i);
-        H_inv[i] = 1.0 / P->H[i];
-    }
-    *npairs = 0;
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = i + 1; j < n; j++)
-            if (test_interacts(P, i, j)) {
-                struct pair_geom g;
-                test_geom(P, i, j, &g);
-                hydro_gradient_pair(P, rp, i, j, &g, test_both(i));
-                ++*npairs;
-            }
-    memcpy(ref, hp, n * sizeof *ref);
-    for (size_t i = 0; i < n; i++) hydro_init_gradient(P, rp, i);
     static struct pair_batch b;
     b.n = 0;
+    long npairs = 0;
     int both = test_both(0);
     for (size_t i = 0; i <= n; i++) {
         if (b.n > 0 && (i == n || test_both(i) != both)) {
             pair_batch_pad(&b); /* `both` changes (or the end): the batch so far is handed on */
-            pair_batch_geom(&b, H_inv);
-            hydro_gradient_batch(P, rp, &b, both);
+            hand(P, rp, &b, H_inv, both);
             b.n = 0;
         }
         if (i == n) break;
@@ -111,17 +99,78 @@ static size_t compare_gradients(struct particles *P, const struct run_params *rp
                 double dx[3];
                 for (int k = 0; k < 3; k++) dx[k] = P->pos[i][k] - P->pos[j][k];
                 pair_batch_add(&b, i, j, dx, dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]);
+                npairs++;
                 if (b.n == PAIR_BATCH_MAX) {
                     pair_batch_pad(&b);
-                    pair_batch_geom(&b, H_inv);
-                    hydro_gradient_batch(P, rp, &b, both);
+                    hand(P, rp, &b, H_inv, both);
                     b.n = 0;
                 }
             }
     }
+    return npairs;
+}
+
+static void hand_gradient(struct particles *P, const struct run_params *rp, struct pair_batch *b, const double *H_inv,
+                          int both)
+{
+    pair_batch_geom(b, H_inv);
+    hydro_gradient_batch(P, rp, b, both);
+}
+
+/* Largest difference between pair_batch_kernels' r, W and dW/dH and pair_geom_make's r, W and
+ * kernel_dW_dH's, over every pair handed to hand_density. */
+static double density_geom_diff;
+
+static void hand_density(struct particles *P, const struct run_params *rp, struct pair_batch *b, const double *H_inv,
+                         int both)
+{
+    pair_batch_kernels(b, H_inv, 1);
+    for (int k = 0; k < b->n; k++) {
+        struct pair_geom g;
+        test_geom(P, b->i[k], b->j[k], &g);
+        const double d[5] = {b->r[k] - g.r, b->Wi[k] - g.Wi, b->Wj[k] - g.Wj,
+                             b->dWi[k] - kernel_dW_dH(g.r, H_inv[b->i[k]]), b->dWj[k] - kernel_dW_dH(g.r, H_inv[b->j[k]])};
+        for (int c = 0; c < 5; c++) density_geom_diff = fmax(density_geom_diff, fabs(d[c]));
+    }
+    hydro_density_batch(P, rp, b, both);
+}
+
+/* Number of particles whose raw sums of `loop` (hydro_part bytes after the pair sums: the density
+ * pass's second moments, or the gradient loop's sums) differ between pair by pair and batched;
+ * *npairs the pairs seen. Leaves P's hydro_part as the batched loop made it, finished
+ * (hydro_end_density / hydro_end_gradient). */
+enum test_loop { TEST_DENSITY, TEST_GRADIENT };
+static size_t compare_sums(struct particles *P, const struct run_params *rp, enum test_loop loop, long *npairs)
+{
+    const size_t n = P->n_local;
+    struct hydro_part *hp = P->hydro;
+    struct hydro_part *ref = malloc(n * sizeof *ref);
+    double *H_inv = malloc(n * sizeof *H_inv);
+    for (size_t i = 0; i < n; i++) {
+        if (loop == TEST_DENSITY) hydro_init_density(P, rp, i);
+        else hydro_init_gradient(P, rp, i);
+        H_inv[i] = 1.0 / P->H[i];
+    }
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = i + 1; j < n; j++)
+            if (test_interacts(P, i, j)) {
+                struct pair_geom g;
+                test_geom(P, i, j, &g);
+                if (loop == TEST_DENSITY) hydro_density_pair(P, rp, i, j, &g, test_both(i));
+                else hydro_gradient_pair(P, rp, i, j, &g, test_both(i));
+            }
+    memcpy(ref, hp, n * sizeof *ref);
+    for (size_t i = 0; i < n; i++) {
+        if (loop == TEST_DENSITY) hydro_init_density(P, rp, i);
+        else hydro_init_gradient(P, rp, i);
+    }
+    *npairs = batch_all_pairs(P, rp, H_inv, loop == TEST_DENSITY ? hand_density : hand_gradient);
     size_t ndiff = 0;
     for (size_t i = 0; i < n; i++) ndiff += memcmp(&ref[i], &hp[i], sizeof *ref) != 0;
-    for (size_t i = 0; i < n; i++) hydro_end_gradient(P, rp, i);
+    for (size_t i = 0; i < n; i++) {
+        if (loop == TEST_DENSITY) hydro_end_density(P, rp, i);
+        else hydro_end_gradient(P, rp, i);
+    }
     free(ref);
     free(H_inv);
     return ndiff;
@@ -150,7 +199,15 @@ int main(void)
             }
             test_density(&P, &rp);
             long npairs;
-            const size_t ndiff = compare_gradients(&P, &rp, &npairs);
+            density_geom_diff = 0.0;
+            size_t ndiff = compare_sums(&P, &rp, TEST_DENSITY, &npairs);
+            snprintf(name, sizeof name, "%s, U = %g: particles whose batched second moments differ (bitwise: 0 of %zu, %ld pairs)",
+                     two ? "liquid | gas" : "liquid", U[u], P.n_local, npairs);
+            check_small(name, (double)ndiff, 0.0);
+            snprintf(name, sizeof name, "%s, U = %g: batch - pair r, W and dW/dH of the density pass (bitwise: 0)",
+                     two ? "liquid | gas" : "liquid", U[u]);
+            check_small(name, density_geom_diff, 0.0);
+            ndiff = compare_sums(&P, &rp, TEST_GRADIENT, &npairs);
             snprintf(name, sizeof name, "%s, U = %g: particles whose batched gradient sums differ (bitwise: 0 of %zu, %ld pairs)",
                      two ? "liquid | gas" : "liquid", U[u], P.n_local, npairs);
             check_small(name, (double)ndiff, 0.0);
