@@ -32,6 +32,13 @@
 /* GIZMO_version attribute written into snapshot headers (readers key on it). */
 #define MFMSPH_GIZMO_VERSION 2022
 
+/* fmin and fmax without the library call (GCC calls them unless NaNs are ruled out, and the
+ * per-particle loops called them ~15 times a particle a step: 3 % of the 2D SPH shear wave).
+ * The same values as glibc's x86-64 fmin / fmax: the second argument where the two are equal
+ * (so also for -0 and +0), the number where one is NaN. */
+static inline double dmin(double a, double b) { return a < b || b != b ? a : b; }
+static inline double dmax(double a, double b) { return a > b || b != b ? a : b; }
+
 /* Dot product over the DIM active components. */
 static inline double vec_dot(const double a[3], const double b[3])
 {

@@ -204,14 +204,14 @@ static int dry_run(struct sim *S)
         if (walls_is_wall(&S->P, i)) continue; /* walls move as prescribed */
         double lim[TIMESTEP_NLIMITS];
         timestep_limits(&S->P, &S->rp, i, lim);
-        for (int k = 0; k < TIMESTEP_NLIMITS; k++) loc[k] = fmin(loc[k], lim[k]);
+        for (int k = 0; k < TIMESTEP_NLIMITS; k++) loc[k] = dmin(loc[k], lim[k]);
         for (int k = TIMESTEP_NLIMITS; k < nlim; k++) {
             const struct module *M = modules[lim_module[k]];
-            if (M->timestep) loc[k] = fmin(loc[k], M->timestep(&S->P, &S->rp, S->mparams[lim_module[k]], i));
+            if (M->timestep) loc[k] = dmin(loc[k], M->timestep(&S->P, &S->rp, S->mparams[lim_module[k]], i));
         }
         const double N = sim_neighbour_number(&S->P, i);
-        nmin = fmin(nmin, N);
-        nmax = fmax(nmax, N);
+        nmin = dmin(nmin, N);
+        nmax = dmax(nmax, N);
         nsum[0] += N;
         nsum[1] += 1.0;
     }

@@ -362,8 +362,8 @@ void sim_prepare_neighbours(struct sim *S)
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t i = 0; i < P->n_local; i++)
         for (int k = 0; k < 3; k++) {
-            lo[k] = fmin(lo[k], P->pos[i][k]);
-            hi[k] = fmax(hi[k], P->pos[i][k]);
+            lo[k] = dmin(lo[k], P->pos[i][k]);
+            hi[k] = dmax(hi[k], P->pos[i][k]);
         }
     if (P->n_local == 0)
         for (int k = 0; k < 3; k++) lo[k] = hi[k] = 0.0;

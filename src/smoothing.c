@@ -16,7 +16,7 @@
 double sim_global_max_H(struct sim *S)
 {
     double h = 0.0, hmax;
-    for (size_t i = 0; i < S->P.n_local; i++) h = fmax(h, S->P.H[i]);
+    for (size_t i = 0; i < S->P.n_local; i++) h = dmax(h, S->P.H[i]);
     MPI_Allreduce(&h, &hmax, 1, MPI_DOUBLE, MPI_MAX, S->comm);
     return hmax;
 }
@@ -37,7 +37,7 @@ static int update_smoothing_length(struct sim *S, size_t i)
     const double dN = kernel_support_volume_factor() * pow(H, DIM) * (DIM * P->wsum[i] / H + P->dwsum_dH[i]);
     double Hnew = dN > 0.0 ? H - (N - target) / dN : H * pow(target / N, 1.0 / DIM);
     /* keep each step modest: Newton overshoots where the kernel sum is lumpy */
-    Hnew = fmin(fmax(Hnew, 0.7 * H), 1.3 * H);
+    Hnew = dmin(dmax(Hnew, 0.7 * H), 1.3 * H);
     P->H[i] = Hnew;
     return 0;
 }

@@ -15,9 +15,9 @@
 
 double sim_particle_step(const struct sim *S, size_t i)
 {
-    double dt = fmin(S->rp.MaxSizeTimestep, timestep_particle(&S->P, &S->rp, i));
+    double dt = dmin(S->rp.MaxSizeTimestep, timestep_particle(&S->P, &S->rp, i));
     for (int m = 0; m < MODULE_COUNT; m++)
-        if (modules[m]->timestep) dt = fmin(dt, modules[m]->timestep(&S->P, &S->rp, S->mparams[m], i));
+        if (modules[m]->timestep) dt = dmin(dt, modules[m]->timestep(&S->P, &S->rp, S->mparams[m], i));
     return dt;
 }
 
@@ -31,7 +31,7 @@ double sim_global_timestep(struct sim *S)
 #endif
     for (size_t i = 0; i < S->P.n_local; i++) {
         if (walls_is_wall(&S->P, i)) continue; /* walls move as prescribed */
-        dt = fmin(dt, sim_particle_step(S, i));
+        dt = dmin(dt, sim_particle_step(S, i));
     }
     MPI_Allreduce(&dt, &dtg, 1, MPI_DOUBLE, MPI_MIN, S->comm);
     timer_add(S, T_TIMESTEP, t0);

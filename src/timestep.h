@@ -47,7 +47,7 @@ static inline void timestep_limits(const struct particles *P, const struct run_p
     /* a viscous stress that takes a wall's velocity at the gap delta < dx from the particle (MFM's wall
      * faces, delta = dx/2 on a lattice) raises its largest viscous rate by dx / delta: the limit times
      * delta / dx (1 exactly where the gap is infinite: no wall in the support) */
-    lim[TIMESTEP_VISCOUS] *= fmin(1.0, P->wall_gap[i] / dx);
+    lim[TIMESTEP_VISCOUS] *= dmin(1.0, P->wall_gap[i] / dx);
 #endif
     const double a = sqrt(vec_dot(P->acc[i], P->acc[i]));
     lim[TIMESTEP_ACCELERATION] = a > 0.0 ? 0.25 * sqrt(h / a) : INFINITY;
@@ -58,7 +58,7 @@ static inline double timestep_particle(const struct particles *P, const struct r
 {
     double lim[TIMESTEP_NLIMITS];
     timestep_limits(P, rp, i, lim);
-    return fmin(lim[TIMESTEP_ACOUSTIC], fmin(lim[TIMESTEP_VISCOUS], lim[TIMESTEP_ACCELERATION]));
+    return dmin(lim[TIMESTEP_ACOUSTIC], dmin(lim[TIMESTEP_VISCOUS], lim[TIMESTEP_ACCELERATION]));
 }
 
 #endif
