@@ -25,10 +25,10 @@
  * a few bytes per particle (~6 in 2D, ~60 in 3D); a replayed pair recomputes dx and r2 from
  * the positions, so a replaying loop computes to the bit what a testing one does.
  *
- * The recording tests its candidates four at a time (AVX; two with SSE2 alone) on a copy of the positions and H laid
- * out one array per component (struct neighbour_coords, filled before the loop): the same
- * operations in the same order as the scalar test, so the same outcomes, without a branch per
- * candidate; the interacting ones are then visited as in a replay. */
+ * The recording tests its candidates four at a time (AVX; two with SSE2 alone) on a copy of the
+ * positions and H laid out one array per component (struct neighbour_coords, filled before the
+ * loop): the same operations in the same order as the scalar test, so the same outcomes, without
+ * a branch per candidate; the interacting ones are then visited as in a replay. */
 #ifndef MFMSPH_NEIGHBOUR_LOOP_H
 #define MFMSPH_NEIGHBOUR_LOOP_H
 
@@ -161,9 +161,9 @@ static inline void neighbour_coords_free(struct neighbour_coords *C)
 /* Outcomes of candidates c0 .. c0 + n - 1 (n in 1..64) of a particle at (xi, yi, zi) with support
  * radius Hi, bit k for candidate c0 + k: |x_i - x_j|^2 < max(H_i, H_j)^2, evaluated as the scalar
  * test does (dx^2 + dy^2 + dz^2 in that order; in 2D every z is 0, and its term adds +0 there).
- * r2_out[k] gets candidate c0 + k's squared distance (for k below n rounded up to the lanes, 4 with AVX, 2 with SSE2; at most 64):
- * the recording hands it to the pair work instead of computing it again, the same bits the
- * replay's own product gives. */
+ * r2_out[k] gets candidate c0 + k's squared distance (for k below n rounded up to a whole number of
+ * lanes, 4 with AVX, 2 with SSE2; at most 64): the recording hands it to the pair work instead of
+ * computing it again, the same bits the replay's own product gives. */
 static inline __attribute__((always_inline)) uint64_t neighbour_mask(const struct neighbour_coords *C, size_t c0,
                                                                      unsigned n, double xi, double yi, double zi,
                                                                      double Hi, double r2_out[64])
