@@ -7,6 +7,7 @@ flags share it, and make alone decides whether it is out of date.
 import fcntl
 import hashlib
 import os
+import re
 import shutil
 import subprocess
 import time
@@ -60,6 +61,19 @@ def build(text, root=REPO_ROOT):
         raise RuntimeError(f"build failed (exit {rc}): {' '.join(cmd)}\n"
                            f"--- tail of {log} ---\n{log_tail(log)}")
     return exe
+
+
+def instruction_set(exe):
+    """The -march= a binary was compiled for, read from its debug information (the compiler's
+    command line in DW_AT_producer; the Makefile builds with -g), or None where it does not say.
+    Speed ratios between two builds depend on it as much as on the code."""
+    try:
+        out = subprocess.run(["readelf", "--debug-dump=info", "--dwarf-depth=1", exe], capture_output=True,
+                             text=True, timeout=60).stdout
+    except (OSError, subprocess.SubprocessError):
+        return None
+    found = re.search(r"DW_AT_producer.*?-march=(\S+)", out)
+    return found.group(1) if found else None
 
 
 def sha256_file(path):

@@ -10,8 +10,10 @@ alternately, REV first (REV, new, REV, new, ...; `pairs` pairs), so that a chang
 machine's load falls on both alike. Per case: CPU seconds of each run (whole process,
 run_summary.json), the ratio REV/new of each pair and their median and range, the load
 average before and after every run, and how far the final snapshots of the two binaries
-lie apart (max |x_new - x_REV| / dx and max |u_new - u_REV| / max |u_REV|). Timings on a
-shared machine are noisy: the ratio of one pair is only as good as the load it ran under.
+lie apart (max |x_new - x_REV| / dx and max |u_new - u_REV| / max |u_REV|). Each side's
+instruction set (the -march its binary was built for) is recorded too: each tree builds with its
+own Makefile, and a ratio includes what a change of that default gives. Timings on a shared
+machine are noisy: the ratio of one pair is only as good as the load it ran under.
 """
 
 import os
@@ -23,7 +25,7 @@ import numpy as np
 from analysis.snapshot import list_snapshots, read_snapshot, read_summary
 from ics.gizmo_hdf5 import write_particles
 
-from .build import build, config_text
+from .build import build, config_text, instruction_set
 from .launch import mpirun_command, run_logged
 from .params import write_params
 from .paths import REPO_ROOT
@@ -172,6 +174,16 @@ def difference_text(d):
             f"du/u {d.get('max_velocity_difference_over_umax', float('nan')):.1e}")
 
 
+def instruction_sets_text(result):
+    """Each side's -march over the cases ("baseline x86-64-v2, new x86-64-v3"), "unknown" where a
+    binary does not say (or a run from before the field)."""
+    sets = {}
+    for c in result["cases"].values():
+        for side, march in c.get("instruction_set", {}).items():
+            sets.setdefault(side, set()).add(march or "unknown")
+    return ", ".join(f"{side} {'/'.join(sorted(v))}" for side, v in sorted(sets.items())) or "unknown"
+
+
 def markdown(result):
     """The Markdown table of a baseline comparison."""
     rev = result["revisions"]
@@ -180,6 +192,7 @@ def markdown(result):
              f"Machine: {m['cpu']}, {m['cores']} cores ({m['platform']}).",
              f"Baseline {rev['baseline']}; new {rev['new']}"
              f"{' plus uncommitted changes' if rev['new_has_uncommitted_changes'] else ''}.",
+             f"Instruction sets (-march of the builds): {instruction_sets_text(result)}.",
              f"Command: `{result['command']}`. One rank, one thread; CPU seconds of the whole process to the "
              f"same simulated time; runs alternate baseline, new ({result['pairs']} pairs); ratio = baseline / new "
              "of each pair. Load: 1-minute load average before and after each run (min-max).", "",
@@ -225,6 +238,7 @@ def command(args):
             case = {"scene": spec[0], "method": spec[1], "dims": spec[2], "N": spec[3], "tmax": spec[4],
                     "n_particles": runs[0]["n_particles"], "runs": runs, **summarise(runs)}
             case["difference"] = snapshot_difference(setup)
+            case["instruction_set"] = {side: instruction_set(exe) for side, exe in exes.items()}
         except (RuntimeError, ValueError, OSError, IndexError) as err:
             case = {"error": str(err).splitlines()[0]}
         result["cases"][name] = case

@@ -51,6 +51,10 @@ def test_markdown_and_json_fields(tmp_path):
                             "new_has_uncommitted_changes": True},
               "cases": {"shear_wave_2d_mfm": case, "kh_jet_2d_sph": {"error": "build failed"}}}
     text = pb.markdown(result)
+    assert "Instruction sets (-march of the builds): unknown." in text  # no case records them
+    case["instruction_set"] = {"baseline": "x86-64-v2", "new": "x86-64-v3"}
+    text = pb.markdown(result)
+    assert "Instruction sets (-march of the builds): baseline x86-64-v2, new x86-64-v3." in text
     assert "89718e3000" in text and "abc1111111" in text and "uncommitted" in text and "Test CPU" in text
     row = next(line for line in text.splitlines() if line.startswith("| shear_wave_2d_mfm"))
     cells = [c.strip() for c in row.strip("|").split("|")]
@@ -78,3 +82,29 @@ def test_default_folder_keeps_quick_runs_apart():
     quick = pb.out_folder(SimpleNamespace(out=None, baseline="89718e3", quick=True))
     assert full.endswith("benchmarks/results/perf_vs_89718e3") and quick == full + "_quick"
     assert pb.out_folder(SimpleNamespace(out="/x", baseline="r", quick=True)) == "/x"
+
+
+def test_instruction_set_read_from_the_binary(tmp_path):
+    """A binary's -march comes back from its debug information as it was given; without -g, None."""
+    import shutil
+    import subprocess
+
+    import pytest
+
+    from benchmarks.build import instruction_set
+
+    import platform
+
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if not cc or not shutil.which("readelf") or platform.machine() != "x86_64":
+        pytest.skip("needs an x86-64 C compiler and readelf")
+    src = tmp_path / "t.c"
+    src.write_text("int main(void) { return 0; }\n")
+    for march in ("x86-64-v2", "x86-64-v3"):
+        exe = tmp_path / march
+        subprocess.run([cc, f"-march={march}", "-g", "-O1", str(src), "-o", str(exe)], check=True)
+        assert instruction_set(str(exe)) == march
+    plain = tmp_path / "plain"
+    subprocess.run([cc, "-O1", str(src), "-o", str(plain)], check=True)
+    assert instruction_set(str(plain)) is None
+    assert instruction_set(str(tmp_path / "missing")) is None
