@@ -26,9 +26,10 @@ def config_text(flags):
     return "".join(f"{flag}\n" for flag in flags)
 
 
-def build_dir(text, root=REPO_ROOT):
-    """Return root/build/bench/<sha1(text)>, the folder of this config's binary."""
-    key = hashlib.sha1(text.encode()).hexdigest()
+def build_dir(text, root=REPO_ROOT, march=None):
+    """Return root/build/bench/<sha1(text)>, the folder of this config's binary (with march, the
+    key includes it: objects of another instruction set are not reused)."""
+    key = hashlib.sha1((text if march is None else f"{text}\nMARCH={march}").encode()).hexdigest()
     return os.path.join(root, "build", "bench", key)
 
 
@@ -42,19 +43,23 @@ def _write_if_changed(path, text):
         f.write(text)
 
 
-def build(text, root=REPO_ROOT):
+def build(text, root=REPO_ROOT, march=None):
     """Run `make -C root CONFIG=<dir>/Config.sh EXEC=<dir>/mfmsph`; return the binary path.
+    With march, for that instruction set (`OPT="-O3 -march=<march>"`, which every revision's
+    Makefile takes) instead of the Makefile's default.
 
     A lock file serialises concurrent builds of the same config. Raises
     RuntimeError with the tail of <dir>/make.log if make fails.
     """
-    folder = build_dir(text, root)
+    folder = build_dir(text, root, march)
     os.makedirs(folder, exist_ok=True)
     config, exe, log = (os.path.join(folder, n) for n in ("Config.sh", "mfmsph", "make.log"))
     with open(os.path.join(folder, ".lock"), "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         _write_if_changed(config, text)
         cmd = ["make", "-C", root, f"-j{MAKE_JOBS}", f"CONFIG={config}", f"EXEC={exe}"]
+        if march is not None:
+            cmd.append(f"OPT=-O3 -march={march}")
         with open(log, "w") as out:
             rc = subprocess.call(cmd, stdout=out, stderr=subprocess.STDOUT)
     if rc != 0 or not os.access(exe, os.X_OK):

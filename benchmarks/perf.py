@@ -189,6 +189,9 @@ def add_parser(subparsers):
                    "(benchmarks/perf_baseline.py)")
     p.add_argument("--pairs", type=int, default=3, help="with --baseline: alternating REV/new pairs per case; "
                    "with --scaling: rounds of the three layouts")
+    p.add_argument("--march", default=None, metavar="X",
+                   help="with --baseline: build both trees for instruction set X (e.g. x86-64-v3) instead of "
+                   "each Makefile's default, so that the ratio is the code's alone")
     p.add_argument("--scaling", action="store_true", help="wall-time speed-up of 2 threads and 2 ranks over one "
                    "core on the 2D cases (benchmarks/perf_scaling.py; default --out benchmarks/results/perf_scaling)")
 

@@ -1,7 +1,7 @@
-"""`python -m benchmarks perf --baseline REV [--out DIR] [--quick] [--pairs k]`: CPU seconds
+"""`python -m benchmarks perf --baseline REV [--out DIR] [--quick] [--pairs k] [--march X]`: CPU seconds
 to the same simulated time of the working tree against git revision REV, measured in one
 run of this command, written as DIR/perf_vs_baseline.json and .md (default DIR:
-benchmarks/results/perf_vs_<REV>, or perf_vs_<REV>_quick with --quick).
+benchmarks/results/perf_vs_<REV>[_<X>], or perf_vs_<REV>[_<X>]_quick with --quick).
 
 REV is checked out in a git worktree under build/perf_baseline/<REV> and built there with
 the same Config.sh text as the working tree (benchmarks/build.py, one binary per text and
@@ -12,7 +12,8 @@ run_summary.json), the ratio REV/new of each pair and their median and range, th
 average before and after every run, and how far the final snapshots of the two binaries
 lie apart (max |x_new - x_REV| / dx and max |u_new - u_REV| / max |u_REV|). Each side's
 instruction set (the -march its binary was built for) is recorded too: each tree builds with its
-own Makefile, and a ratio includes what a change of that default gives. Timings on a shared
+own Makefile, and a ratio includes what a change of that default gives; `--march X` builds both for
+X instead (`OPT="-O3 -march=X"`), so that the ratio is the code's alone. Timings on a shared
 machine are noisy: the ratio of one pair is only as good as the load it ran under.
 """
 
@@ -83,7 +84,7 @@ def loadavg():
     return load[0] if load else None
 
 
-def prepare_case(outdir, name, spec, roots):
+def prepare_case(outdir, name, spec, roots, march=None):
     """IC, Config.sh and one parameter file per side of a case; the binaries of both trees.
     Returns (setup, {side: executable}, {side: params file})."""
     scene, method, dims, N, tmax = spec
@@ -95,7 +96,7 @@ def prepare_case(outdir, name, spec, roots):
     write_particles(os.path.join(setup.run_dir, "ic.hdf5"), scene_module(scene).make_ic(setup))
     exes, params = {}, {}
     for side, root in roots.items():
-        exes[side] = build(text, root=root)
+        exes[side] = build(text, root=root, march=march)
         tags = run_params(setup)
         tags["OutputDir"] = os.path.join(setup.run_dir, "output_" + side)
         params[side] = os.path.join(setup.run_dir, f"params_{side}.txt")
@@ -214,7 +215,8 @@ def markdown(result):
 def out_folder(args):
     """The --out folder, by default benchmarks/results/perf_vs_<rev> (perf_vs_<rev>_quick with
     --quick, so that a smoke run does not overwrite the full result)."""
-    name = f"perf_vs_{args.baseline}" + ("_quick" if args.quick else "")
+    march = getattr(args, "march", None)
+    name = f"perf_vs_{args.baseline}" + (f"_{march}" if march else "") + ("_quick" if args.quick else "")
     return args.out or os.path.join(REPO_ROOT, "benchmarks", "results", name)
 
 
@@ -226,14 +228,16 @@ def command(args):
     roots = {"baseline": baseline_tree(revs["baseline"]), "new": REPO_ROOT}
     pairs = max(args.pairs, 1 if args.quick else 3)
     names = args.cases.split(",") if args.cases else list(CASES)
-    result = {"quick": args.quick, "pairs": pairs, "machine": machine(), "revisions": revs,
+    march = getattr(args, "march", None)
+    result = {"quick": args.quick, "pairs": pairs, "machine": machine(), "revisions": revs, "march": march,
               "command": f"python -m benchmarks perf --baseline {args.baseline}" + (" --quick" if args.quick else "")
-              + (f" --pairs {args.pairs}" if args.pairs != 3 else ""), "cases": {}}
+              + (f" --pairs {args.pairs}" if args.pairs != 3 else "") + (f" --march {march}" if march else ""),
+              "cases": {}}
     for name in names:
         full, quick = CASES[name]
         spec = full[:3] + quick if args.quick else full
         try:
-            setup, exes, params = prepare_case(outdir, name, spec, roots)
+            setup, exes, params = prepare_case(outdir, name, spec, roots, march)
             runs = [run_once(setup, exes[side], params[side], side, k) for _, side, k in plan([name], pairs)]
             case = {"scene": spec[0], "method": spec[1], "dims": spec[2], "N": spec[3], "tmax": spec[4],
                     "n_particles": runs[0]["n_particles"], "runs": runs, **summarise(runs)}

@@ -82,6 +82,19 @@ def test_default_folder_keeps_quick_runs_apart():
     quick = pb.out_folder(SimpleNamespace(out=None, baseline="89718e3", quick=True))
     assert full.endswith("benchmarks/results/perf_vs_89718e3") and quick == full + "_quick"
     assert pb.out_folder(SimpleNamespace(out="/x", baseline="r", quick=True)) == "/x"
+    same = pb.out_folder(SimpleNamespace(out=None, baseline="89718e3", quick=True, march="x86-64-v3"))
+    assert same == full + "_x86-64-v3_quick"
+
+
+def test_march_builds_apart():
+    """A forced instruction set gets a build folder of its own (no objects of another -march reused);
+    without one the folder is the plain config's, as before."""
+    from benchmarks.build import build_dir
+
+    plain = build_dir("HYDRO_SPH\n")
+    assert plain == build_dir("HYDRO_SPH\n", march=None)
+    v2, v3 = build_dir("HYDRO_SPH\n", march="x86-64-v2"), build_dir("HYDRO_SPH\n", march="x86-64-v3")
+    assert len({plain, v2, v3}) == 3
 
 
 def test_instruction_set_read_from_the_binary(tmp_path):
