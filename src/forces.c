@@ -304,6 +304,16 @@ static inline __attribute__((always_inline)) void pair_interact_batch(void *ctx,
     b->n = 0;
 }
 
+/* The method's neighbour loop of KIND (a constant) in MODE, its pairs to pair_interact_batch where
+ * the method runs that loop BATCHED (a constant too), else to pair_interact one by one. */
+#define SIM_LOOP(L, BATCHED, KIND, MODE)                                                                               \
+    do {                                                                                                               \
+        if (BATCHED)                                                                                                   \
+            NEIGHBOUR_LOOP_MODE(L, pair_interact, pair_interact_batch, KIND, MODE);                                    \
+        else                                                                                                           \
+            NEIGHBOUR_LOOP_MODE(L, pair_interact, NULL, KIND, MODE);                                                   \
+    } while (0)
+
 /* Run the neighbour loop of `kind` with pair_interact. Each case names its kind as a
  * constant inside its own parallel region, so that every outlined region inlines the
  * pair work of one kind (one region taking the kind as a variable kept the per-pair
@@ -330,25 +340,10 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
     /* the density pass tests the candidates and records the outcomes; the loops after it in
      * the same force computation (same cells, positions and H) replay them */
     switch (kind) {
-    case LOOP_DENSITY:
-        if (HYDRO_DENSITY_BATCHED)
-            NEIGHBOUR_LOOP_MODE(&L, pair_interact, pair_interact_batch, LOOP_DENSITY, NEIGHBOUR_RECORD);
-        else
-            NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_DENSITY, NEIGHBOUR_RECORD);
-        break;
+    case LOOP_DENSITY: SIM_LOOP(&L, HYDRO_DENSITY_BATCHED, LOOP_DENSITY, NEIGHBOUR_RECORD); break;
     case LOOP_WALL: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_WALL, NEIGHBOUR_REPLAY); break;
-    case LOOP_GRADIENT:
-        if (HYDRO_GRADIENT_BATCHED)
-            NEIGHBOUR_LOOP_MODE(&L, pair_interact, pair_interact_batch, LOOP_GRADIENT, NEIGHBOUR_REPLAY);
-        else
-            NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_GRADIENT, NEIGHBOUR_REPLAY);
-        break;
-    case LOOP_FORCE:
-        if (HYDRO_FORCE_BATCHED)
-            NEIGHBOUR_LOOP_MODE(&L, pair_interact, pair_interact_batch, LOOP_FORCE, NEIGHBOUR_REPLAY);
-        else
-            NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_FORCE, NEIGHBOUR_REPLAY);
-        break;
+    case LOOP_GRADIENT: SIM_LOOP(&L, HYDRO_GRADIENT_BATCHED, LOOP_GRADIENT, NEIGHBOUR_REPLAY); break;
+    case LOOP_FORCE: SIM_LOOP(&L, HYDRO_FORCE_BATCHED, LOOP_FORCE, NEIGHBOUR_REPLAY); break;
     case LOOP_LIMIT: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_LIMIT, NEIGHBOUR_REPLAY); break;
     }
 }

@@ -32,15 +32,14 @@ static inline double kernel_W(double r, double H_inv)
 PAIR_BATCH_CLONES void pair_batch_kernels(struct pair_batch *restrict b, const double *restrict H_inv, int with_dH)
 {
     const int n = b->n_lanes;
-    for (int k = 0; k < n; k++) {
-        const double r = sqrt(b->r2[k]);
+    for (int k = 0; k < n; k++) { /* one loop: with dW/dH, each kernel's shape is evaluated once */
+        const double r = sqrt(b->r2[k]), Hi_inv = H_inv[b->i[k]], Hj_inv = H_inv[b->j[k]];
         b->r[k] = r;
-        b->Wi[k] = kernel_W(r, H_inv[b->i[k]]);
-        b->Wj[k] = kernel_W(r, H_inv[b->j[k]]);
-    }
-    if (!with_dH) return;
-    for (int k = 0; k < n; k++) {
-        b->dWi[k] = kernel_dW_dH(b->r[k], H_inv[b->i[k]]);
-        b->dWj[k] = kernel_dW_dH(b->r[k], H_inv[b->j[k]]);
+        b->Wi[k] = kernel_W(r, Hi_inv);
+        b->Wj[k] = kernel_W(r, Hj_inv);
+        if (with_dH) {
+            b->dWi[k] = kernel_dW_dH(r, Hi_inv);
+            b->dWj[k] = kernel_dW_dH(r, Hj_inv);
+        }
     }
 }
