@@ -106,10 +106,12 @@ struct hydro_part {
             double cond;         /* condition number of E [-] (a diagnostic: from the density loop
                                     until the gradient loop starts) */
         };
-        struct {                           /* the gradient loop's scratch */
-            double p_min, p_max;           /* range of p over i and its neighbours */
-            double v_min[DIM], v_max[DIM]; /* range of each velocity component */
-            double r_face;                 /* largest distance from x_i to one of its faces [length] */
+        struct {                      /* the gradient loop's scratch, the lower ends of the ranges
+                                         together and the upper ones (mfm_gradient_batch updates each
+                                         run with one vector operation) */
+            double p_min, v_min[DIM]; /* smallest p and u_k over i and its neighbours */
+            double p_max, v_max[DIM]; /* largest */
+            double r_face;            /* largest distance from x_i to one of its faces [length] */
         };
     };
 };

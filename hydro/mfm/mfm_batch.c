@@ -14,7 +14,9 @@
  * and baseline x86-64 and picked at run time (an AVX-512 version measured no faster):
  * without FMA contraction (ISO C mode) every version gives the same bits. */
 #include <float.h>
+#include <math.h>
 #include <stddef.h>
+#include <string.h>
 #include "hydro/hydro.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
@@ -115,62 +117,134 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
 
 /* The gradient loop's sums of every pair of batch b (hydro_gradient_pair's, see hydro_mfm.h).
  *
- * First a pass over the lanes, vectorised and without branches, computes each pair's terms
- * with hydro_gradient_pair's operations in its order: the face distances s r and (1 - s) r,
- * W_i (dp d) and (W_j dp) d for the pressure, (W dv_k) d_c for the velocity (d = x_j - x_i).
- * Then the terms are added pair by pair in the batch's order, so every particle's sums get
- * the same additions in the same order as pair by pair, to the bit. While the first particle
- * stays the same (the batch runs over the j of one i at a time) its sums are kept in locals
- * and written back when it changes: no pair has j = i, so nothing else touches i meanwhile. */
-enum { MFM_GRAD_TERMS = 1 + DIM + DIM * DIM }; /* per side: r_face, grad_p, grad_v */
+ * A pass over the lanes (vectorised) computes the face distances s r and (1 - s) r. Then the
+ * pairs are added one by one in the batch's order, each particle's sums held as a few vectors
+ * of four doubles (struct mfm_gsums): the raw gradient sums of p and u (grad_p and grad_v lie
+ * together in hydro_part), and the lower and upper ends of the ranges of p and u (p_min, v_min
+ * together, p_max, v_max together). Every lane does hydro_gradient_pair's operations on its own
+ * sum: for the pressure W_i (dp d) on i's side and (W_j dp) d on j's, for the velocity (W dv_k) d,
+ * where d = x_j - x_i, and mfm_min / mfm_max as selects; so every sum gets the same additions in
+ * the same order as pair by pair, to the bit. In 2D the lower ends' fourth lane is p_max, offered
+ * +inf as a minimum (which keeps it as it is), and the upper ends' fourth lane is r_face itself; in
+ * 3D every lane is a sum. While the first particle stays the same (the
+ * batch runs over the j of one i at a time) its sums stay in registers and are written back when it
+ * changes: no pair has j = i, so nothing else touches i meanwhile. */
+typedef double mfm_v4 __attribute__((vector_size(4 * sizeof(double))));
+typedef long long mfm_v4i __attribute__((vector_size(4 * sizeof(long long))));
+typedef double mfm_v2 __attribute__((vector_size(2 * sizeof(double))));
 
-/* The sums of one particle that the gradient loop adds to (hydro_part's scratch). */
-struct mfm_grad_sums {
-    double r_face, p_min, p_max;
-    double v_min[DIM], v_max[DIM];
-    double grad_p[DIM], grad_v[DIM][DIM];
+#define MFM_GSUM_OFF(field) (offsetof(struct hydro_part, field) / sizeof(double))
+_Static_assert(MFM_GSUM_OFF(grad_v) == MFM_GSUM_OFF(grad_p) + DIM && MFM_GSUM_OFF(v_min) == MFM_GSUM_OFF(p_min) + 1 &&
+                   MFM_GSUM_OFF(p_max) == MFM_GSUM_OFF(p_min) + DIM + 1 &&
+                   MFM_GSUM_OFF(v_max) == MFM_GSUM_OFF(p_max) + 1 &&
+                   MFM_GSUM_OFF(r_face) == MFM_GSUM_OFF(p_max) + DIM + 1 &&
+                   MFM_GSUM_OFF(p_min) == MFM_GSUM_OFF(grad_p) + DIM + DIM * DIM &&
+                   MFM_GSUM_OFF(p_max) + 4 <= sizeof(struct hydro_part) / sizeof(double),
+               "the gradient loop's sums of hydro_part lie as mfm_gsums_load reads them");
+
+static inline __attribute__((always_inline)) mfm_v4 mfm_v4_load(const double *p)
+{
+    mfm_v4 v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static inline __attribute__((always_inline)) void mfm_v4_store(double *p, mfm_v4 v) { memcpy(p, &v, sizeof v); }
+
+/* mfm_min and mfm_max lane by lane: b < a ? b : a, and b > a ? b : a. */
+static inline __attribute__((always_inline)) mfm_v4 mfm_v4_min(mfm_v4 a, mfm_v4 b)
+{
+    const mfm_v4i m = b < a;
+    return (mfm_v4)(((mfm_v4i)b & m) | ((mfm_v4i)a & ~m));
+}
+
+static inline __attribute__((always_inline)) mfm_v4 mfm_v4_max(mfm_v4 a, mfm_v4 b)
+{
+    const mfm_v4i m = b > a;
+    return (mfm_v4)(((mfm_v4i)b & m) | ((mfm_v4i)a & ~m));
+}
+
+/* The gradient loop's sums of one particle: g the raw gradient sums (grad_p, then grad_v row by row),
+ * lo = (p_min, v_min), hi = (p_max, v_max); in 3D r_face apart, in 2D hi's fourth lane (and lo's
+ * fourth lane p_max, written back before hi). */
+struct mfm_gsums {
+#if DIM == 3
+    mfm_v4 g[3];
+    double r_face;
+#else
+    mfm_v4 g0;
+    mfm_v2 g1;
+#endif
+    mfm_v4 lo, hi;
 };
 
-static inline void mfm_grad_sums_load(const struct hydro_part *h, struct mfm_grad_sums *s)
+static inline __attribute__((always_inline)) void mfm_gsums_load(const struct hydro_part *h, struct mfm_gsums *s)
 {
+    const double *G = h->grad_p, *R = &h->p_min;
+#if DIM == 3
+    for (int c = 0; c < 3; c++) s->g[c] = mfm_v4_load(G + 4 * c);
     s->r_face = h->r_face;
-    s->p_min = h->p_min;
-    s->p_max = h->p_max;
-    for (int k = 0; k < DIM; k++) {
-        s->v_min[k] = h->v_min[k];
-        s->v_max[k] = h->v_max[k];
-        s->grad_p[k] = h->grad_p[k];
-        for (int c = 0; c < DIM; c++) s->grad_v[k][c] = h->grad_v[k][c];
-    }
+#else
+    s->g0 = mfm_v4_load(G);
+    memcpy(&s->g1, G + 4, sizeof s->g1);
+#endif
+    s->lo = mfm_v4_load(R);
+    s->hi = mfm_v4_load(R + DIM + 1);
 }
 
-static inline void mfm_grad_sums_store(const struct mfm_grad_sums *s, struct hydro_part *h)
+/* Written back in this order: in 2D lo's fourth lane (p_max as loaded) is overwritten by hi's first. */
+static inline __attribute__((always_inline)) void mfm_gsums_store(const struct mfm_gsums *s, struct hydro_part *h)
 {
+    double *G = h->grad_p, *R = &h->p_min;
+#if DIM == 3
+    for (int c = 0; c < 3; c++) mfm_v4_store(G + 4 * c, s->g[c]);
     h->r_face = s->r_face;
-    h->p_min = s->p_min;
-    h->p_max = s->p_max;
-    for (int k = 0; k < DIM; k++) {
-        h->v_min[k] = s->v_min[k];
-        h->v_max[k] = s->v_max[k];
-        h->grad_p[k] = s->grad_p[k];
-        for (int c = 0; c < DIM; c++) h->grad_v[k][c] = s->grad_v[k][c];
-    }
+#else
+    mfm_v4_store(G, s->g0);
+    memcpy(G + 4, &s->g1, sizeof s->g1);
+#endif
+    mfm_v4_store(R, s->lo);
+    mfm_v4_store(R + DIM + 1, s->hi);
 }
 
-/* Add one pair's terms t[.][k] (layout of mfm_gradient_batch) and the neighbour's p and u to s,
- * in hydro_gradient_pair's operations. */
-static inline void mfm_grad_sums_add(struct mfm_grad_sums *s, double t[MFM_GRAD_TERMS][PAIR_BATCH_MAX], int k,
-                                     double p, const double v[3])
+/* (p, u) of particle k as one vector (0 past u). */
+static inline __attribute__((always_inline)) mfm_v4 mfm_state(const struct particles *P, size_t k)
 {
-    s->r_face = mfm_max(s->r_face, t[0][k]);
-    s->p_min = mfm_min(s->p_min, p);
-    s->p_max = mfm_max(s->p_max, p);
-    for (int c = 0; c < DIM; c++) {
-        s->grad_p[c] += t[1 + c][k];
-        s->v_min[c] = mfm_min(s->v_min[c], v[c]);
-        s->v_max[c] = mfm_max(s->v_max[c], v[c]);
-        for (int e = 0; e < DIM; e++) s->grad_v[c][e] += t[1 + DIM + c * DIM + e][k];
-    }
+#if DIM == 3
+    return (mfm_v4){P->pressure[k], P->vel_pred[k][0], P->vel_pred[k][1], P->vel_pred[k][2]};
+#else
+    return (mfm_v4){P->pressure[k], P->vel_pred[k][0], P->vel_pred[k][1], 0.0};
+#endif
+}
+
+/* Add one pair's terms to s: q = (dp, dv) (the other's state minus this one's), d = x_j - x_i, W this
+ * side's kernel value, first = 1 on i's side (pressure term W (dp d)) and 0 on j's ((W dp) d); Q the
+ * other's state for the ranges, t the distance to the face. */
+static inline __attribute__((always_inline)) void mfm_gsums_add(struct mfm_gsums *s, mfm_v4 q, mfm_v4 d, double W,
+                                                                int first, mfm_v4 Q, double t)
+{
+    /* w: the factors of the rows, (W dp, W dv_k), or (dp, W dv_k) on i's side with W applied after */
+    const mfm_v4 w = first ? q * (mfm_v4){1.0, W, W, W} : q * W;
+#if DIM == 3
+    mfm_v4 t0 = __builtin_shufflevector(w, w, 0, 0, 0, 1) * __builtin_shufflevector(d, d, 0, 1, 2, 0);
+    if (first) t0 *= (mfm_v4){W, W, W, 1.0};
+    s->g[0] += t0;
+    s->g[1] += __builtin_shufflevector(w, w, 1, 1, 2, 2) * __builtin_shufflevector(d, d, 1, 2, 0, 1);
+    s->g[2] += __builtin_shufflevector(w, w, 2, 3, 3, 3) * __builtin_shufflevector(d, d, 2, 0, 1, 2);
+    s->lo = mfm_v4_min(s->lo, Q);
+    s->hi = mfm_v4_max(s->hi, Q);
+    s->r_face = mfm_max(s->r_face, t);
+#else
+    mfm_v4 t0 = __builtin_shufflevector(w, w, 0, 0, 1, 1) * __builtin_shufflevector(d, d, 0, 1, 0, 1);
+    if (first) t0 *= (mfm_v4){W, W, 1.0, 1.0};
+    s->g0 += t0;
+    s->g1 += __builtin_shufflevector(w, w, 2, 2) * __builtin_shufflevector(d, d, 0, 1);
+    mfm_v4 lo = Q, hi = Q;
+    lo[3] = INFINITY; /* lo's fourth lane is p_max: kept */
+    hi[3] = t;        /* hi's is r_face */
+    s->lo = mfm_v4_min(s->lo, lo);
+    s->hi = mfm_v4_max(s->hi, hi);
+#endif
 }
 
 MFM_BATCH_CLONES void mfm_gradient_batch(struct particles *P, const struct run_params *rp,
@@ -178,48 +252,35 @@ MFM_BATCH_CLONES void mfm_gradient_batch(struct particles *P, const struct run_p
 {
     (void)rp;
     const int n = b->n_lanes; /* the spare lanes repeat the last pair */
-    /* terms of i (ti) and of j (tj): [0] the face distance [length], [1 + c] the pressure sum's
-     * [pressure length^(1-d)], [1 + DIM + k DIM + c] the velocity sum's [length^(1-d)/time] */
-    double ti[MFM_GRAD_TERMS][PAIR_BATCH_MAX], tj[MFM_GRAD_TERMS][PAIR_BATCH_MAX];
+    double ti[PAIR_BATCH_MAX], tj[PAIR_BATCH_MAX]; /* distances from x_i and from x_j to the face [length] */
     for (int k = 0; k < n; k++) {
-        const size_t i = b->i[k], j = b->j[k];
-        const double Wi = b->Wi[k], Wj = b->Wj[k];
-        const double s = mfm_face_fraction(P->H[i], P->H[j]);
-        ti[0][k] = s * b->r[k];
-        tj[0][k] = (1.0 - s) * b->r[k];
-        double d[DIM]; /* x_j - x_i */
-        for (int c = 0; c < DIM; c++) d[c] = -b->dx[c][k];
-        const double dp = P->pressure[j] - P->pressure[i];
-        for (int c = 0; c < DIM; c++) {
-            ti[1 + c][k] = Wi * (dp * d[c]);
-            tj[1 + c][k] = Wj * dp * d[c];
-        }
-        for (int v = 0; v < DIM; v++) {
-            const double dv = P->vel_pred[j][v] - P->vel_pred[i][v];
-            for (int c = 0; c < DIM; c++) {
-                ti[1 + DIM + v * DIM + c][k] = Wi * dv * d[c];
-                tj[1 + DIM + v * DIM + c][k] = Wj * dv * d[c];
-            }
-        }
+        const double s = mfm_face_fraction(P->H[b->i[k]], P->H[b->j[k]]);
+        ti[k] = s * b->r[k];
+        tj[k] = (1.0 - s) * b->r[k];
     }
     struct hydro_part *hp = P->hydro;
     size_t cur = b->i[0];
-    struct mfm_grad_sums a;
-    mfm_grad_sums_load(&hp[cur], &a);
+    struct mfm_gsums a;
+    mfm_gsums_load(&hp[cur], &a);
+    mfm_v4 Qa = mfm_state(P, cur);
     for (int k = 0; k < b->n; k++) {
         const size_t i = b->i[k], j = b->j[k];
         if (i != cur) {
-            mfm_grad_sums_store(&a, &hp[cur]);
+            mfm_gsums_store(&a, &hp[cur]);
             cur = i;
-            mfm_grad_sums_load(&hp[cur], &a);
+            mfm_gsums_load(&hp[cur], &a);
+            Qa = mfm_state(P, cur);
         }
-        mfm_grad_sums_add(&a, ti, k, P->pressure[j], P->vel_pred[j]);
+        const mfm_v4 Qo = mfm_state(P, j);
+        const mfm_v4 q = Qo - Qa; /* (p_j - p_i, u_j - u_i): one difference serves both sides */
+        const mfm_v4 d = {-b->dx[0][k], -b->dx[1][k], DIM == 3 ? -b->dx[2][k] : 0.0, 0.0};
+        mfm_gsums_add(&a, q, d, b->Wi[k], 1, Qo, ti[k]);
         if (both) {
-            struct mfm_grad_sums o;
-            mfm_grad_sums_load(&hp[j], &o);
-            mfm_grad_sums_add(&o, tj, k, P->pressure[i], P->vel_pred[i]);
-            mfm_grad_sums_store(&o, &hp[j]);
+            struct mfm_gsums o;
+            mfm_gsums_load(&hp[j], &o);
+            mfm_gsums_add(&o, q, d, b->Wj[k], 0, Qa, tj[k]);
+            mfm_gsums_store(&o, &hp[j]);
         }
     }
-    mfm_grad_sums_store(&a, &hp[cur]);
+    mfm_gsums_store(&a, &hp[cur]);
 }
