@@ -63,6 +63,7 @@
 #include "hydro/mfm/mfm_limiter.h"
 #include "hydro/mfm/mfm_matrix.h"
 #include "hydro/mfm/mfm_riemann.h"
+#include "hydro/mfm/mfm_vec.h"
 #include "kernel.h"
 #include "pair.h"
 #include "pair_batch.h"
@@ -135,6 +136,22 @@ static inline void hydro_density_pair(struct particles *P, const struct run_para
     if (both) mfm_sym_add_outer(hp[j].B, g->dx, g->Wj);
 }
 
+/* mfm_sym_add_outer(M, d, w) as vectors: the products (w d_a) d_b of the packed entries, four and
+ * two at a time in 3D (two and one in 2D), each lane the scalar operations. */
+static inline __attribute__((always_inline)) void mfm_sym_add_outer_vec(double M[MFM_NSYM], mfm_v4 d, double w)
+{
+    const mfm_v4 wd = w * d;
+#if DIM == 2
+    mfm_v2_store(M, mfm_v2_load(M) + __builtin_shufflevector(wd, wd, 0, 0) * __builtin_shufflevector(d, d, 0, 1));
+    M[2] += wd[1] * d[1];
+#else
+    mfm_v4_store(M, mfm_v4_load(M) + __builtin_shufflevector(wd, wd, 0, 0, 0, 1) *
+                                         __builtin_shufflevector(d, d, 0, 1, 2, 1));
+    mfm_v2_store(M + 4, mfm_v2_load(M + 4) + __builtin_shufflevector(wd, wd, 1, 2) *
+                                                 __builtin_shufflevector(d, d, 2, 2));
+#endif
+}
+
 /* hydro_density_pair over batch b, in its order. */
 static inline void hydro_density_batch(struct particles *P, const struct run_params *rp, const struct pair_batch *b,
                                        int both)
@@ -142,9 +159,9 @@ static inline void hydro_density_batch(struct particles *P, const struct run_par
     (void)rp;
     struct hydro_part *hp = P->hydro;
     for (int k = 0; k < b->n; k++) {
-        const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
-        mfm_sym_add_outer(hp[b->i[k]].B, dx, b->Wi[k]);
-        if (both) mfm_sym_add_outer(hp[b->j[k]].B, dx, b->Wj[k]);
+        const mfm_v4 dx = {b->dx[0][k], b->dx[1][k], b->dx[2][k], 0.0};
+        mfm_sym_add_outer_vec(hp[b->i[k]].B, dx, b->Wi[k]);
+        if (both) mfm_sym_add_outer_vec(hp[b->j[k]].B, dx, b->Wj[k]);
     }
 }
 

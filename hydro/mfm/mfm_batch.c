@@ -16,8 +16,8 @@
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
-#include <string.h>
 #include "hydro/hydro.h"
+#include "hydro/mfm/mfm_vec.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define MFM_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
@@ -129,10 +129,6 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
  * 3D every lane is a sum. While the first particle stays the same (the
  * batch runs over the j of one i at a time) its sums stay in registers and are written back when it
  * changes: no pair has j = i, so nothing else touches i meanwhile. */
-typedef double mfm_v4 __attribute__((vector_size(4 * sizeof(double))));
-typedef long long mfm_v4i __attribute__((vector_size(4 * sizeof(long long))));
-typedef double mfm_v2 __attribute__((vector_size(2 * sizeof(double))));
-
 #define MFM_GSUM_OFF(field) (offsetof(struct hydro_part, field) / sizeof(double))
 _Static_assert(MFM_GSUM_OFF(grad_v) == MFM_GSUM_OFF(grad_p) + DIM && MFM_GSUM_OFF(v_min) == MFM_GSUM_OFF(p_min) + 1 &&
                    MFM_GSUM_OFF(p_max) == MFM_GSUM_OFF(p_min) + DIM + 1 &&
@@ -141,28 +137,6 @@ _Static_assert(MFM_GSUM_OFF(grad_v) == MFM_GSUM_OFF(grad_p) + DIM && MFM_GSUM_OF
                    MFM_GSUM_OFF(p_min) == MFM_GSUM_OFF(grad_p) + DIM + DIM * DIM &&
                    MFM_GSUM_OFF(p_max) + 4 <= sizeof(struct hydro_part) / sizeof(double),
                "the gradient loop's sums of hydro_part lie as mfm_gsums_load reads them");
-
-static inline __attribute__((always_inline)) mfm_v4 mfm_v4_load(const double *p)
-{
-    mfm_v4 v;
-    memcpy(&v, p, sizeof v);
-    return v;
-}
-
-static inline __attribute__((always_inline)) void mfm_v4_store(double *p, mfm_v4 v) { memcpy(p, &v, sizeof v); }
-
-/* mfm_min and mfm_max lane by lane: b < a ? b : a, and b > a ? b : a. */
-static inline __attribute__((always_inline)) mfm_v4 mfm_v4_min(mfm_v4 a, mfm_v4 b)
-{
-    const mfm_v4i m = b < a;
-    return (mfm_v4)(((mfm_v4i)b & m) | ((mfm_v4i)a & ~m));
-}
-
-static inline __attribute__((always_inline)) mfm_v4 mfm_v4_max(mfm_v4 a, mfm_v4 b)
-{
-    const mfm_v4i m = b > a;
-    return (mfm_v4)(((mfm_v4i)b & m) | ((mfm_v4i)a & ~m));
-}
 
 /* The gradient loop's sums of one particle: g the raw gradient sums (grad_p, then grad_v row by row),
  * lo = (p_min, v_min), hi = (p_max, v_max); in 3D r_face apart, in 2D hi's fourth lane (and lo's
@@ -186,7 +160,7 @@ static inline __attribute__((always_inline)) void mfm_gsums_load(const struct hy
     s->r_face = h->r_face;
 #else
     s->g0 = mfm_v4_load(G);
-    memcpy(&s->g1, G + 4, sizeof s->g1);
+    s->g1 = mfm_v2_load(G + 4);
 #endif
     s->lo = mfm_v4_load(R);
     s->hi = mfm_v4_load(R + DIM + 1);
@@ -201,7 +175,7 @@ static inline __attribute__((always_inline)) void mfm_gsums_store(const struct m
     h->r_face = s->r_face;
 #else
     mfm_v4_store(G, s->g0);
-    memcpy(G + 4, &s->g1, sizeof s->g1);
+    mfm_v2_store(G + 4, s->g1);
 #endif
     mfm_v4_store(R, s->lo);
     mfm_v4_store(R + DIM + 1, s->hi);
