@@ -211,7 +211,9 @@ static inline __attribute__((always_inline)) void batch_apply(struct sim *S, con
 #endif
     pair_batch_get(f, m, &g);
     hydro_force_apply(&S->P, &S->rp, f, m, &g, both);
-    surften_force_pair(&S->P, &S->rp, S->st, f->i[m], f->j[m], &g, both);
+    /* most pairs have no curvature terms: tested here, where it inlines, before the call */
+    if (surften_force_pair_has_terms(&S->P, f->i[m], f->j[m]))
+        surften_force_pair(&S->P, &S->rp, S->st, f->i[m], f->j[m], &g, both);
 }
 
 /* The gradient loop's work on batch b, for a method whose gradients run batched

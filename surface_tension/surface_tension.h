@@ -13,6 +13,7 @@
  *   surften_gradient_pair_has_terms(P, i, j)        0 where the gradient pair adds nothing
  *   surften_init_force(P, rp, st, i); surften_force_pair(P, rp, st, i, j, g, both);
  *   surften_end_force(P, rp, st, i)                 curvature and acceleration
+ *   surften_force_pair_has_terms(P, i, j)           0 where the force pair adds nothing
  *   surften_timestep(P, rp, st, i)                  capillary step limit
  * Without it the same names are empty and cost neither memory nor time. */
 #ifndef MFMSPH_SURFACE_TENSION_H
@@ -73,6 +74,11 @@ SURFTEN_NOOP_I(surften_init_gradient)
 SURFTEN_NOOP_PAIR(surften_gradient_pair)
 SURFTEN_NOOP_I(surften_end_gradient)
 SURFTEN_NOOP_I(surften_init_force)
+static inline int surften_force_pair_has_terms(const struct particles *P, size_t i, size_t j)
+{
+    (void)P, (void)i, (void)j;
+    return 0;
+}
 SURFTEN_NOOP_PAIR(surften_force_pair)
 SURFTEN_NOOP_I(surften_end_force)
 static inline double surften_timestep(const struct particles *P, const struct run_params *rp,

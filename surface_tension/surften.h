@@ -174,14 +174,20 @@ static inline void surften_init_force(struct particles *P, const struct run_para
         for (int b = 0; b < DIM; b++) s->G[a][b] = s->M[a][b] = 0.0;
 }
 
-/* Curvature sums of pair (i, j), where both particles have a normal. */
+/* 1 where pair (i, j) has curvature terms: both particles have a normal. */
+static inline int surften_force_pair_has_terms(const struct particles *P, size_t i, size_t j)
+{
+    return surften_part_c(P, i)->has_normal && surften_part_c(P, j)->has_normal;
+}
+
+/* Curvature sums of pair (i, j) (nothing where surften_force_pair_has_terms is 0). */
 static inline void surften_force_pair(struct particles *P, const struct run_params *rp,
                                       const struct surften_params *st, size_t i, size_t j,
                                       const struct pair_geom *g, int both)
 {
     (void)rp, (void)st;
+    if (!surften_force_pair_has_terms(P, i, j)) return;
     struct surften_part *si = surften_part(P, i), *sj = surften_part(P, j);
-    if (!si->has_normal || !sj->has_normal) return;
     const double phi = P->phase[i] == P->phase[j] ? 1.0 : -1.0;
     /* grad_i W_ij = gbar (x_i - x_j), gbar < 0 */
     const double gbar = 0.5 * (g->dWi + g->dWj) * g->r_inv;
