@@ -31,16 +31,25 @@ def git_revision(root=REPO_ROOT):
     return _output(["git", "rev-parse", "HEAD"], cwd=root) or "unknown"
 
 
-def _cpu_model():
-    """Return the CPU model name from /proc/cpuinfo (or platform.processor())."""
+def _cpu_model(path="/proc/cpuinfo"):
+    """Return the CPU model name from /proc/cpuinfo with its family and model numbers (a VM may name
+    only the vendor's line, "AMD EPYC", for CPUs that differ 2x in speed), or platform.processor()."""
+    fields = {}
     try:
-        with open("/proc/cpuinfo") as f:
+        with open(path) as f:
             for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
+                if not line.strip():
+                    break  # the first processor's block is enough
+                key, _, value = line.partition(":")
+                fields.setdefault(key.strip(), value.strip())
     except OSError:
         pass
-    return platform.processor() or "unknown CPU"
+    name = fields.get("model name")
+    if not name:
+        return platform.processor() or "unknown CPU"
+    numbers = [f"{label} {fields[key]}" for key, label in (("cpu family", "family"), ("model", "model"))
+               if key in fields]
+    return f"{name} ({', '.join(numbers)})" if numbers else name
 
 
 def _memory_gib():

@@ -173,3 +173,22 @@ def test_git_info_names_changed_paths_whole(tmp_path):
     (tmp_path / "new.txt").write_text("c\n")
     info = git_info(tmp_path)
     assert info["dirty"] is True and sorted(info["changed"]) == ["bench.txt", "new.txt"]
+
+
+def test_cpu_model_names_family_and_model(tmp_path):
+    """provenance._cpu_model takes the first processor's model name with its family and model
+    numbers (two CPUs that a VM both calls "AMD EPYC" ran the perf cases 1.4x apart), the name
+    alone where the numbers are missing, and platform.processor()'s answer without a name."""
+    import platform
+
+    from benchmarks.provenance import _cpu_model
+
+    info = tmp_path / "cpuinfo"
+    info.write_text("processor\t: 0\nvendor_id\t: AuthenticAMD\ncpu family\t: 26\nmodel\t\t: 2\n"
+                    "model name\t: AMD EPYC\n\nprocessor\t: 1\ncpu family\t: 25\nmodel\t\t: 1\n"
+                    "model name\t: AMD EPYC 9999\n")
+    assert _cpu_model(str(info)) == "AMD EPYC (family 26, model 2)"
+    info.write_text("processor\t: 0\nmodel name\t: Intel(R) Xeon(R) CPU\n")
+    assert _cpu_model(str(info)) == "Intel(R) Xeon(R) CPU"
+    info.write_text("processor\t: 0\n")
+    assert _cpu_model(str(info)) == (platform.processor() or "unknown CPU")
