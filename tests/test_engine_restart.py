@@ -125,8 +125,13 @@ def test_sigterm_then_resume_is_bitwise(tmp_path):
 
 
 def test_kill_after_periodic_restart_then_resume_is_bitwise(tmp_path, reference):
-    proc, out = setup_case(tmp_path, 2, CpuTimeBetRestartFile=0.05)
+    # restart files a sixth of the reference run's wall time apart, so that some are written before
+    # the end on any machine (a fixed 0.05 s was longer than the whole run on a Zen 5 VM)
+    out = reference[0][0].parent
+    interval = max(0.002, json.loads((out / "run_summary.json").read_text())["wall_seconds"] / 6.0)
+    proc, out = setup_case(tmp_path, 2, CpuTimeBetRestartFile=interval)
     assert proc.returncode == 0
+    assert (out / "restartfiles" / "restart.0").exists(), f"no restart file {interval:.3g} s into the run"
     # as if the run had died after its last restart file: resuming redoes the rest
     resume(tmp_path, 2)
     assert_same(reference[1], final_state(out)[1])
