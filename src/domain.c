@@ -47,11 +47,17 @@ void domain_init(struct domain *D, MPI_Comm comm, int periodic, double box, cons
     D->record_size = P->record_size;
     MPI_Type_contiguous((int)P->record_size, MPI_BYTE, &D->record);
     MPI_Type_commit(&D->record);
+    D->refresh_size = P->refresh_size;
+    MPI_Type_contiguous((int)P->refresh_size, MPI_BYTE, &D->refresh);
+    MPI_Type_commit(&D->refresh);
+    const char *check = getenv("MFMSPH_CHECK_GHOST_FIELDS");
+    D->check_fixed = check && strcmp(check, "1") == 0;
 }
 
 void domain_free(struct domain *D)
 {
     MPI_Type_free(&D->record);
+    MPI_Type_free(&D->refresh);
     free(D->node);
     free(D->leaf);
     free(D->send_count);
@@ -212,10 +218,12 @@ void domain_wrap(const struct domain *D, struct particles *P)
         }
 }
 
-/* Exchange D->sendbuf (records grouped by destination, D->send_count each) for
+/* Exchange D->sendbuf (records of `which` fields grouped by destination, D->send_count each) for
  * D->recvbuf; returns the number of records received. */
-static size_t exchange(struct domain *D)
+static size_t exchange(struct domain *D, enum particle_fields which)
 {
+    const size_t size = which == PARTICLES_ALL ? D->record_size : D->refresh_size;
+    const MPI_Datatype type = which == PARTICLES_ALL ? D->record : D->refresh;
     MPI_Alltoall(D->send_count, 1, MPI_INT, D->recv_count, 1, MPI_INT, D->comm);
     int *sdispl = xrealloc(NULL, sizeof(int) * (size_t)D->nranks), *rdispl = xrealloc(NULL, sizeof(int) * (size_t)D->nranks);
     size_t nrecv = 0, nsent = 0;
@@ -226,24 +234,25 @@ static size_t exchange(struct domain *D)
         nrecv += (size_t)D->recv_count[r];
         if (r != D->rank && D->send_count[r] > 0) {
             D->messages_sent += 1.0;
-            D->bytes_sent += (double)D->send_count[r] * (double)D->record_size;
+            D->bytes_sent += (double)D->send_count[r] * (double)size;
         }
     }
-    if (nrecv * D->record_size > D->recvcap) {
-        D->recvcap = nrecv * D->record_size;
+    if (nrecv * size > D->recvcap) {
+        D->recvcap = nrecv * size;
         D->recvbuf = xrealloc(D->recvbuf, D->recvcap);
     }
-    MPI_Alltoallv(D->sendbuf, D->send_count, sdispl, D->record, D->recvbuf, D->recv_count, rdispl, D->record,
+    MPI_Alltoallv(D->sendbuf, D->send_count, sdispl, type, D->recvbuf, D->recv_count, rdispl, type,
                   D->comm);
     free(sdispl);
     free(rdispl);
     return nrecv;
 }
 
-static void reserve_send(struct domain *D, size_t n)
+/* Room for `bytes` in the send buffer. */
+static void reserve_send(struct domain *D, size_t bytes)
 {
-    if (n * D->record_size > D->sendcap) {
-        D->sendcap = n * D->record_size;
+    if (bytes > D->sendcap) {
+        D->sendcap = bytes;
         D->sendbuf = xrealloc(D->sendbuf, D->sendcap);
     }
 }
@@ -262,7 +271,7 @@ void domain_migrate(struct domain *D, struct particles *P)
             nleave++;
         }
     }
-    reserve_send(D, nleave);
+    reserve_send(D, nleave * D->record_size);
     size_t *offset = xrealloc(NULL, sizeof(size_t) * (size_t)D->nranks);
     size_t o = 0;
     for (int r = 0; r < D->nranks; r++) {
@@ -278,7 +287,7 @@ void domain_migrate(struct domain *D, struct particles *P)
             keep++;
         }
     }
-    const size_t nrecv = exchange(D);
+    const size_t nrecv = exchange(D, PARTICLES_ALL);
     particles_reserve(P, keep + nrecv);
     for (size_t k = 0; k < nrecv; k++) particles_unpack(P, keep + k, D->recvbuf + k * D->record_size);
     P->n_local = keep + nrecv;
@@ -342,18 +351,21 @@ static void query_ranks(const struct domain *D, int n, const double y[3], double
 /* 1 when send_idx entry s is one of this rank's records for itself. */
 static int is_self_record(const struct domain *D, size_t s) { return s >= D->self_send && s - D->self_send < D->nself; }
 
-/* Pack the ghost records listed in D->send_idx for other ranks with their shifts applied
- * (this rank's own are copied by fill_ghost instead). */
-static void pack_ghosts(struct domain *D, const struct particles *P)
+/* Pack the fields `which` of the ghost records listed in D->send_idx for other ranks, with their
+ * shifts applied where the position is among them (this rank's own are copied by fill_ghost
+ * instead). */
+static void pack_ghosts(struct domain *D, const struct particles *P, enum particle_fields which)
 {
-    reserve_send(D, D->nsend - D->nself);
+    const size_t size = which == PARTICLES_ALL ? D->record_size : D->refresh_size;
+    reserve_send(D, (D->nsend - D->nself) * size);
     /* this rank's own records are one stretch [self_send, self_send + nself): record s goes to
      * buffer slot s, or s - nself after the stretch, and the records are packed independently */
 PARALLEL_FOR
     for (size_t s = 0; s < D->nsend; s++) {
         if (is_self_record(D, s)) continue;
-        char *rec = D->sendbuf + (s < D->self_send ? s : s - D->nself) * D->record_size;
-        particles_pack(P, D->send_idx[s], rec);
+        char *rec = D->sendbuf + (s < D->self_send ? s : s - D->nself) * size;
+        particles_pack_fields(P, D->send_idx[s], rec, which);
+        if (which != PARTICLES_ALL) continue; /* the position stays as the build shifted it */
         double x[3]; /* the position is the first field of a record */
         memcpy(x, rec, sizeof x);
         for (int k = 0; k < 3; k++) x[k] += image_shift(D, D->send_image[s][k]);
@@ -376,14 +388,16 @@ static int ghost_source(const struct domain *D, size_t k, size_t *at)
 /* Ghost slot `slot` from record k in received order (the lower ranks' records, this rank's
  * own, the higher ranks'): this rank's own straight from its local slot with the shift applied
  * (the same sum a packed record gets), the others' from the receive buffer. */
-static void fill_ghost(const struct domain *D, struct particles *P, size_t slot, size_t k)
+static void fill_ghost(const struct domain *D, struct particles *P, size_t slot, size_t k, enum particle_fields which)
 {
     size_t at;
     if (ghost_source(D, k, &at)) {
-        particles_copy(P, slot, D->send_idx[at]);
-        for (int c = 0; c < 3; c++) P->pos[slot][c] += image_shift(D, D->send_image[at][c]);
+        particles_copy_fields(P, slot, D->send_idx[at], which);
+        if (which == PARTICLES_ALL)
+            for (int c = 0; c < 3; c++) P->pos[slot][c] += image_shift(D, D->send_image[at][c]);
     } else {
-        particles_unpack(P, slot, D->recvbuf + at * D->record_size);
+        const size_t size = which == PARTICLES_ALL ? D->record_size : D->refresh_size;
+        particles_unpack_fields(P, slot, D->recvbuf + at * size, which);
     }
 }
 
@@ -445,15 +459,15 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
     }
     free(offset);
     free(gl.v);
-    pack_ghosts(D, P);
-    const size_t nrecv = exchange(D) + D->nself;
+    pack_ghosts(D, P, PARTICLES_ALL);
+    const size_t nrecv = exchange(D, PARTICLES_ALL) + D->nself;
     D->self_recv = 0;
     for (int r = 0; r < D->rank; r++) D->self_recv += (size_t)D->recv_count[r];
     particles_reserve(P, P->n_local + nrecv);
     D->ghost_order = xrealloc(D->ghost_order, (nrecv + 1) * sizeof *D->ghost_order);
 PARALLEL_FOR
     for (size_t k = 0; k < nrecv; k++) {
-        fill_ghost(D, P, P->n_local + k, k);
+        fill_ghost(D, P, P->n_local + k, k, PARTICLES_ALL);
         D->ghost_order[k] = k;
     }
     P->n_ghost = nrecv;
@@ -495,14 +509,53 @@ void domain_refresh_ghost_field(struct domain *D, struct particles *P, void *arr
     free(scount);
 }
 
-void domain_refresh_ghosts(struct domain *D, struct particles *P)
+size_t domain_changed_fixed_fields(const struct domain *D, const struct particles *P, int *field, uint64_t *id)
 {
-    pack_ghosts(D, P);
-    const size_t nrecv = exchange(D) + D->nself;
+    size_t bad = 0;
+    for (size_t k = 0; k < P->n_ghost; k++) {
+        size_t at;
+        if (!ghost_source(D, D->ghost_order[k], &at)) continue;
+        const size_t g = P->n_local + k, o = D->send_idx[at];
+        for (int f = 0; f < P->nfields; f++) {
+            if (P->field[f].refreshed) continue;
+            const size_t s = P->field[f].elem_size;
+            const char *a = (const char *)*P->field[f].array;
+            int same = memcmp(a + g * s, a + o * s, s) == 0;
+            if ((void *)P->pos == *P->field[f].array) {
+                same = 1;
+                for (int c = 0; c < 3; c++) same &= P->pos[g][c] == P->pos[o][c] + image_shift(D, D->send_image[at][c]);
+            }
+            if (!same && bad++ == 0) {
+                *field = f;
+                *id = P->id[o];
+            }
+        }
+    }
+    return bad;
+}
+
+/* The check of D->check_fixed: stop where domain_changed_fixed_fields finds any. */
+static void check_fixed_fields(const struct domain *D, const struct particles *P)
+{
+    int f = -1;
+    uint64_t id = 0;
+    const size_t bad = domain_changed_fixed_fields(D, P, &f, &id);
+    if (bad == 0) return;
+    fprintf(stderr, "domain: ghost refresh: field %d (%zu bytes) of particle ID %llu (and %zu more) changed since "
+                    "the ghosts were built, but the refresh leaves it out\n",
+            f, P->field[f].elem_size, (unsigned long long)id, bad - 1);
+    MPI_Abort(D->comm, 1);
+}
+
+void domain_refresh_ghosts(struct domain *D, struct particles *P, enum particle_fields which)
+{
+    pack_ghosts(D, P, which);
+    const size_t nrecv = exchange(D, which) + D->nself;
     if (nrecv != P->n_ghost) {
         fprintf(stderr, "domain: ghost refresh received %zu records for %zu ghosts\n", nrecv, P->n_ghost);
         MPI_Abort(D->comm, 1);
     }
 PARALLEL_FOR
-    for (size_t k = 0; k < nrecv; k++) fill_ghost(D, P, P->n_local + k, D->ghost_order[k]);
+    for (size_t k = 0; k < nrecv; k++) fill_ghost(D, P, P->n_local + k, D->ghost_order[k], which);
+    if (D->check_fixed && which == PARTICLES_REFRESHED) check_fixed_fields(D, P);
 }

@@ -31,6 +31,11 @@ struct domain {
     int *leaf;            /* leaf node of each rank */
     MPI_Datatype record;  /* one packed particle */
     size_t record_size;   /* its bytes */
+    MPI_Datatype refresh; /* one particle's refreshed fields (enum particle_fields) */
+    size_t refresh_size;  /* their bytes */
+    int check_fixed;      /* environment MFMSPH_CHECK_GHOST_FIELDS=1: after every refresh of the refreshed
+                             fields, stop where a periodic image's other fields differ from its
+                             original's (a field taken as fixed that a loop changed; the tests' check) */
 
     /* ghost bookkeeping, valid from domain_build_ghosts until the next migration */
     size_t nsend;          /* ghost records sent */
@@ -76,8 +81,16 @@ double domain_imbalance(const struct domain *D, const struct particles *P);
  * the local particles, in received order). Requires box >= 2 width when periodic. */
 void domain_build_ghosts(struct domain *D, struct particles *P, double width);
 
-/* Copy the current fields of every ghost's original into the ghost again. */
-void domain_refresh_ghosts(struct domain *D, struct particles *P);
+/* Copy the current fields `which` (enum particle_fields) of every ghost's original into the ghost
+ * again: PARTICLES_REFRESHED after a loop that changed none of the others since the ghosts were
+ * built (or last refreshed with PARTICLES_ALL), a third fewer bytes; PARTICLES_ALL otherwise. */
+void domain_refresh_ghosts(struct domain *D, struct particles *P, enum particle_fields which);
+
+/* How many (periodic image, field) of this rank's own particles differ in a field that refreshes
+ * leave out from their originals' (the position shifted by the image); the first one's field index
+ * and particle ID in *field and *id. 0 after a build or a PARTICLES_ALL refresh, and after a
+ * PARTICLES_REFRESHED one where no loop changed a fixed field (MFMSPH_CHECK_GHOST_FIELDS). */
+size_t domain_changed_fixed_fields(const struct domain *D, const struct particles *P, int *field, uint64_t *id);
 
 /* The ghosts' values of one field (array: P's array of it, elem bytes per particle) from their
  * owners, over the last ghost exchange's pattern (collective). */

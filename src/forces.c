@@ -411,7 +411,7 @@ static void gradients(struct sim *S)
     sim_run_hook(S, HOOK_END_GRADIENT);
     timer_add(S, T_GRADIENT, t0);
     const double tg = MPI_Wtime();
-    domain_refresh_ghosts(&S->D, P);
+    domain_refresh_ghosts(&S->D, P, PARTICLES_REFRESHED);
     timer_add(S, T_GHOSTS, tg);
 }
 
@@ -431,7 +431,7 @@ PARALLEL_FOR
     for (size_t i = 0; i < P->n_local; i++) walls_end_extrapolation(Wl, P, &S->rp, i);
     timer_add(S, T_DENSITY, t0);
     const double tg = MPI_Wtime();
-    domain_refresh_ghosts(&S->D, P);
+    domain_refresh_ghosts(&S->D, P, PARTICLES_ALL); /* a wall's velocity and phase changed too */
     timer_add(S, T_GHOSTS, tg);
 #else
     (void)S;
@@ -596,7 +596,7 @@ void sim_neighbour_state(struct sim *S)
     sim_prepare_neighbours(S);
     sim_density(S);
     double tg = MPI_Wtime();
-    domain_refresh_ghosts(&S->D, &S->P);
+    domain_refresh_ghosts(&S->D, &S->P, PARTICLES_REFRESHED);
     timer_add(S, T_GHOSTS, tg);
     wall_state(S);
     gradients(S);

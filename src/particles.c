@@ -6,46 +6,48 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void add_field(struct particles *P, void **array, size_t elem_size)
+/* Register a field; `refreshed` as in struct particle_field. */
+static void add_field(struct particles *P, void **array, size_t elem_size, int refreshed)
 {
     if (elem_size == 0) return;
     if (P->nfields == PARTICLES_MAX_FIELDS) {
         fprintf(stderr, "particles: more than %d fields\n", PARTICLES_MAX_FIELDS);
         exit(1);
     }
-    P->field[P->nfields++] = (struct particle_field){array, elem_size};
+    P->field[P->nfields++] = (struct particle_field){array, elem_size, refreshed};
     P->record_size += elem_size;
+    if (refreshed) P->refresh_size += elem_size;
 }
 
 void particles_init(struct particles *P, size_t hydro_size, size_t surften_size)
 {
     memset(P, 0, sizeof *P);
-    add_field(P, (void **)&P->pos, sizeof *P->pos);
-    add_field(P, (void **)&P->vel, sizeof *P->vel);
-    add_field(P, (void **)&P->vel_pred, sizeof *P->vel_pred);
-    add_field(P, (void **)&P->acc, sizeof *P->acc);
-    add_field(P, (void **)&P->mass, sizeof *P->mass);
-    add_field(P, (void **)&P->H, sizeof *P->H);
-    add_field(P, (void **)&P->wsum, sizeof *P->wsum);
-    add_field(P, (void **)&P->dwsum_dH, sizeof *P->dwsum_dH);
-    add_field(P, (void **)&P->rho, sizeof *P->rho);
-    add_field(P, (void **)&P->pressure, sizeof *P->pressure);
-    add_field(P, (void **)&P->csound, sizeof *P->csound);
-    add_field(P, (void **)&P->id, sizeof *P->id);
-    add_field(P, (void **)&P->phase, sizeof *P->phase);
+    add_field(P, (void **)&P->pos, sizeof *P->pos, 0);
+    add_field(P, (void **)&P->vel, sizeof *P->vel, 0);
+    add_field(P, (void **)&P->vel_pred, sizeof *P->vel_pred, 0);
+    add_field(P, (void **)&P->acc, sizeof *P->acc, 0);
+    add_field(P, (void **)&P->mass, sizeof *P->mass, 0);
+    add_field(P, (void **)&P->H, sizeof *P->H, 1);
+    add_field(P, (void **)&P->wsum, sizeof *P->wsum, 1);
+    add_field(P, (void **)&P->dwsum_dH, sizeof *P->dwsum_dH, 1);
+    add_field(P, (void **)&P->rho, sizeof *P->rho, 1);
+    add_field(P, (void **)&P->pressure, sizeof *P->pressure, 1);
+    add_field(P, (void **)&P->csound, sizeof *P->csound, 1);
+    add_field(P, (void **)&P->id, sizeof *P->id, 0);
+    add_field(P, (void **)&P->phase, sizeof *P->phase, 0);
 #ifdef BOX_BND_PARTICLES
-    add_field(P, (void **)&P->wall, sizeof *P->wall);
-    add_field(P, (void **)&P->wall_normal, sizeof *P->wall_normal);
-    add_field(P, (void **)&P->wall_gap, sizeof *P->wall_gap);
+    add_field(P, (void **)&P->wall, sizeof *P->wall, 1);
+    add_field(P, (void **)&P->wall_normal, sizeof *P->wall_normal, 1);
+    add_field(P, (void **)&P->wall_gap, sizeof *P->wall_gap, 1);
 #endif
 #ifdef INDIVIDUAL_TIMESTEPS
-    add_field(P, (void **)&P->bin, sizeof *P->bin);
-    add_field(P, (void **)&P->active, sizeof *P->active);
-    add_field(P, (void **)&P->need, sizeof *P->need);
-    add_field(P, (void **)&P->acc_fast, sizeof *P->acc_fast);
+    add_field(P, (void **)&P->bin, sizeof *P->bin, 1);
+    add_field(P, (void **)&P->active, sizeof *P->active, 1);
+    add_field(P, (void **)&P->need, sizeof *P->need, 1);
+    add_field(P, (void **)&P->acc_fast, sizeof *P->acc_fast, 1);
 #endif
-    add_field(P, &P->hydro, hydro_size);
-    add_field(P, &P->surften, surften_size);
+    add_field(P, &P->hydro, hydro_size, 1);
+    add_field(P, &P->surften, surften_size, 1);
 }
 
 void particles_reserve(struct particles *P, size_t n)
@@ -90,31 +92,43 @@ static inline void copy_elem(char *restrict dst, const char *restrict src, size_
     }
 }
 
-void particles_copy(struct particles *P, size_t to, size_t from)
+void particles_copy_fields(struct particles *P, size_t to, size_t from, enum particle_fields which)
 {
     for (int f = 0; f < P->nfields; f++) {
+        if (which == PARTICLES_REFRESHED && !P->field[f].refreshed) continue;
         const size_t s = P->field[f].elem_size;
         char *a = *P->field[f].array;
         copy_elem(a + to * s, a + from * s, s);
     }
 }
 
-void particles_pack(const struct particles *P, size_t i, char *buf)
+void particles_pack_fields(const struct particles *P, size_t i, char *buf, enum particle_fields which)
 {
     for (int f = 0; f < P->nfields; f++) {
+        if (which == PARTICLES_REFRESHED && !P->field[f].refreshed) continue;
         const size_t s = P->field[f].elem_size;
         copy_elem(buf, (const char *)*P->field[f].array + i * s, s);
         buf += s;
     }
 }
 
-void particles_unpack(struct particles *P, size_t i, const char *buf)
+void particles_unpack_fields(struct particles *P, size_t i, const char *buf, enum particle_fields which)
 {
     for (int f = 0; f < P->nfields; f++) {
+        if (which == PARTICLES_REFRESHED && !P->field[f].refreshed) continue;
         const size_t s = P->field[f].elem_size;
         copy_elem((char *)*P->field[f].array + i * s, buf, s);
         buf += s;
     }
+}
+
+void particles_copy(struct particles *P, size_t to, size_t from) { particles_copy_fields(P, to, from, PARTICLES_ALL); }
+
+void particles_pack(const struct particles *P, size_t i, char *buf) { particles_pack_fields(P, i, buf, PARTICLES_ALL); }
+
+void particles_unpack(struct particles *P, size_t i, const char *buf)
+{
+    particles_unpack_fields(P, i, buf, PARTICLES_ALL);
 }
 
 void particles_permute(struct particles *P, size_t first, size_t n, const size_t *order)

@@ -21,7 +21,14 @@
 struct particle_field {
     void **array;     /* address of the array pointer in struct particles */
     size_t elem_size; /* bytes per particle */
+    int refreshed;    /* 1 where a ghost refresh sends it: a field the force computation's loops and
+                         hooks may change; 0 for those fixed from the ghosts' build to the force loop
+                         (position, velocities, acceleration, mass, ID, phase; the walls' state loop
+                         changes a wall's velocity and phase, and its refresh sends every field) */
 };
+
+/* Which fields a copy, pack or unpack moves: all of them, or those a ghost refresh sends. */
+enum particle_fields { PARTICLES_ALL, PARTICLES_REFRESHED };
 
 struct particles {
     size_t n_local;   /* particles owned by this rank */
@@ -62,6 +69,7 @@ struct particles {
     int nfields;                                      /* registered fields */
     struct particle_field field[PARTICLES_MAX_FIELDS]; /* all of them */
     size_t record_size;                               /* sum of elem_size: bytes of one packed particle */
+    size_t refresh_size;                              /* the same over the refreshed fields */
 };
 
 /* Set up empty storage; hydro_size and surften_size are the bytes of the method's and
@@ -83,6 +91,12 @@ void particles_pack(const struct particles *P, size_t i, char *buf);
 
 /* Unpack a record into slot i. */
 void particles_unpack(struct particles *P, size_t i, const char *buf);
+
+/* The same for the fields `which` names (PARTICLES_REFRESHED: refresh_size bytes a record, the
+ * fields in registration order). */
+void particles_copy_fields(struct particles *P, size_t to, size_t from, enum particle_fields which);
+void particles_pack_fields(const struct particles *P, size_t i, char *buf, enum particle_fields which);
+void particles_unpack_fields(struct particles *P, size_t i, const char *buf, enum particle_fields which);
 
 /* Reorder slots [first, first + n): slot first + k receives old slot first + order[k]. */
 void particles_permute(struct particles *P, size_t first, size_t n, const size_t *order);

@@ -68,7 +68,7 @@ void sim_density(struct sim *S)
                 t0 = MPI_Wtime();
             } else {
                 double tg = MPI_Wtime();
-                domain_refresh_ghosts(&S->D, P); /* ghosts need their new H for the pair test */
+                domain_refresh_ghosts(&S->D, P, PARTICLES_REFRESHED); /* ghosts need their new H for the pair test */
                 timer_add(S, T_GHOSTS, tg);
             }
             sim_density_pass(S);

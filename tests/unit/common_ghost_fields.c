@@ -1,0 +1,67 @@
+/* domain_changed_fixed_fields, the check behind MFMSPH_CHECK_GHOST_FIELDS: on one rank of a periodic
+ * box every ghost is an image of a local particle. After the build it finds nothing; a fixed field
+ * (velocity) changed in a local particle shows in each of its images, and stays after a refresh of
+ * the refreshed fields (which leave it out) while a refreshed field (density) is carried; a refresh of
+ * all fields clears it. A changed refreshed field is not the check's concern. */
+#include <mpi.h>
+#include <stdio.h>
+#include "check.h"
+#include "common.h"
+#include "domain.h"
+#include "particles.h"
+
+int main(int argc, char **argv)
+{
+    MPI_Init(&argc, &argv);
+    enum { NS = 6 };
+    size_t n = 1;
+    for (int d = 0; d < DIM; d++) n *= NS;
+    struct particles P;
+    particles_init(&P, 2 * sizeof(double), 0);
+    particles_reserve(&P, n);
+    P.n_local = n;
+    for (size_t i = 0; i < n; i++) {
+        size_t rest = i;
+        for (int d = 0; d < 3; d++) {
+            P.pos[i][d] = d < DIM ? ((double)(rest % NS) + 0.5) / NS : 0.0;
+            rest /= NS;
+        }
+        P.id[i] = i + 1;
+        P.mass[i] = 1.0;
+        P.H[i] = 0.2;
+        P.rho[i] = 1.0;
+    }
+    struct domain D;
+    domain_init(&D, MPI_COMM_WORLD, 1, 1.0, &P);
+    domain_decompose(&D, &P);
+    domain_migrate(&D, &P);
+    domain_build_ghosts(&D, &P, 0.2);
+    int f;
+    uint64_t id;
+    check_true("the box's images exist", P.n_ghost > 0);
+    check_small("changed fixed fields after the build", (double)domain_changed_fixed_fields(&D, &P, &f, &id), 0.0);
+    /* particle 0 sits at the corner: it has 2^DIM - 1 images within 0.2 of the box */
+    size_t images = 0;
+    for (size_t g = P.n_local; g < P.n_local + P.n_ghost; g++) images += P.id[g] == 1;
+    check_true("the corner particle has 2^DIM - 1 images", images == (1u << DIM) - 1);
+    P.vel[0][0] += 1.0;
+    P.rho[0] = 2.0;
+    check_small("changed velocity: one per image of the particle, less the images",
+                (double)domain_changed_fixed_fields(&D, &P, &f, &id) - (double)images, 0.0);
+    check_true("... naming the particle", id == 1 && f >= 0 && *P.field[f].array == (void *)P.vel);
+    domain_refresh_ghosts(&D, &P, PARTICLES_REFRESHED);
+    int rho_carried = 1;
+    for (size_t g = P.n_local; g < P.n_local + P.n_ghost; g++)
+        if (P.id[g] == 1) rho_carried &= P.rho[g] == 2.0 && P.vel[g][0] == 0.0;
+    check_true("a refresh of the refreshed fields carries the density, not the velocity", rho_carried);
+    check_small("... and the check still sees the velocity, less the images",
+                (double)domain_changed_fixed_fields(&D, &P, &f, &id) - (double)images, 0.0);
+    domain_refresh_ghosts(&D, &P, PARTICLES_ALL);
+    check_small("changed fixed fields after a refresh of all", (double)domain_changed_fixed_fields(&D, &P, &f, &id), 0.0);
+    P.rho[0] = 3.0;
+    check_small("a changed refreshed field is not counted", (double)domain_changed_fixed_fields(&D, &P, &f, &id), 0.0);
+    domain_free(&D);
+    particles_free(&P);
+    MPI_Finalize();
+    return check_status();
+}
