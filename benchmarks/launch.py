@@ -19,16 +19,25 @@ def log_tail(path, lines=40):
         return "".join(f.readlines()[-lines:])
 
 
+SINGLE_COPY_OFF = ["--mca", "btl_vader_single_copy_mechanism", "none"]
+"""Open MPI's shared-memory transport without its single-copy path (CMA, process_vm_readv), for runs
+of several ranks on one machine: on the 2-core VMs the KH jet N = 48 on 2 ranks ran 1.05x (MFM) and
+1.09x (SPH) faster in wall time so (medians of 5 alternating runs, ghost phase 0.61 -> 0.42 s and
+0.31 -> 0.23 s), the kernel's page pinning of each ~100 kB ghost message costing more than the
+second copy it saves; no change on the 2D shear wave."""
+
+
 def mpirun_command(executable, params_file, nranks, threads=1, resume=False):
-    """Return the argv of `mpirun --oversubscribe --bind-to none -np nranks executable params_file [1]`
-    (1 resumes from restart files). `threads` is set by the caller's OMP_NUM_THREADS.
+    """Return the argv of `mpirun --oversubscribe --bind-to none [SINGLE_COPY_OFF] -np nranks executable
+    params_file [1]` (1 resumes from restart files; SINGLE_COPY_OFF for more than one rank). `threads` is
+    set by the caller's OMP_NUM_THREADS.
 
     --bind-to none: Open MPI binds a run of one or two ranks to cores 0 (and 1), so runs started
     side by side by separate mpiruns all landed on core 0 and shared it while core 1 idled.
     Unbound, the kernel spreads them."""
     del threads
-    return ["mpirun", "--oversubscribe", "--bind-to", "none", "-np", str(nranks), executable, params_file,
-            *(["1"] if resume else [])]
+    return ["mpirun", "--oversubscribe", "--bind-to", "none", *(SINGLE_COPY_OFF if nranks > 1 else []), "-np",
+            str(nranks), executable, params_file, *(["1"] if resume else [])]
 
 
 def run_watched(cmd, log_path, cwd=None, timeout=None, env=None, progress=True, stream=None, poll=0.5):

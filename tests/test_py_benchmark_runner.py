@@ -96,3 +96,29 @@ def test_cut_short_run_resumes_to_the_same_state(tmp_path):
     again = run_scene(cut, resume=True)
     assert (tmp_path / "cut" / "run.log").read_text() == log
     assert again["decay_rate_rel_error"] == metrics["decay_rate_rel_error"]
+
+
+def test_two_rank_launch_turns_single_copy_off_and_runs(tmp_path):
+    """mpirun_command gives runs of several ranks Open MPI's shared-memory transport without its
+    single-copy path (benchmarks.launch.SINGLE_COPY_OFF), one rank none; the 2-rank run it starts
+    completes, its log without an MCA complaint, and ends where the one-rank run ends (to the
+    round-off of the reordered sums)."""
+    import numpy as np
+
+    from analysis.snapshot import read_snapshot
+    from benchmarks.launch import SINGLE_COPY_OFF, mpirun_command
+    from benchmarks.runner import prepare
+
+    assert "btl_vader_single_copy_mechanism" not in mpirun_command("exe", "p", 1)
+    ends = {}
+    for nranks in (1, 2):
+        setup = make_setup("shear_wave", "sph", N=24, dims=2, tmax=0.02, run_dir=tmp_path / f"np{nranks}")
+        exe, params = prepare(setup)
+        cmd = mpirun_command(exe, params, nranks)
+        assert (" ".join(SINGLE_COPY_OFF) in " ".join(cmd)) == (nranks > 1)
+        log = tmp_path / f"np{nranks}" / "run.log"
+        run_logged(cmd, str(log), cwd=str(tmp_path / f"np{nranks}"))
+        text = log.read_text().lower()
+        assert "mca" not in text and "invalid value" not in text, text  # Open MPI's complaints
+        ends[nranks] = read_snapshot(sorted((tmp_path / f"np{nranks}" / "output").glob("snapshot_*.hdf5"))[-1])
+    assert np.abs(ends[2]["Velocities"] - ends[1]["Velocities"]).max() < 1e-10 * np.abs(ends[1]["Velocities"]).max()
