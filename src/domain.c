@@ -219,12 +219,13 @@ void domain_wrap(const struct domain *D, struct particles *P)
 }
 
 /* Exchange D->sendbuf (records of `which` fields grouped by destination, D->send_count each) for
- * D->recvbuf; returns the number of records received. */
-static size_t exchange(struct domain *D, enum particle_fields which)
+ * D->recvbuf; returns the number of records received. With counts_known the ranks' counts are
+ * those of the last exchange (a refresh of the ghosts it built), D->recv_count as it left them. */
+static size_t exchange(struct domain *D, enum particle_fields which, int counts_known)
 {
     const size_t size = which == PARTICLES_ALL ? D->record_size : D->refresh_size;
     const MPI_Datatype type = which == PARTICLES_ALL ? D->record : D->refresh;
-    MPI_Alltoall(D->send_count, 1, MPI_INT, D->recv_count, 1, MPI_INT, D->comm);
+    if (!counts_known) MPI_Alltoall(D->send_count, 1, MPI_INT, D->recv_count, 1, MPI_INT, D->comm);
     int *sdispl = xrealloc(NULL, sizeof(int) * (size_t)D->nranks), *rdispl = xrealloc(NULL, sizeof(int) * (size_t)D->nranks);
     size_t nrecv = 0, nsent = 0;
     for (int r = 0; r < D->nranks; r++) {
@@ -287,7 +288,7 @@ void domain_migrate(struct domain *D, struct particles *P)
             keep++;
         }
     }
-    const size_t nrecv = exchange(D, PARTICLES_ALL);
+    const size_t nrecv = exchange(D, PARTICLES_ALL, 0);
     particles_reserve(P, keep + nrecv);
     for (size_t k = 0; k < nrecv; k++) particles_unpack(P, keep + k, D->recvbuf + k * D->record_size);
     P->n_local = keep + nrecv;
@@ -460,7 +461,7 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
     free(offset);
     free(gl.v);
     pack_ghosts(D, P, PARTICLES_ALL);
-    const size_t nrecv = exchange(D, PARTICLES_ALL) + D->nself;
+    const size_t nrecv = exchange(D, PARTICLES_ALL, 0) + D->nself;
     D->self_recv = 0;
     for (int r = 0; r < D->rank; r++) D->self_recv += (size_t)D->recv_count[r];
     particles_reserve(P, P->n_local + nrecv);
@@ -550,7 +551,7 @@ static void check_fixed_fields(const struct domain *D, const struct particles *P
 void domain_refresh_ghosts(struct domain *D, struct particles *P, enum particle_fields which)
 {
     pack_ghosts(D, P, which);
-    const size_t nrecv = exchange(D, which) + D->nself;
+    const size_t nrecv = exchange(D, which, 1) + D->nself;
     if (nrecv != P->n_ghost) {
         fprintf(stderr, "domain: ghost refresh received %zu records for %zu ghosts\n", nrecv, P->n_ghost);
         MPI_Abort(D->comm, 1);
