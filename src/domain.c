@@ -218,12 +218,18 @@ void domain_wrap(const struct domain *D, struct particles *P)
         }
 }
 
+/* Bytes of one record of the fields `which`. */
+static size_t record_bytes(const struct domain *D, enum particle_fields which)
+{
+    return which == PARTICLES_ALL ? D->record_size : D->refresh_size;
+}
+
 /* Exchange D->sendbuf (records of `which` fields grouped by destination, D->send_count each) for
  * D->recvbuf; returns the number of records received. With counts_known the ranks' counts are
  * those of the last exchange (a refresh of the ghosts it built), D->recv_count as it left them. */
 static size_t exchange(struct domain *D, enum particle_fields which, int counts_known)
 {
-    const size_t size = which == PARTICLES_ALL ? D->record_size : D->refresh_size;
+    const size_t size = record_bytes(D, which);
     const MPI_Datatype type = which == PARTICLES_ALL ? D->record : D->refresh;
     if (!counts_known) MPI_Alltoall(D->send_count, 1, MPI_INT, D->recv_count, 1, MPI_INT, D->comm);
     int *sdispl = xrealloc(NULL, sizeof(int) * (size_t)D->nranks), *rdispl = xrealloc(NULL, sizeof(int) * (size_t)D->nranks);
@@ -357,7 +363,7 @@ static int is_self_record(const struct domain *D, size_t s) { return s >= D->sel
  * instead). */
 static void pack_ghosts(struct domain *D, const struct particles *P, enum particle_fields which)
 {
-    const size_t size = which == PARTICLES_ALL ? D->record_size : D->refresh_size;
+    const size_t size = record_bytes(D, which);
     reserve_send(D, (D->nsend - D->nself) * size);
     /* this rank's own records are one stretch [self_send, self_send + nself): record s goes to
      * buffer slot s, or s - nself after the stretch, and the records are packed independently */
@@ -397,7 +403,7 @@ static void fill_ghost(const struct domain *D, struct particles *P, size_t slot,
         if (which == PARTICLES_ALL)
             for (int c = 0; c < 3; c++) P->pos[slot][c] += image_shift(D, D->send_image[at][c]);
     } else {
-        const size_t size = which == PARTICLES_ALL ? D->record_size : D->refresh_size;
+        const size_t size = record_bytes(D, which);
         particles_unpack_fields(P, slot, D->recvbuf + at * size, which);
     }
 }
