@@ -527,11 +527,11 @@ size_t domain_changed_fixed_fields(const struct domain *D, const struct particle
             if (P->field[f].refreshed) continue;
             const size_t s = P->field[f].elem_size;
             const char *a = (const char *)*P->field[f].array;
-            int same = memcmp(a + g * s, a + o * s, s) == 0;
-            if ((void *)P->pos == *P->field[f].array) {
-                same = 1;
+            int same = 1;
+            if ((void *)P->pos == *P->field[f].array) /* the image's position is its original's, shifted */
                 for (int c = 0; c < 3; c++) same &= P->pos[g][c] == P->pos[o][c] + image_shift(D, D->send_image[at][c]);
-            }
+            else
+                same = memcmp(a + g * s, a + o * s, s) == 0;
             if (!same && bad++ == 0) {
                 *field = f;
                 *id = P->id[o];

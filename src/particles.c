@@ -6,6 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* add_field's last argument (struct particle_field's `refreshed`). */
+enum { FIXED = 0, REFRESHED = 1 };
+
 /* Register a field; `refreshed` as in struct particle_field. */
 static void add_field(struct particles *P, void **array, size_t elem_size, int refreshed)
 {
@@ -22,32 +25,32 @@ static void add_field(struct particles *P, void **array, size_t elem_size, int r
 void particles_init(struct particles *P, size_t hydro_size, size_t surften_size)
 {
     memset(P, 0, sizeof *P);
-    add_field(P, (void **)&P->pos, sizeof *P->pos, 0);
-    add_field(P, (void **)&P->vel, sizeof *P->vel, 0);
-    add_field(P, (void **)&P->vel_pred, sizeof *P->vel_pred, 0);
-    add_field(P, (void **)&P->acc, sizeof *P->acc, 0);
-    add_field(P, (void **)&P->mass, sizeof *P->mass, 0);
-    add_field(P, (void **)&P->H, sizeof *P->H, 1);
-    add_field(P, (void **)&P->wsum, sizeof *P->wsum, 1);
-    add_field(P, (void **)&P->dwsum_dH, sizeof *P->dwsum_dH, 1);
-    add_field(P, (void **)&P->rho, sizeof *P->rho, 1);
-    add_field(P, (void **)&P->pressure, sizeof *P->pressure, 1);
-    add_field(P, (void **)&P->csound, sizeof *P->csound, 1);
-    add_field(P, (void **)&P->id, sizeof *P->id, 0);
-    add_field(P, (void **)&P->phase, sizeof *P->phase, 0);
+    add_field(P, (void **)&P->pos, sizeof *P->pos, FIXED);
+    add_field(P, (void **)&P->vel, sizeof *P->vel, FIXED);
+    add_field(P, (void **)&P->vel_pred, sizeof *P->vel_pred, FIXED);
+    add_field(P, (void **)&P->acc, sizeof *P->acc, FIXED);
+    add_field(P, (void **)&P->mass, sizeof *P->mass, FIXED);
+    add_field(P, (void **)&P->H, sizeof *P->H, REFRESHED);
+    add_field(P, (void **)&P->wsum, sizeof *P->wsum, REFRESHED);
+    add_field(P, (void **)&P->dwsum_dH, sizeof *P->dwsum_dH, REFRESHED);
+    add_field(P, (void **)&P->rho, sizeof *P->rho, REFRESHED);
+    add_field(P, (void **)&P->pressure, sizeof *P->pressure, REFRESHED);
+    add_field(P, (void **)&P->csound, sizeof *P->csound, REFRESHED);
+    add_field(P, (void **)&P->id, sizeof *P->id, FIXED);
+    add_field(P, (void **)&P->phase, sizeof *P->phase, FIXED);
 #ifdef BOX_BND_PARTICLES
-    add_field(P, (void **)&P->wall, sizeof *P->wall, 1);
-    add_field(P, (void **)&P->wall_normal, sizeof *P->wall_normal, 1);
-    add_field(P, (void **)&P->wall_gap, sizeof *P->wall_gap, 1);
+    add_field(P, (void **)&P->wall, sizeof *P->wall, REFRESHED);
+    add_field(P, (void **)&P->wall_normal, sizeof *P->wall_normal, REFRESHED);
+    add_field(P, (void **)&P->wall_gap, sizeof *P->wall_gap, REFRESHED);
 #endif
 #ifdef INDIVIDUAL_TIMESTEPS
-    add_field(P, (void **)&P->bin, sizeof *P->bin, 1);
-    add_field(P, (void **)&P->active, sizeof *P->active, 1);
-    add_field(P, (void **)&P->need, sizeof *P->need, 1);
-    add_field(P, (void **)&P->acc_fast, sizeof *P->acc_fast, 1);
+    add_field(P, (void **)&P->bin, sizeof *P->bin, REFRESHED);
+    add_field(P, (void **)&P->active, sizeof *P->active, REFRESHED);
+    add_field(P, (void **)&P->need, sizeof *P->need, REFRESHED);
+    add_field(P, (void **)&P->acc_fast, sizeof *P->acc_fast, REFRESHED);
 #endif
-    add_field(P, &P->hydro, hydro_size, 1);
-    add_field(P, &P->surften, surften_size, 1);
+    add_field(P, &P->hydro, hydro_size, REFRESHED);
+    add_field(P, &P->surften, surften_size, REFRESHED);
 }
 
 void particles_reserve(struct particles *P, size_t n)
@@ -92,10 +95,16 @@ static inline void copy_elem(char *restrict dst, const char *restrict src, size_
     }
 }
 
+/* Whether a transfer of the fields `which` moves field f. */
+static inline int moves(const struct particle_field *f, enum particle_fields which)
+{
+    return which == PARTICLES_ALL || f->refreshed;
+}
+
 void particles_copy_fields(struct particles *P, size_t to, size_t from, enum particle_fields which)
 {
     for (int f = 0; f < P->nfields; f++) {
-        if (which == PARTICLES_REFRESHED && !P->field[f].refreshed) continue;
+        if (!moves(&P->field[f], which)) continue;
         const size_t s = P->field[f].elem_size;
         char *a = *P->field[f].array;
         copy_elem(a + to * s, a + from * s, s);
@@ -105,7 +114,7 @@ void particles_copy_fields(struct particles *P, size_t to, size_t from, enum par
 void particles_pack_fields(const struct particles *P, size_t i, char *buf, enum particle_fields which)
 {
     for (int f = 0; f < P->nfields; f++) {
-        if (which == PARTICLES_REFRESHED && !P->field[f].refreshed) continue;
+        if (!moves(&P->field[f], which)) continue;
         const size_t s = P->field[f].elem_size;
         copy_elem(buf, (const char *)*P->field[f].array + i * s, s);
         buf += s;
@@ -115,7 +124,7 @@ void particles_pack_fields(const struct particles *P, size_t i, char *buf, enum 
 void particles_unpack_fields(struct particles *P, size_t i, const char *buf, enum particle_fields which)
 {
     for (int f = 0; f < P->nfields; f++) {
-        if (which == PARTICLES_REFRESHED && !P->field[f].refreshed) continue;
+        if (!moves(&P->field[f], which)) continue;
         const size_t s = P->field[f].elem_size;
         copy_elem((char *)*P->field[f].array + i * s, buf, s);
         buf += s;
