@@ -21,7 +21,8 @@
 #include "walls.h"
 
 /* 1/H of every local and ghost slot, for the pair loops (a division per particle, not per pair),
- * filled by each density pass for the loops up to the next one. */
+ * filled by each density pass for the loops up to the next one, and whether they are all the same
+ * (S->H_inv_all: the batches then evaluate one kernel a pair, src/pair_batch.h). */
 static void sim_fill_H_inv(struct sim *S)
 {
     const size_t n = S->P.n_local + S->P.n_ghost;
@@ -34,8 +35,16 @@ static void sim_fill_H_inv(struct sim *S)
             MPI_Abort(MPI_COMM_WORLD, 1);
         }
     }
-PARALLEL_FOR
-    for (size_t i = 0; i < n; i++) S->H_inv[i] = 1.0 / S->P.H[i];
+    const double first = n > 0 ? 1.0 / S->P.H[0] : 0.0;
+    int differ = 0;
+#ifdef OPENMP
+#pragma omp parallel for reduction(| : differ)
+#endif
+    for (size_t i = 0; i < n; i++) {
+        S->H_inv[i] = 1.0 / S->P.H[i];
+        differ |= S->H_inv[i] != first;
+    }
+    S->H_inv_all = differ ? 0.0 : first;
 }
 
 /* The positions and H of every local and ghost slot by component, for the density pass's
@@ -197,7 +206,7 @@ static inline __attribute__((always_inline)) void pair_interact(void *ctx, int k
 static inline __attribute__((always_inline)) void batch_fluxes(struct sim *S, struct pair_batch *f)
 {
     pair_batch_pad(f);
-    pair_batch_geom(f, S->H_inv);
+    pair_batch_geom(f, S->H_inv, S->H_inv_all);
     hydro_force_batch(&S->P, &S->rp, f);
 }
 
@@ -225,7 +234,7 @@ static inline __attribute__((always_inline)) void gradient_batch(struct sim *S, 
 {
     struct particles *P = &S->P;
     pair_batch_pad(b);
-    pair_batch_geom(b, S->H_inv);
+    pair_batch_geom(b, S->H_inv, S->H_inv_all);
     hydro_gradient_batch(P, &S->rp, b, both);
     for (int k = 0; k < b->n; k++) {
         if (!surften_gradient_pair_has_terms(P, b->i[k], b->j[k])) continue;
@@ -244,7 +253,7 @@ static inline __attribute__((always_inline)) void density_batch(struct sim *S, s
     struct particles *P = &S->P;
     const int with_dH = S->rp.DesNumNgb > 0.0;
     pair_batch_pad(b);
-    pair_batch_kernels(b, S->H_inv, with_dH);
+    pair_batch_kernels(b, S->H_inv, S->H_inv_all, with_dH);
     for (int k = 0; k < b->n; k++) {
         const size_t i = b->i[k], j = b->j[k];
         P->wsum[i] += b->Wi[k];

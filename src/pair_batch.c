@@ -9,9 +9,20 @@
 #define PAIR_BATCH_CLONES
 #endif
 
-PAIR_BATCH_CLONES void pair_batch_geom(struct pair_batch *restrict b, const double *restrict H_inv)
+PAIR_BATCH_CLONES void pair_batch_geom(struct pair_batch *restrict b, const double *restrict H_inv, double H_inv_all)
 {
     const int n = b->n_lanes;
+    if (H_inv_all > 0.0) { /* one kernel serves both sides */
+        for (int k = 0; k < n; k++) {
+            const double r = sqrt(b->r2[k]);
+            b->r[k] = r;
+            b->r_inv[k] = r > 0.0 ? 1.0 / r : 0.0;
+            kernel_eval(r, H_inv_all, &b->Wi[k], &b->dWi[k]);
+            b->Wj[k] = b->Wi[k];
+            b->dWj[k] = b->dWi[k];
+        }
+        return;
+    }
     for (int k = 0; k < n; k++) {
         const double r = sqrt(b->r2[k]);
         b->r[k] = r;
@@ -29,9 +40,19 @@ static inline double kernel_W(double r, double H_inv)
     return W;
 }
 
-PAIR_BATCH_CLONES void pair_batch_kernels(struct pair_batch *restrict b, const double *restrict H_inv, int with_dH)
+PAIR_BATCH_CLONES void pair_batch_kernels(struct pair_batch *restrict b, const double *restrict H_inv, double H_inv_all,
+                                          int with_dH)
 {
     const int n = b->n_lanes;
+    if (H_inv_all > 0.0) { /* one kernel serves both sides */
+        for (int k = 0; k < n; k++) {
+            const double r = sqrt(b->r2[k]);
+            b->r[k] = r;
+            b->Wi[k] = b->Wj[k] = kernel_W(r, H_inv_all);
+            if (with_dH) b->dWi[k] = b->dWj[k] = kernel_dW_dH(r, H_inv_all);
+        }
+        return;
+    }
     for (int k = 0; k < n; k++) { /* one loop: with dW/dH, each kernel's shape is evaluated once */
         const double r = sqrt(b->r2[k]), Hi_inv = H_inv[b->i[k]], Hj_inv = H_inv[b->j[k]];
         b->r[k] = r;

@@ -72,15 +72,16 @@ static inline void pair_batch_pad(struct pair_batch *b)
 }
 
 /* r, 1/r and both kernels of every lane (pair_batch_pad first), H_inv[k] = 1/H of slot k: pair_geom_make_inv's
- * arithmetic over the batch (a kernel evaluation with H_j = H_i repeats W_i bit for bit).
- * In pair_batch.c, vectorised. */
-void pair_batch_geom(struct pair_batch *restrict b, const double *restrict H_inv);
+ * arithmetic over the batch (a kernel evaluation with H_j = H_i repeats W_i bit for bit). H_inv_all > 0
+ * says every slot's 1/H is H_inv_all (fixed, equal smoothing lengths): one kernel is evaluated a lane and
+ * copied to the other side, without reading H_inv, the same bits. In pair_batch.c, vectorised. */
+void pair_batch_geom(struct pair_batch *restrict b, const double *restrict H_inv, double H_inv_all);
 
 /* The density pass's geometry of every lane (pair_batch_pad first): r, and W(r, H_i), W(r, H_j) into
  * Wi, Wj as pair_geom_make_inv computes them; with with_dH also dW/dH at fixed r of both kernels
- * (kernel_dW_dH) into dWi, dWj in place of the radial derivatives; no 1/r. In pair_batch.c,
- * vectorised. */
-void pair_batch_kernels(struct pair_batch *restrict b, const double *restrict H_inv, int with_dH);
+ * (kernel_dW_dH) into dWi, dWj in place of the radial derivatives; no 1/r; H_inv_all as for
+ * pair_batch_geom. In pair_batch.c, vectorised. */
+void pair_batch_kernels(struct pair_batch *restrict b, const double *restrict H_inv, double H_inv_all, int with_dH);
 
 /* Four doubles, loaded and stored where they lie (8-byte alignment, any type's storage). */
 typedef double pair_batch_v4 __attribute__((vector_size(4 * sizeof(double)), aligned(sizeof(double)), may_alias));

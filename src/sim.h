@@ -57,6 +57,7 @@ struct sim {
     struct run_failure failure; /* why the run stopped early (kind FAILURE_NONE while it has not) */
     double *H_inv;              /* 1/H of each local and ghost slot, refreshed by every density pass [1/length] */
     size_t H_inv_cap;           /* slots of H_inv */
+    double H_inv_all;           /* the one 1/H of every slot where all have the same (fixed smoothing lengths), else 0 */
     struct pair_bits *bits;     /* the density pass's candidate outcomes, one per loop unit (src/forces.c) */
     int nbits;                  /* entries of bits */
     struct neighbour_coords *coords; /* positions and H by component for the density pass's test (src/forces.c) */

@@ -3,7 +3,9 @@
  * hydro_density_pair / hydro_gradient_pair and once through batches (pair_batch_kernels and
  * hydro_density_batch; mfm_gradient_batch), with `both` switching between runs of first
  * particles as it does between the neighbour loop's cell pairs; the raw sums must be the same
- * bytes, and the batch's r, W and dW/dH those of the pair geometry.
+ * bytes, and the batch's r, W and dW/dH those of the pair geometry. Each comparison runs with
+ * smoothing lengths that differ and, for one speed, with one smoothing length for all (the batches'
+ * one-kernel path, H_inv_all of src/pair_batch.h).
  * Force:
  * on a jittered lattice, one phase and liquid | gas at density ratio 1000, with velocities
  * from subsonic to several times the liquid's sound speed (so that strong waves, impedances
@@ -15,6 +17,9 @@
 #include <stdio.h>
 #include "check.h"
 #include "mfm_testutil.h"
+
+/* The batches' H_inv_all (src/pair_batch.h): 1/H where the case gives every particle the same H, else 0. */
+static double batch_H_inv_all;
 
 /* Largest |a_batch - a_pair| over all particles and components, and the same for the
  * geometry of every pair; counts of the lanes that took each path in *nfast, *nredo. */
@@ -44,7 +49,7 @@ static void compare(struct particles *P, const struct run_params *rp, double *ac
             }
             if ((b.n == PAIR_BATCH_MAX || last) && b.n > 0) {
                 pair_batch_pad(&b);
-                pair_batch_geom(&b, H_inv);
+                pair_batch_geom(&b, H_inv, batch_H_inv_all);
                 hydro_force_batch(P, rp, &b);
                 for (int k = 0; k < b.n; k++) {
                     struct pair_geom g, gref;
@@ -113,7 +118,7 @@ static long batch_all_pairs(struct particles *P, const struct run_params *rp, co
 static void hand_gradient(struct particles *P, const struct run_params *rp, struct pair_batch *b, const double *H_inv,
                           int both)
 {
-    pair_batch_geom(b, H_inv);
+    pair_batch_geom(b, H_inv, batch_H_inv_all);
     hydro_gradient_batch(P, rp, b, both);
 }
 
@@ -124,7 +129,7 @@ static double density_geom_diff;
 static void hand_density(struct particles *P, const struct run_params *rp, struct pair_batch *b, const double *H_inv,
                          int both)
 {
-    pair_batch_kernels(b, H_inv, 1);
+    pair_batch_kernels(b, H_inv, batch_H_inv_all, 1);
     for (int k = 0; k < b->n; k++) {
         struct pair_geom g;
         test_geom(P, b->i[k], b->j[k], &g);
@@ -187,29 +192,33 @@ int main(void)
     const double U[3] = {0.3, 10.0, 100.0}; /* against a = 30 (liquid) */
     long fast_all = 0, redo_all = 0;
     for (int two = 0; two <= 1; two++)
-        for (int u = 0; u < 3; u++) {
+        for (int u = 0; u < 4; u++) { /* u = 3: U[1] with one H for all */
             /* a jittered lattice: nearly uniform density, so that weak waves are the rule */
+            const int uniform = u == 3;
+            const double Uc = U[uniform ? 1 : u];
+            const char *const what = two ? (uniform ? "liquid | gas, one H" : "liquid | gas") : (uniform ? "liquid, one H" : "liquid");
             struct particles P;
             test_lattice(&P, m, dx, 0.02);
             for (size_t i = 0; i < P.n_local; i++) {
                 P.phase[i] = two && P.pos[i][0] > 0.0;
-                P.H[i] = test_support(dx) * (0.95 + 0.1 * test_rand());
+                P.H[i] = uniform ? test_support(dx) : test_support(dx) * (0.95 + 0.1 * test_rand());
                 P.mass[i] = rp.eos[P.phase[i]].rho0 * pow(dx, DIM);
-                for (int k = 0; k < DIM; k++) P.vel_pred[i][k] = U[u] * (2.0 * test_rand() - 1.0);
+                for (int k = 0; k < DIM; k++) P.vel_pred[i][k] = Uc * (2.0 * test_rand() - 1.0);
             }
+            batch_H_inv_all = uniform ? 1.0 / P.H[0] : 0.0;
             test_density(&P, &rp);
             long npairs;
             density_geom_diff = 0.0;
             size_t ndiff = compare_sums(&P, &rp, TEST_DENSITY, &npairs);
             snprintf(name, sizeof name, "%s, U = %g: particles whose batched second moments differ (bitwise: 0 of %zu, %ld pairs)",
-                     two ? "liquid | gas" : "liquid", U[u], P.n_local, npairs);
+                     what, Uc, P.n_local, npairs);
             check_small(name, (double)ndiff, 0.0);
             snprintf(name, sizeof name, "%s, U = %g: batch - pair r, W and dW/dH of the density pass (bitwise: 0)",
-                     two ? "liquid | gas" : "liquid", U[u]);
+                     what, Uc);
             check_small(name, density_geom_diff, 0.0);
             ndiff = compare_sums(&P, &rp, TEST_GRADIENT, &npairs);
             snprintf(name, sizeof name, "%s, U = %g: particles whose batched gradient sums differ (bitwise: 0 of %zu, %ld pairs)",
-                     two ? "liquid | gas" : "liquid", U[u], P.n_local, npairs);
+                     what, Uc, P.n_local, npairs);
             check_small(name, (double)ndiff, 0.0);
             test_gradients(&P, &rp);
             double acc_diff, geom_diff;
@@ -218,10 +227,10 @@ int main(void)
             fast_all += nfast;
             redo_all += nredo;
             snprintf(name, sizeof name, "%s, U = %g: batch - pair accelerations (bitwise: 0; %ld vector, %ld redone)",
-                     two ? "liquid | gas" : "liquid", U[u], nfast, nredo);
+                     what, Uc, nfast, nredo);
             check_small(name, acc_diff, 0.0);
-            snprintf(name, sizeof name, "%s, U = %g: batch - pair geometry (bitwise: 0)", two ? "liquid | gas" : "liquid",
-                     U[u]);
+            snprintf(name, sizeof name, "%s, U = %g: batch - pair geometry (bitwise: 0)",
+                     what, Uc);
             check_small(name, geom_diff, 0.0);
             particles_free(&P);
         }

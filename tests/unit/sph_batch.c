@@ -46,7 +46,7 @@ static void forces(struct particles *P, const struct run_params *rp, int batched
         while (batched && b.n > 0) {
             const size_t jlast = b.j[b.n - 1];
             pair_batch_pad(&b);
-            pair_batch_geom(&b, H_inv);
+            pair_batch_geom(&b, H_inv, 0.0);
             hydro_force_batch(P, rp, &b);
             for (int k = 0; k < b.n; k++) {
                 struct pair_geom g;
