@@ -254,15 +254,26 @@ static inline __attribute__((always_inline)) void density_batch(struct sim *S, s
     const int with_dH = S->rp.DesNumNgb > 0.0;
     pair_batch_pad(b);
     pair_batch_kernels(b, S->H_inv, S->H_inv_all, with_dH);
+    /* the first particle's kernel sum is kept in a register over its run of pairs (a pair's j is never
+     * its i, so nothing else adds to it meanwhile): the same additions in the same order */
+    size_t cur = b->i[0];
+    double s = P->wsum[cur];
     for (int k = 0; k < b->n; k++) {
         const size_t i = b->i[k], j = b->j[k];
-        P->wsum[i] += b->Wi[k];
-        if (both) P->wsum[j] += b->Wj[k];
-        if (with_dH) {
-            P->dwsum_dH[i] += b->dWi[k];
-            if (both) P->dwsum_dH[j] += b->dWj[k];
+        if (i != cur) {
+            P->wsum[cur] = s;
+            cur = i;
+            s = P->wsum[i];
         }
+        s += b->Wi[k];
+        if (both) P->wsum[j] += b->Wj[k];
     }
+    P->wsum[cur] = s;
+    if (with_dH)
+        for (int k = 0; k < b->n; k++) {
+            P->dwsum_dH[b->i[k]] += b->dWi[k];
+            if (both) P->dwsum_dH[b->j[k]] += b->dWj[k];
+        }
     hydro_density_batch(P, &S->rp, b, both);
 }
 

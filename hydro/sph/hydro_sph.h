@@ -50,8 +50,8 @@
 #define HYDRO_NAME "SPH (weakly compressible, Wicker et al. eqs. 15-17)"
 #endif
 #define HYDRO_HAS_GRADIENT_LOOP 0
-/* pair by pair: batched, its density pass (kernel sums only) measured 4 % slower (2D and 3D) */
-#define HYDRO_DENSITY_BATCHED 0
+/* the density pass batched: its kernels vectorised (one a pair where every H is the same), the sums added in order */
+#define HYDRO_DENSITY_BATCHED 1
 #define HYDRO_GRADIENT_BATCHED 0
 #define HYDRO_FORCE_BATCHED 1
 
@@ -89,7 +89,7 @@ static inline void hydro_density_pair(struct particles *P, const struct run_para
     (void)P, (void)rp, (void)i, (void)j, (void)g, (void)both;
 }
 
-/* No density terms of SPH's own (HYDRO_DENSITY_BATCHED 0: never called). */
+/* No density terms of SPH's own: the engine adds the kernel sums (src/forces.c). */
 static inline void hydro_density_batch(struct particles *P, const struct run_params *rp, const struct pair_batch *b,
                                        int both)
 {
