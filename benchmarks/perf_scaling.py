@@ -17,7 +17,6 @@ colouring keeps every particle's sums in one order); that of 2 ranks is compared
 largest position and velocity difference (a rank boundary changes the order of sums).
 """
 
-import json
 import os
 import shlex
 import shutil
@@ -34,6 +33,7 @@ from .params import write_params
 from .paths import REPO_ROOT
 from .perf_baseline import CASES as BASELINE_CASES, compare_snapshots, fmt, loadavg, revisions
 from .provenance import machine
+from .records import save_report
 from .runner import make_setup, run_flags, run_params
 from .scenes import scene_module
 
@@ -186,10 +186,5 @@ def command(args):
         result["cases"][name] = case
         print(f"{name}: 2 threads {fmt(case.get('speedup_1x2_median'))}, 2 ranks "
               f"{fmt(case.get('speedup_2x1_median'))}", flush=True)
-    with open(os.path.join(outdir, "perf_scaling.json"), "w") as f:
-        json.dump(result, f, indent=2)
-        f.write("\n")
-    with open(os.path.join(outdir, "perf_scaling.md"), "w") as f:
-        f.write(markdown(result))
-    print(markdown(result))
+    save_report(outdir, "perf_scaling", result, markdown(result))
     return 0

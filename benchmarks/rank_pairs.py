@@ -17,13 +17,13 @@ Written as DIR/rank_pairs.json and .md (default DIR: benchmarks/results/perf_sca
 """
 
 import argparse
-import json
 import os
 
 import numpy as np
 
 from .paths import REPO_ROOT
 from .perf_baseline import CASES as BASELINE_CASES, fmt
+from .records import save_report
 from .runner import make_setup, run_flags
 from .scenes import scene_module
 
@@ -114,12 +114,7 @@ def main(argv=None):
         setup = make_setup(scene, method, N=N, dims=dims, tmax=tmax, run_dir=os.path.join(outdir, "runs", name))
         result["cases"][name] = {"scene": scene, "method": method, "N": N, **case_pair_work(setup)}
     os.makedirs(outdir, exist_ok=True)
-    with open(os.path.join(outdir, "rank_pairs.json"), "w") as f:
-        json.dump(result, f, indent=2)
-        f.write("\n")
-    with open(os.path.join(outdir, "rank_pairs.md"), "w") as f:
-        f.write(markdown(result))
-    print(markdown(result))
+    save_report(outdir, "rank_pairs", result, markdown(result))
     return 0
 
 
