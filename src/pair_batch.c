@@ -1,10 +1,10 @@
-/* The batched pair geometry; see pair_batch.h. Compiled for AVX2 and baseline
- * x86-64 and picked at run time: without FMA contraction (ISO C mode) every version gives
+/* The batched pair geometry; see pair_batch.h. Compiled for AVX-512 (x86-64-v4), AVX2 (v3) and
+ * baseline x86-64 and picked at run time: without FMA contraction (ISO C mode) every version gives
  * the bits of pair_geom_make_inv. */
 #include "pair_batch.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define PAIR_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define PAIR_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define PAIR_BATCH_CLONES
 #endif

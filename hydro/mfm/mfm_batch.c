@@ -10,9 +10,10 @@
  * the same sides), so wherever that path applies the result is the same to the bit. A lane
  * that leaves it (a strong wave, an impedance beyond its series, a side at its tension
  * limit, a non-finite p*) is flagged and recomputed by mfm_pair_force in full, fallback
- * chain and diagnostics included, when the pair is applied. The pass is compiled for AVX2
- * and baseline x86-64 and picked at run time (an AVX-512 version measured no faster):
- * without FMA contraction (ISO C mode) every version gives the same bits. */
+ * chain and diagnostics included, when the pair is applied. The pass is compiled for AVX-512
+ * (x86-64-v4: its 32 vector registers spill a third less, 1.10-1.13x on the force pass of a Zen 5
+ * core, with the 256-bit vectors GCC prefers there), AVX2 (v3) and baseline x86-64, and picked at
+ * run time: without FMA contraction (ISO C mode) every version gives the same bits. */
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
@@ -20,7 +21,7 @@
 #include "hydro/mfm/mfm_vec.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define MFM_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define MFM_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define MFM_BATCH_CLONES
 #endif

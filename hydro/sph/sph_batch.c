@@ -6,8 +6,9 @@
  * per instruction with AVX2.
  * It is sph_pair_terms's arithmetic, operation for operation, and the terms are added to the
  * particles afterwards pair by pair in the batch's order (hydro_force_apply), so every sum is
- * what the pair-at-a-time loop gives, to the bit. Compiled for AVX2 and baseline x86-64 and
- * picked at run time: without FMA contraction (ISO C mode) every version gives the same bits. */
+ * what the pair-at-a-time loop gives, to the bit. Compiled for AVX-512 (x86-64-v4), AVX2 (v3) and
+ * baseline x86-64 and picked at run time: without FMA contraction (ISO C mode) every version gives
+ * the same bits. */
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,7 +16,7 @@
 #include "hydro/hydro.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define SPH_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define SPH_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define SPH_BATCH_CLONES
 #endif
