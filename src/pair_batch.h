@@ -87,15 +87,17 @@ void pair_batch_kernels(struct pair_batch *restrict b, const double *restrict H_
 typedef double pair_batch_v4 __attribute__((vector_size(4 * sizeof(double)), aligned(sizeof(double)), may_alias));
 
 /* The first 4 nrows doubles of the records (of record_bytes each, whole doubles) of the particles
- * idx[0 .. PAIR_BATCH_LANES), as one array per field: T[f * PAIR_BATCH_LANES + l] = double f of
- * record idx[l]. Four records at a time, as four rows of four doubles turned into four columns
+ * idx[0 .. lanes), as one array per field: T[f * lanes + l] = double f of record idx[l] (lanes: a
+ * multiple of 4, a constant at each call; a pass takes PAIR_BATCH_LANES or a divisor of it at a time).
+ * Four records at a time, as four rows of four doubles turned into four columns
  * (two shuffles a value), which the compiler keeps as vector loads, shuffles and stores: the
  * gather it makes of a field read lane by lane takes one instruction a double and more. */
 _Static_assert(PAIR_BATCH_LANES % 4 == 0, "the rows are turned four lanes at a time");
 static inline __attribute__((always_inline)) void pair_batch_gather_rows(const void *records, size_t record_bytes,
-                                                                         const size_t *idx, int nrows, double *T)
+                                                                         const size_t *idx, int nrows, double *T,
+                                                                         int lanes)
 {
-    for (int l = 0; l < PAIR_BATCH_LANES; l += 4) {
+    for (int l = 0; l < lanes; l += 4) {
         const double *p[4];
         for (int q = 0; q < 4; q++) p[q] = (const double *)((const char *)records + idx[l + q] * record_bytes);
         for (int c = 0; c < nrows; c++) {
@@ -107,12 +109,12 @@ static inline __attribute__((always_inline)) void pair_batch_gather_rows(const v
             const pair_batch_v4 t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7); /* a1 b1 a3 b3 */
             const pair_batch_v4 t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6); /* c0 d0 c2 d2 */
             const pair_batch_v4 t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7); /* c1 d1 c3 d3 */
-            double *const out = T + 4 * c * PAIR_BATCH_LANES + l;
+            double *const out = T + 4 * c * lanes + l;
             /* columns: a0 b0 c0 d0, then a1 .. d1, a2 .. d2, a3 .. d3 */
             *(pair_batch_v4 *)out = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
-            *(pair_batch_v4 *)(out + PAIR_BATCH_LANES) = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
-            *(pair_batch_v4 *)(out + 2 * PAIR_BATCH_LANES) = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
-            *(pair_batch_v4 *)(out + 3 * PAIR_BATCH_LANES) = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+            *(pair_batch_v4 *)(out + lanes) = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+            *(pair_batch_v4 *)(out + 2 * lanes) = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+            *(pair_batch_v4 *)(out + 3 * lanes) = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
         }
     }
 }

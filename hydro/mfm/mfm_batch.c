@@ -74,8 +74,10 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
     int flag[PAIR_BATCH_MAX];
     for (int k0 = 0; k0 < n; k0 += PAIR_BATCH_LANES) {
         double Ta[MFM_SIDE_FIELDS][PAIR_BATCH_LANES], To[MFM_SIDE_FIELDS][PAIR_BATCH_LANES];
-        pair_batch_gather_rows(P->hydro, sizeof(struct hydro_part), b->i + k0, MFM_SIDE_CHUNKS, &Ta[0][0]);
-        pair_batch_gather_rows(P->hydro, sizeof(struct hydro_part), b->j + k0, MFM_SIDE_CHUNKS, &To[0][0]);
+        pair_batch_gather_rows(P->hydro, sizeof(struct hydro_part), b->i + k0, MFM_SIDE_CHUNKS, &Ta[0][0],
+                               PAIR_BATCH_LANES);
+        pair_batch_gather_rows(P->hydro, sizeof(struct hydro_part), b->j + k0, MFM_SIDE_CHUNKS, &To[0][0],
+                               PAIR_BATCH_LANES);
         for (int l = 0; l < PAIR_BATCH_LANES; l++) {
             const int k = k0 + l;
             struct mfm_side a, o;

@@ -43,12 +43,17 @@ PARALLEL_FOR
     for (size_t i = 0; i < n; i++) sph_side_load(P, rp, i, &sph_sides[i]);
 }
 
+/* Lanes of the pass at a time: one vector of four (eight, two vectors, measured 0.88x on the force
+ * pass of a Zen 5 core: more values than vector registers). */
+enum { SPH_LANES = 4 };
+_Static_assert(PAIR_BATCH_LANES % SPH_LANES == 0, "a batch's lanes are whole passes");
+
 /* The sides as rows of four doubles (pair_batch_gather_rows), and field f's row index. */
 enum { SPH_SIDE_ROWS = sizeof(struct sph_side) / (4 * sizeof(double)) };
 _Static_assert(sizeof(struct sph_side) == 4 * SPH_SIDE_ROWS * sizeof(double), "a side is whole rows of four doubles");
 
 /* Side l of the gathered fields T: the record sph_side_load made (whole doubles, field f in row f). */
-static inline __attribute__((always_inline)) void sph_side_gathered(const double T[4 * SPH_SIDE_ROWS][PAIR_BATCH_LANES],
+static inline __attribute__((always_inline)) void sph_side_gathered(const double T[4 * SPH_SIDE_ROWS][SPH_LANES],
                                                                     int l, struct sph_side *s)
 {
     double *const d = (double *)s;
@@ -64,11 +69,11 @@ SPH_BATCH_CLONES void sph_force_batch(const struct particles *P, const struct ru
 #ifdef SPH_TRANSPORT_VELOCITY
     double vv[PAIR_BATCH_MAX];
 #endif
-    for (int k0 = 0; k0 < n; k0 += PAIR_BATCH_LANES) {
-        double Ta[4 * SPH_SIDE_ROWS][PAIR_BATCH_LANES], To[4 * SPH_SIDE_ROWS][PAIR_BATCH_LANES];
-        pair_batch_gather_rows(sph_sides, sizeof(struct sph_side), b->i + k0, SPH_SIDE_ROWS, &Ta[0][0]);
-        pair_batch_gather_rows(sph_sides, sizeof(struct sph_side), b->j + k0, SPH_SIDE_ROWS, &To[0][0]);
-        for (int l = 0; l < PAIR_BATCH_LANES; l++) {
+    for (int k0 = 0; k0 < n; k0 += SPH_LANES) {
+        double Ta[4 * SPH_SIDE_ROWS][SPH_LANES], To[4 * SPH_SIDE_ROWS][SPH_LANES];
+        pair_batch_gather_rows(sph_sides, sizeof(struct sph_side), b->i + k0, SPH_SIDE_ROWS, &Ta[0][0], SPH_LANES);
+        pair_batch_gather_rows(sph_sides, sizeof(struct sph_side), b->j + k0, SPH_SIDE_ROWS, &To[0][0], SPH_LANES);
+        for (int l = 0; l < SPH_LANES; l++) {
             const int k = k0 + l;
             struct sph_side sa, so;
             sph_side_gathered(Ta, l, &sa);
