@@ -22,13 +22,14 @@ import os
 import numpy as np
 
 from .paths import REPO_ROOT
-from .perf_baseline import CASES as BASELINE_CASES, fmt
+from .perf_baseline import fmt
+from .perf_scaling import CASES as SCALING_CASES
 from .records import save_report
 from .runner import make_setup, run_flags
 from .scenes import scene_module
 
-CASES = {name: sizes[0] for name, sizes in BASELINE_CASES.items() if sizes[0][2] == 2}
-"""The 2D cases of the baseline comparison: (scene, method, dims, N, tmax)."""
+CASES = {name: sizes[0] for name, sizes in SCALING_CASES.items()}
+"""The cases of `perf --scaling` (the 2D perf cases), full size: (scene, method, dims, N, tmax)."""
 
 
 def first_cut(pos):
