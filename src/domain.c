@@ -83,8 +83,9 @@ static void global_bbox(const struct domain *D, const struct particles *P, doubl
     MPI_Allreduce(h, hi, 3, MPI_DOUBLE, MPI_MAX, D->comm);
 }
 
-void domain_decompose(struct domain *D, const struct particles *P)
+void domain_decompose(struct domain *D, const struct particles *P, const double *weight)
 {
+    D->decompositions++;
     /* Root region: the periodic box, or all of space for an open box. The cuts are
      * searched inside the particles' bounding box. */
     double blo[3], bhi[3];
@@ -104,8 +105,9 @@ void domain_decompose(struct domain *D, const struct particles *P)
     int *slot = xrealloc(NULL, (size_t)(2 * D->nranks) * sizeof(int));
     double *cl = xrealloc(NULL, (size_t)D->nranks * sizeof(double)), *ch = xrealloc(NULL, (size_t)D->nranks * sizeof(double));
     double *target = xrealloc(NULL, (size_t)D->nranks * sizeof(double));
-    long long *cnt = xrealloc(NULL, (size_t)D->nranks * sizeof(long long));
-    long long *tot = xrealloc(NULL, (size_t)D->nranks * sizeof(long long));
+    /* weights below 2^53 in all, whole numbers in practice: their sums are exact, in any order */
+    double *cnt = xrealloc(NULL, (size_t)D->nranks * sizeof(double));
+    double *tot = xrealloc(NULL, (size_t)D->nranks * sizeof(double));
     int nactive = D->nranks > 1 ? 1 : 0;
     active[0] = 0;
 
@@ -128,12 +130,12 @@ void domain_decompose(struct domain *D, const struct particles *P)
             cnt[a] = 0;
         }
         for (size_t i = 0; i < P->n_local; i++)
-            if (slot[pnode[i]] >= 0) cnt[slot[pnode[i]]]++;
-        MPI_Allreduce(cnt, tot, nactive, MPI_LONG_LONG, MPI_SUM, D->comm);
+            if (slot[pnode[i]] >= 0) cnt[slot[pnode[i]]] += weight ? weight[i] : 1.0;
+        MPI_Allreduce(cnt, tot, nactive, MPI_DOUBLE, MPI_SUM, D->comm);
         for (int a = 0; a < nactive; a++) {
             const struct orb_node *nd = &D->node[active[a]];
             const int nleft = (nd->r1 - nd->r0) / 2;
-            target[a] = (double)tot[a] * nleft / (nd->r1 - nd->r0);
+            target[a] = tot[a] * nleft / (nd->r1 - nd->r0);
         }
         for (int it = 0; it < ORB_BISECTION_STEPS; it++) {
             for (int a = 0; a < nactive; a++) cnt[a] = 0;
@@ -141,12 +143,12 @@ void domain_decompose(struct domain *D, const struct particles *P)
                 const int a = slot[pnode[i]];
                 if (a < 0) continue;
                 const int ax = D->node[pnode[i]].axis;
-                if (P->pos[i][ax] < 0.5 * (cl[a] + ch[a])) cnt[a]++;
+                if (P->pos[i][ax] < 0.5 * (cl[a] + ch[a])) cnt[a] += weight ? weight[i] : 1.0;
             }
-            MPI_Allreduce(cnt, tot, nactive, MPI_LONG_LONG, MPI_SUM, D->comm);
+            MPI_Allreduce(cnt, tot, nactive, MPI_DOUBLE, MPI_SUM, D->comm);
             for (int a = 0; a < nactive; a++) {
                 const double mid = 0.5 * (cl[a] + ch[a]);
-                if ((double)tot[a] < target[a])
+                if (tot[a] < target[a])
                     cl[a] = mid;
                 else
                     ch[a] = mid;
@@ -302,12 +304,16 @@ void domain_migrate(struct domain *D, struct particles *P)
     free(offset);
 }
 
-double domain_imbalance(const struct domain *D, const struct particles *P)
+double domain_imbalance(const struct domain *D, double work)
 {
-    long long n = (long long)P->n_local, nmax, nsum;
-    MPI_Allreduce(&n, &nmax, 1, MPI_LONG_LONG, MPI_MAX, D->comm);
-    MPI_Allreduce(&n, &nsum, 1, MPI_LONG_LONG, MPI_SUM, D->comm);
-    return nsum > 0 ? (double)nmax * D->nranks / (double)nsum : 1.0;
+    double *all = xrealloc(NULL, (size_t)D->nranks * sizeof *all), max = 0.0, sum = 0.0;
+    MPI_Allgather(&work, 1, MPI_DOUBLE, all, 1, MPI_DOUBLE, D->comm); /* one collective, not a max and a sum */
+    for (int r = 0; r < D->nranks; r++) {
+        max = fmax(max, all[r]);
+        sum += all[r];
+    }
+    free(all);
+    return sum > 0.0 ? max * D->nranks / sum : 1.0;
 }
 
 /* The periodic shift of image n (-1, 0 or 1 box sides) along one axis [length]. */

@@ -1,5 +1,6 @@
 /* Domain decomposition over MPI ranks by orthogonal recursive bisection (ORB) of
- * particle counts, migration of particles between ranks, and ghost copies.
+ * particle counts or of the particles' measured work, migration of particles between
+ * ranks, and ghost copies.
  *
  * Ghosts are copies of particles (other ranks', or periodic images of this rank's
  * own) that lie within `width` of this rank's domain, with the periodic shift
@@ -54,6 +55,7 @@ struct domain {
     /* communication counters of this rank, for the scaling model */
     double messages_sent;  /* point-to-point messages with data (one per non-empty destination) */
     double bytes_sent;     /* bytes sent to other ranks */
+    long decompositions;   /* calls of domain_decompose */
 };
 
 /* Set up for communicator comm and a box of side `box`. */
@@ -62,8 +64,10 @@ void domain_init(struct domain *D, MPI_Comm comm, int periodic, double box, cons
 /* Free the domain's memory. */
 void domain_free(struct domain *D);
 
-/* Recompute the ORB cuts from the current particles (all ranks call it). */
-void domain_decompose(struct domain *D, const struct particles *P);
+/* Recompute the ORB cuts from the current particles (all ranks call it), each cut leaving the
+ * share of the weights its ranks are due on either side: weight[i] for local particle i (the work
+ * it costs), or 1 each where weight is NULL (particle counts). */
+void domain_decompose(struct domain *D, const struct particles *P, const double *weight);
 
 /* Rank that owns position x. */
 int domain_owner(const struct domain *D, const double x[3]);
@@ -74,8 +78,9 @@ void domain_wrap(const struct domain *D, struct particles *P);
 /* Send every local particle to the rank owning its position; drops ghosts first. */
 void domain_migrate(struct domain *D, struct particles *P);
 
-/* Ratio of the largest local particle count to the mean. */
-double domain_imbalance(const struct domain *D, const struct particles *P);
+/* Ratio of the largest of the ranks' `work` (each rank's own: its weights' sum, or its particle
+ * count) to their mean. */
+double domain_imbalance(const struct domain *D, double work);
 
 /* Create ghosts of all particles within `width` of this rank's region (appended after
  * the local particles, in received order). Requires box >= 2 width when periodic. */

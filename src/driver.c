@@ -252,6 +252,7 @@ static void sim_free(struct sim *S)
     cells_free(&S->G);
     particles_free(&S->P);
     free(S->H_inv);
+    free(S->work);
     sim_free_neighbour_scratch(S);
 #ifdef INDIVIDUAL_TIMESTEPS
     sim_timebins_free(S);
@@ -318,6 +319,7 @@ int driver_run(const char *paramfile, int flags, MPI_Comm comm)
     S->L.bytes_per_step = cnt_all[2] * per;
     S->L.record_bytes = S->P.record_size;
     S->L.wall_particles = (long long)cnt_all[3];
+    S->L.decompositions = S->D.decompositions;
     const char *word = status ? "failed (see the run's stderr)" : interrupted ? "interrupted (restart written)" : "ok";
     if (status && S->failure.kind == FAILURE_NONE) record_failure(S, FAILURE_ERROR, word);
     log_summary(&S->L, S->rp.OutputDir, word, &S->failure, S->step, S->ntot, S->nranks, S->updates, cpu,

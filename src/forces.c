@@ -61,6 +61,25 @@ static void sim_fill_coords(struct sim *S)
     neighbour_coords_fill(S->coords, &S->P, S->P.n_local + S->P.n_ghost);
 }
 
+/* Each local particle's work for the decomposition, started at its own (SIM_PARTICLE_WORK): the
+ * density pass's recording adds the pairs each heads. Only with several ranks (NULL with one). */
+static double *sim_start_work(struct sim *S)
+{
+    if (S->nranks == 1) return NULL;
+    const size_t n = S->P.n_local;
+    if (S->work_cap < n + 1) {
+        S->work_cap = n + n / 4 + 16;
+        free(S->work);
+        S->work = malloc(S->work_cap * sizeof *S->work);
+        if (!S->work) {
+            fprintf(stderr, "error: out of memory for the work of %zu particles\n", n);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+    }
+    for (size_t i = 0; i < n; i++) S->work[i] = SIM_PARTICLE_WORK;
+    return S->work;
+}
+
 /* One pair_bits per unit of the neighbour loop on the current grid (src/neighbour_loop.h). */
 static void sim_reserve_pair_bits(struct sim *S)
 {
@@ -348,7 +367,8 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
         sim_fill_coords(S);
     }
     if (kind == LOOP_FORCE) hydro_force_prepare(&S->P, &S->rp);
-    struct neighbour_loop L = {&S->G, &S->P, S, S->bits, S->coords, NULL, NULL, NULL};
+    struct neighbour_loop L = {&S->G, &S->P, S, S->bits, S->coords, NULL, NULL, NULL, NULL};
+    if (kind == LOOP_DENSITY) L.work = sim_start_work(S);
 #ifdef INDIVIDUAL_TIMESTEPS
     L.live = kind == LOOP_GRADIENT ? S->live_gradient : kind == LOOP_FORCE ? S->live_force : NULL;
     if (kind == LOOP_FORCE && S->tb_cross) L.cross = S->P.bin;
@@ -362,7 +382,10 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
     /* the density pass tests the candidates and records the outcomes; the loops after it in
      * the same force computation (same cells, positions and H) replay them */
     switch (kind) {
-    case LOOP_DENSITY: SIM_LOOP(&L, HYDRO_DENSITY_BATCHED, LOOP_DENSITY, NEIGHBOUR_RECORD); break;
+    case LOOP_DENSITY:
+        SIM_LOOP(&L, HYDRO_DENSITY_BATCHED, LOOP_DENSITY, NEIGHBOUR_RECORD);
+        S->work_valid = L.work != NULL;
+        break;
     case LOOP_WALL: NEIGHBOUR_LOOP_MODE(&L, pair_interact, NULL, LOOP_WALL, NEIGHBOUR_REPLAY); break;
     case LOOP_GRADIENT: SIM_LOOP(&L, HYDRO_GRADIENT_BATCHED, LOOP_GRADIENT, NEIGHBOUR_REPLAY); break;
     case LOOP_FORCE: SIM_LOOP(&L, HYDRO_FORCE_BATCHED, LOOP_FORCE, NEIGHBOUR_REPLAY); break;

@@ -161,6 +161,12 @@ void log_summary(const struct runlog *L, const char *outdir, const char *status,
             L->ghosts_per_step);
     fprintf(f, "  \"messages_per_step\": %.1f,\n  \"bytes_sent_per_step\": %.0f,\n", L->messages_per_step,
             L->bytes_per_step);
+    fprintf(f, "  \"decompositions\": %ld,\n  \"work_imbalance\": ", L->decompositions);
+    if (L->imbalance_n > 0)
+        fprintf(f, "{\"steps\": %ld, \"mean\": %.6f, \"max\": %.6f, \"last\": %.6f},\n", L->imbalance_n,
+                L->imbalance_sum / (double)L->imbalance_n, L->imbalance_max, L->imbalance_last);
+    else
+        fputs("null,\n", f);
     fprintf(f, "  \"phase_seconds\": {");
     for (int p = 0; p < T_NPHASES; p++) fprintf(f, "%s\"%s\": %.6f", p ? ", " : "", phase_name[p], L->t_total[p]);
     fprintf(f, "}\n}\n");

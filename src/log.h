@@ -71,6 +71,9 @@ struct runlog {
     double bytes_per_step;     /* bytes between ranks, per force computation */
     size_t record_bytes;       /* bytes of one packed particle */
     long long wall_particles;  /* wall particles (BOX_BND_PARTICLES) summed over ranks; 0 without walls */
+    long decompositions;       /* domain decompositions of this part of the run (the first one's included) */
+    long imbalance_n;          /* steps whose ranks' work was measured (several ranks), this part */
+    double imbalance_sum, imbalance_max, imbalance_last; /* the busiest rank's work over the mean, those steps */
 };
 
 /* Open the logs in outdir (rank 0 only; the others get an inert log). With

@@ -238,6 +238,9 @@ struct neighbour_loop {
                                          cross[i] != cross[j] (the time bins, every slot's) */
     const unsigned char *cell_live;   /* with live, per cell: bit 0 some local, bit 1 some ghost of the cell
                                          live (neighbour_cells_live); a replay skips the cell pairs with none */
+    double *work;                     /* where not NULL, a recording adds to work[i] the pairs it visits with
+                                         local slot i as their first member (each pair counted once: what
+                                         the loops do for i, the decomposition's weights, src/domain.h) */
 };
 
 #ifdef INDIVIDUAL_TIMESTEPS
@@ -354,6 +357,7 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
             if (mode == NEIGHBOUR_RECORD) {
                 taken = neighbour_mask(L->C, c0, n, xi, yi, zi, Hi, r2s);
                 pos = pair_bits_put(w, pos, taken, n);
+                if (L->work) L->work[i] += (double)__builtin_popcountll(taken);
             } else {
                 taken = pair_bits_take(w, pos, n);
                 pos += n;

@@ -211,7 +211,7 @@ static int setup_run(struct sim *S, const char *paramfile)
     MPI_Allreduce(&n, &S->ntot, 1, MPI_LONG_LONG, MPI_SUM, S->comm);
     domain_init(&S->D, S->comm, periodic, S->rp.BoxSize, &S->P);
     domain_wrap(&S->D, &S->P);
-    domain_decompose(&S->D, &S->P);
+    domain_decompose(&S->D, &S->P, NULL);
     domain_migrate(&S->D, &S->P);
     if (check_ic_geometry(S)) return 1;
     S->ident.ntot = S->ntot;

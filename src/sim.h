@@ -18,6 +18,10 @@
 #include "restart.h"
 #include "runparams.h"
 
+/* A particle's own work in a step (its hooks, equation of state, time step, kick and drift, sorting)
+ * in units of a pair's in the neighbour loops: about three in the 2D profiles (these passes take about
+ * 12 % of a step, the ~18 pairs a particle heads about 85 %). */
+#define SIM_PARTICLE_WORK 3.0
 /* Length of error messages. */
 #define ERRLEN 2048
 /* Ghost layer margin over the largest support when smoothing lengths adapt. */
@@ -62,6 +66,11 @@ struct sim {
     int nbits;                  /* entries of bits */
     struct neighbour_coords *coords; /* positions and H by component for the density pass's test (src/forces.c) */
     long long updates;          /* particle force computations done by this process (all ranks) */
+    double *work;               /* with several ranks, each local particle's work in the last density pass, in
+                                   pairs: its own (SIM_PARTICLE_WORK) and the pairs it heads (src/forces.c),
+                                   the weights of the next decomposition (src/step.c) */
+    size_t work_cap;            /* entries of work */
+    int work_valid;             /* 1 from a density pass to the next migration (work's slots are the locals') */
 #ifdef INDIVIDUAL_TIMESTEPS
     int tb_partial;             /* 1 while a force computation serves only the active particles (src/timebins.c) */
     int tb_violation;           /* set by a density pass that met an active pair two or more bins apart */

@@ -10,8 +10,11 @@
 #include "timestep.h"
 #include "walls.h"
 
-/* Re-balance the domains when the largest rank holds this much more than the mean. */
-#define REBALANCE_THRESHOLD 1.10
+/* Re-balance the domains when the busiest rank's work is this much over the mean: a new
+ * decomposition costs about fifty reductions, a few steps' waiting at 2 % (the KH jet at N = 48 on
+ * two ranks re-cuts every ~100 steps); at 1.10 on particle counts its two ranks drifted to 1118
+ * and 1186 particles and stayed there (one cut in 2376 steps). */
+#define REBALANCE_THRESHOLD 1.02
 
 double sim_particle_step(const struct sim *S, size_t i)
 {
@@ -87,12 +90,35 @@ void sim_conserved_sums(const struct sim *S, struct conserved *c)
     for (int k = 0; k < 3; k++) c->wall_force[k] = glob[6 + k];
 }
 
+/* New cuts where the busiest rank's work is over REBALANCE_THRESHOLD times the mean: the work the
+ * last density pass measured (S->work: each particle's own and the pairs it heads) where it is
+ * still that of the local slots, else the particle counts. */
+static void rebalance(struct sim *S)
+{
+    const double *w = S->work_valid ? S->work : NULL;
+    double work = (double)S->P.n_local;
+    if (w) {
+        work = 0.0;
+        for (size_t i = 0; i < S->P.n_local; i++) work += w[i];
+    }
+    const double imbalance = domain_imbalance(&S->D, work);
+    if (w) { /* the run summary's record of the measured balance */
+        struct runlog *L = &S->L;
+        L->imbalance_n++;
+        L->imbalance_sum += imbalance;
+        L->imbalance_max = dmax(L->imbalance_max, imbalance);
+        L->imbalance_last = imbalance;
+    }
+    if (imbalance > REBALANCE_THRESHOLD) domain_decompose(&S->D, &S->P, w);
+}
+
 void sim_update_domains(struct sim *S)
 {
     const double t0 = MPI_Wtime();
     domain_wrap(&S->D, &S->P);
-    if (domain_imbalance(&S->D, &S->P) > REBALANCE_THRESHOLD) domain_decompose(&S->D, &S->P);
+    if (S->nranks > 1) rebalance(S);
     domain_migrate(&S->D, &S->P);
+    S->work_valid = 0; /* the slots are the migration's now */
     timer_add(S, T_DOMAIN, t0);
 }
 

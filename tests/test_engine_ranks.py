@@ -4,6 +4,7 @@ bit-for-bit the same, and momentum is conserved to round-off on every rank count
 import numpy as np
 import pytest
 
+from benchmarks.rank_pairs import pair_work
 from tests.engine_run import read_sorted, run_case
 
 STEPS = 20
@@ -69,3 +70,34 @@ def test_momentum_conserved_to_roundoff(tmp_path, nranks):
     print(f"{nranks} ranks: momentum drift {dmom:.2e}, mass drift {dmass:.2e}")
     assert dmom < 1e-12
     assert dmass < 1e-14
+
+
+def test_decomposition_balances_the_measured_work(tmp_path):
+    """The left half's particles have twice the support, four times the neighbours (2D): cut by
+    particle counts, as the first decomposition is, the left rank heads most of the pairs. The
+    engine measures each particle's work (its own and the pairs it heads) in the density pass and
+    cuts again by it, so that after the first step the busiest rank's work stays within the 2 %
+    re-balancing threshold of the mean (the run summary's record), where the count cut leaves it
+    near the ratio computed here from the IC."""
+    import json
+
+    pos, vel, mass, phase, H = disordered_flow()
+    H = np.where(pos[:, 0] < 0.5, 2.0 * H, H)
+    proc, out = run_case(tmp_path / "np2", "sph2d", pos, vel, mass, phase, H, nranks=2, tmax=STEPS * DT,
+                         phases=PHASES, MaxSizeTimestep=DT, BackgroundPressure=10.0)
+    assert proc.returncode == 0, proc.stderr + proc.stdout
+    summary = json.loads((out / "run_summary.json").read_text())
+    imb = summary["work_imbalance"]
+    # the count cut's imbalance from the IC: per particle its own 3 (SIM_PARTICLE_WORK) and the pairs
+    # it heads, by brute force at the engine's first cut (benchmarks.rank_pairs, tested by hand counts)
+    two = pair_work(pos[:, :2], H, box=1.0)["work_2_ranks"]
+    own = 3.0 * len(pos) / 2
+    expected_first = (max(two) + own) / (0.5 * (sum(two) + 2 * own))
+    print(f"count cut's imbalance from the IC {expected_first:.3f}; measured {imb}, "
+          f"{summary['decompositions']} decompositions")
+    assert expected_first > 1.3
+    assert imb["steps"] == STEPS
+    assert abs(imb["max"] - expected_first) < 0.01 * expected_first  # the first step's, before any re-cut
+    assert summary["decompositions"] >= 2
+    assert imb["last"] <= 1.02 + 1e-9
+    assert (imb["mean"] * STEPS - imb["max"]) / (STEPS - 1) < 1.02

@@ -33,7 +33,7 @@ int main(int argc, char **argv)
     }
     struct domain D;
     domain_init(&D, MPI_COMM_WORLD, 1, 1.0, &P);
-    domain_decompose(&D, &P);
+    domain_decompose(&D, &P, NULL);
     domain_migrate(&D, &P);
     domain_build_ghosts(&D, &P, 0.2);
     int f;

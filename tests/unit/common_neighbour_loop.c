@@ -147,7 +147,7 @@ static void check_filters(const char *what, const struct cell_grid *G, const str
         }
         neighbour_cells_live(G, f < 2 ? live : all, cells);
         struct visits VF = visits_new(P);
-        const struct neighbour_loop LF = {G, P, &VF, bits, NULL, f < 2 ? live : all, f == 2 ? bin : NULL, cells};
+        const struct neighbour_loop LF = {G, P, &VF, bits, NULL, f < 2 ? live : all, f == 2 ? bin : NULL, cells, NULL};
         NEIGHBOUR_LOOP_MODE(&LF, record_pair, record_batch, 0, NEIGHBOUR_REPLAY);
         int wrong = 0;
         size_t kept = 0;
@@ -181,7 +181,7 @@ static void check_replay(const char *what, const struct cell_grid *G, const stru
     struct pair_bits *bits = calloc((size_t)units, sizeof *bits);
     struct neighbour_coords C = {{NULL, NULL, NULL, NULL}, 0};
     neighbour_coords_fill(&C, P, nslots);
-    const struct neighbour_loop L = {G, P, &V, NULL, NULL, NULL, NULL, NULL}, LR = {G, P, &VR, bits, &C, NULL, NULL, NULL},
+    const struct neighbour_loop L = {G, P, &V, NULL, NULL, NULL, NULL, NULL, NULL}, LR = {G, P, &VR, bits, &C, NULL, NULL, NULL, NULL},
                                 LP = {G, P, &VP, bits, NULL, NULL, NULL, NULL}, LB = {G, P, &VB, bits, NULL, NULL, NULL, NULL};
     NEIGHBOUR_LOOP(&L, record_pair, 0);
     NEIGHBOUR_LOOP_MODE(&LR, record_pair, NULL, 0, NEIGHBOUR_RECORD);
@@ -303,7 +303,7 @@ static void check_clump(void)
     struct cell_grid G;
     memset(&G, 0, sizeof G);
     domain_init(&D, MPI_COMM_WORLD, 0, 1.0, &P);
-    domain_decompose(&D, &P);
+    domain_decompose(&D, &P, NULL);
     const double width = 0.05 * (1.0 + 1e-9);
     /* the grid over [0, 0.06]: three cells a side, the clump in [0, 0.001] inside the first */
     double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {0.06, 0.06, DIM == 3 ? 0.06 : 0.0};
@@ -364,7 +364,7 @@ static void check_box(int periodic)
     struct cell_grid G;
     memset(&G, 0, sizeof G);
     domain_init(&D, MPI_COMM_WORLD, periodic, 1.0, &P);
-    domain_decompose(&D, &P);
+    domain_decompose(&D, &P, NULL);
     double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {1.0, 1.0, DIM == 3 ? 1.0 : 0.0};
     for (int k = 0; k < DIM; k++) lo[k] -= width, hi[k] += width;
     cells_setup(&G, lo, hi, width, P.n_local);
@@ -377,7 +377,7 @@ static void check_box(int periodic)
 
     struct visits V = {&P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
                        calloc(P.n_local + P.n_ghost, sizeof(double))};
-    const struct neighbour_loop L = {&G, &P, &V, NULL, NULL, NULL, NULL, NULL};
+    const struct neighbour_loop L = {&G, &P, &V, NULL, NULL, NULL, NULL, NULL, NULL};
     NEIGHBOUR_LOOP(&L, record_pair, 0);
 
     /* every unordered pair of IDs against brute force */
@@ -443,7 +443,7 @@ static void check_box(int periodic)
      * the same sums to the bit, because the pairs come in the same order */
     struct visits VB = {&P, calloc((size_t)N * N, sizeof(int)), calloc((size_t)N * N, sizeof(int)),
                         calloc(P.n_local + P.n_ghost, sizeof(double))};
-    const struct neighbour_loop LB = {&G, &P, &VB, NULL, NULL, NULL, NULL, NULL};
+    const struct neighbour_loop LB = {&G, &P, &VB, NULL, NULL, NULL, NULL, NULL, NULL};
     NEIGHBOUR_LOOP_BATCHED(&LB, record_pair, record_batch, 0);
     int batch_diff = 0;
     for (size_t k = 0; k < (size_t)N * N; k++) batch_diff += V.count[k] != VB.count[k] || V.both[k] != VB.both[k];
