@@ -50,6 +50,9 @@ void domain_init(struct domain *D, MPI_Comm comm, int periodic, double box, cons
     D->refresh_size = P->refresh_size;
     MPI_Type_contiguous((int)P->refresh_size, MPI_BYTE, &D->refresh);
     MPI_Type_commit(&D->refresh);
+    D->built_size = P->built_size;
+    MPI_Type_contiguous((int)P->built_size, MPI_BYTE, &D->built);
+    MPI_Type_commit(&D->built);
     const char *check = getenv("MFMSPH_CHECK_GHOST_FIELDS");
     D->check_fixed = check && strcmp(check, "1") == 0;
 }
@@ -58,6 +61,7 @@ void domain_free(struct domain *D)
 {
     MPI_Type_free(&D->record);
     MPI_Type_free(&D->refresh);
+    MPI_Type_free(&D->built);
     free(D->node);
     free(D->leaf);
     free(D->send_count);
@@ -223,7 +227,7 @@ void domain_wrap(const struct domain *D, struct particles *P)
 /* Bytes of one record of the fields `which`. */
 static size_t record_bytes(const struct domain *D, enum particle_fields which)
 {
-    return which == PARTICLES_ALL ? D->record_size : D->refresh_size;
+    return which == PARTICLES_ALL ? D->record_size : which == PARTICLES_REFRESHED ? D->refresh_size : D->built_size;
 }
 
 /* Exchange D->sendbuf (records of `which` fields grouped by destination, D->send_count each) for
@@ -232,7 +236,7 @@ static size_t record_bytes(const struct domain *D, enum particle_fields which)
 static size_t exchange(struct domain *D, enum particle_fields which, int counts_known)
 {
     const size_t size = record_bytes(D, which);
-    const MPI_Datatype type = which == PARTICLES_ALL ? D->record : D->refresh;
+    const MPI_Datatype type = which == PARTICLES_ALL ? D->record : which == PARTICLES_REFRESHED ? D->refresh : D->built;
     if (!counts_known) MPI_Alltoall(D->send_count, 1, MPI_INT, D->recv_count, 1, MPI_INT, D->comm);
     int *sdispl = xrealloc(NULL, sizeof(int) * (size_t)D->nranks), *rdispl = xrealloc(NULL, sizeof(int) * (size_t)D->nranks);
     size_t nrecv = 0, nsent = 0;
@@ -378,7 +382,7 @@ PARALLEL_FOR
         if (is_self_record(D, s)) continue;
         char *rec = D->sendbuf + (s < D->self_send ? s : s - D->nself) * size;
         particles_pack_fields(P, D->send_idx[s], rec, which);
-        if (which != PARTICLES_ALL) continue; /* the position stays as the build shifted it */
+        if (which == PARTICLES_REFRESHED) continue; /* the position stays as the build shifted it */
         double x[3]; /* the position is the first field of a record */
         memcpy(x, rec, sizeof x);
         for (int k = 0; k < 3; k++) x[k] += image_shift(D, D->send_image[s][k]);
@@ -406,7 +410,7 @@ static void fill_ghost(const struct domain *D, struct particles *P, size_t slot,
     size_t at;
     if (ghost_source(D, k, &at)) {
         particles_copy_fields(P, slot, D->send_idx[at], which);
-        if (which == PARTICLES_ALL)
+        if (which != PARTICLES_REFRESHED)
             for (int c = 0; c < 3; c++) P->pos[slot][c] += image_shift(D, D->send_image[at][c]);
     } else {
         const size_t size = record_bytes(D, which);
@@ -472,15 +476,16 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
     }
     free(offset);
     free(gl.v);
-    pack_ghosts(D, P, PARTICLES_ALL);
-    const size_t nrecv = exchange(D, PARTICLES_ALL, 0) + D->nself;
+    /* the fields the density pass reads (the refresh after it sends the others) */
+    pack_ghosts(D, P, PARTICLES_BUILT);
+    const size_t nrecv = exchange(D, PARTICLES_BUILT, 0) + D->nself;
     D->self_recv = 0;
     for (int r = 0; r < D->rank; r++) D->self_recv += (size_t)D->recv_count[r];
     particles_reserve(P, P->n_local + nrecv);
     D->ghost_order = xrealloc(D->ghost_order, (nrecv + 1) * sizeof *D->ghost_order);
 PARALLEL_FOR
     for (size_t k = 0; k < nrecv; k++) {
-        fill_ghost(D, P, P->n_local + k, k, PARTICLES_ALL);
+        fill_ghost(D, P, P->n_local + k, k, PARTICLES_BUILT);
         D->ghost_order[k] = k;
     }
     P->n_ghost = nrecv;

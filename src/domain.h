@@ -34,6 +34,8 @@ struct domain {
     size_t record_size;   /* its bytes */
     MPI_Datatype refresh; /* one particle's refreshed fields (enum particle_fields) */
     size_t refresh_size;  /* their bytes */
+    MPI_Datatype built;   /* the fields a ghost's build sends */
+    size_t built_size;    /* their bytes */
     int check_fixed;      /* environment MFMSPH_CHECK_GHOST_FIELDS=1: after every refresh of the refreshed
                              fields, stop where a periodic image's other fields differ from its
                              original's (a field taken as fixed that a loop changed; the tests' check) */
@@ -83,7 +85,9 @@ void domain_migrate(struct domain *D, struct particles *P);
 double domain_imbalance(const struct domain *D, double work);
 
 /* Create ghosts of all particles within `width` of this rank's region (appended after
- * the local particles, in received order). Requires box >= 2 width when periodic. */
+ * the local particles, in received order), with the fields PARTICLES_BUILT names (the fixed ones
+ * and H: what the density pass reads of a ghost); the others hold whatever the slot held until the
+ * refresh after that pass sends them. Requires box >= 2 width when periodic. */
 void domain_build_ghosts(struct domain *D, struct particles *P, double width);
 
 /* Copy the current fields `which` (enum particle_fields) of every ghost's original into the ghost

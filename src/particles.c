@@ -6,20 +6,23 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* add_field's last argument (struct particle_field's `refreshed`). */
-enum { FIXED = 0, REFRESHED = 1 };
+/* add_field's last argument: a field fixed from the ghosts' build to the force loop, one a refresh
+ * sends, or one a refresh sends that a ghost's build sends too (struct particle_field). */
+enum field_kind { FIXED, REFRESHED, REFRESHED_BUILT };
 
-/* Register a field; `refreshed` as in struct particle_field. */
-static void add_field(struct particles *P, void **array, size_t elem_size, int refreshed)
+/* Register a field of that kind. */
+static void add_field(struct particles *P, void **array, size_t elem_size, enum field_kind kind)
 {
+    const int refreshed = kind != FIXED, built = kind != REFRESHED;
     if (elem_size == 0) return;
     if (P->nfields == PARTICLES_MAX_FIELDS) {
         fprintf(stderr, "particles: more than %d fields\n", PARTICLES_MAX_FIELDS);
         exit(1);
     }
-    P->field[P->nfields++] = (struct particle_field){array, elem_size, refreshed};
+    P->field[P->nfields++] = (struct particle_field){array, elem_size, refreshed, built};
     P->record_size += elem_size;
     if (refreshed) P->refresh_size += elem_size;
+    if (built) P->built_size += elem_size;
 }
 
 void particles_init(struct particles *P, size_t hydro_size, size_t surften_size)
@@ -30,7 +33,7 @@ void particles_init(struct particles *P, size_t hydro_size, size_t surften_size)
     add_field(P, (void **)&P->vel_pred, sizeof *P->vel_pred, FIXED);
     add_field(P, (void **)&P->acc, sizeof *P->acc, FIXED);
     add_field(P, (void **)&P->mass, sizeof *P->mass, FIXED);
-    add_field(P, (void **)&P->H, sizeof *P->H, REFRESHED);
+    add_field(P, (void **)&P->H, sizeof *P->H, REFRESHED_BUILT); /* the density pass's pair test */
     add_field(P, (void **)&P->wsum, sizeof *P->wsum, REFRESHED);
     add_field(P, (void **)&P->dwsum_dH, sizeof *P->dwsum_dH, REFRESHED);
     add_field(P, (void **)&P->rho, sizeof *P->rho, REFRESHED);
@@ -98,7 +101,7 @@ static inline void copy_elem(char *restrict dst, const char *restrict src, size_
 /* Whether a transfer of the fields `which` moves field f. */
 static inline int moves(const struct particle_field *f, enum particle_fields which)
 {
-    return which == PARTICLES_ALL || f->refreshed;
+    return which == PARTICLES_ALL || (which == PARTICLES_REFRESHED ? f->refreshed : f->built);
 }
 
 void particles_copy_fields(struct particles *P, size_t to, size_t from, enum particle_fields which)

@@ -25,10 +25,14 @@ struct particle_field {
                          hooks may change; 0 for those fixed from the ghosts' build to the force loop
                          (position, velocities, acceleration, mass, ID, phase; the walls' state loop
                          changes a wall's velocity and phase, and its refresh sends every field) */
+    int built;        /* 1 where a ghost's build sends it: the fixed fields and H, all that the density
+                         pass reads of a ghost; the refresh after that pass sends the others, which
+                         nothing reads of a ghost before it */
 };
 
-/* Which fields a copy, pack or unpack moves: all of them, or those a ghost refresh sends. */
-enum particle_fields { PARTICLES_ALL, PARTICLES_REFRESHED };
+/* Which fields a copy, pack or unpack moves: all of them, those a ghost refresh sends, or those a
+ * ghost's build sends. */
+enum particle_fields { PARTICLES_ALL, PARTICLES_REFRESHED, PARTICLES_BUILT };
 
 struct particles {
     size_t n_local;   /* particles owned by this rank */
@@ -70,6 +74,7 @@ struct particles {
     struct particle_field field[PARTICLES_MAX_FIELDS]; /* all of them */
     size_t record_size;                               /* sum of elem_size: bytes of one packed particle */
     size_t refresh_size;                              /* the same over the refreshed fields */
+    size_t built_size;                                /* and over the fields a ghost's build sends */
 };
 
 /* Set up empty storage; hydro_size and surften_size are the bytes of the method's and
@@ -92,8 +97,8 @@ void particles_pack(const struct particles *P, size_t i, char *buf);
 /* Unpack a record into slot i. */
 void particles_unpack(struct particles *P, size_t i, const char *buf);
 
-/* The same for the fields `which` names (PARTICLES_REFRESHED: refresh_size bytes a record, the
- * fields in registration order). */
+/* The same for the fields `which` names (PARTICLES_REFRESHED: refresh_size bytes a record,
+ * PARTICLES_BUILT: built_size; the fields in registration order). */
 void particles_copy_fields(struct particles *P, size_t to, size_t from, enum particle_fields which);
 void particles_pack_fields(const struct particles *P, size_t i, char *buf, enum particle_fields which);
 void particles_unpack_fields(struct particles *P, size_t i, const char *buf, enum particle_fields which);

@@ -2,7 +2,8 @@
  * box every ghost is an image of a local particle. After the build it finds nothing; a fixed field
  * (velocity) changed in a local particle shows in each of its images, and stays after a refresh of
  * the refreshed fields (which leave it out) while a refreshed field (density) is carried; a refresh of
- * all fields clears it. A changed refreshed field is not the check's concern. */
+ * all fields clears it. A changed refreshed field is not the check's concern. The build itself sends the
+ * fixed fields and H only (what the density pass reads of a ghost): the density waits for a refresh. */
 #include <mpi.h>
 #include <stdio.h>
 #include "check.h"
@@ -44,6 +45,10 @@ int main(int argc, char **argv)
     size_t images = 0;
     for (size_t g = P.n_local; g < P.n_local + P.n_ghost; g++) images += P.id[g] == 1;
     check_true("the corner particle has 2^DIM - 1 images", images == (1u << DIM) - 1);
+    int built_only = 1;
+    for (size_t g = P.n_local; g < P.n_local + P.n_ghost; g++)
+        built_only &= P.H[g] == 0.2 && P.mass[g] == 1.0 && P.rho[g] == 0.0; /* fresh slots are zeroed */
+    check_true("the build sends H and the fixed fields, not the density", built_only);
     P.vel[0][0] += 1.0;
     P.rho[0] = 2.0;
     check_small("changed velocity: one per image of the particle, less the images",

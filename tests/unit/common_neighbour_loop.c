@@ -11,7 +11,8 @@
  * replays (pair by pair and batched) must give the testing loop's visits and sums to the bit,
  * also on a clump whose cells hold more than the 64 candidates a row of bits takes at once;
  * the bit stream itself is checked against the outcomes put into it, and the recording's
- * vectorised candidate test against the scalar one on candidates at the support radius. */
+ * vectorised candidate test against the scalar one on candidates at the support radius. The
+ * recording's per-particle work (the decomposition's weights) must be the pairs each local heads. */
 #include <math.h>
 #include <mpi.h>
 #include <stdio.h>
@@ -181,8 +182,11 @@ static void check_replay(const char *what, const struct cell_grid *G, const stru
     struct pair_bits *bits = calloc((size_t)units, sizeof *bits);
     struct neighbour_coords C = {{NULL, NULL, NULL, NULL}, 0};
     neighbour_coords_fill(&C, P, nslots);
-    const struct neighbour_loop L = {G, P, &V, NULL, NULL, NULL, NULL, NULL, NULL}, LR = {G, P, &VR, bits, &C, NULL, NULL, NULL, NULL},
-                                LP = {G, P, &VP, bits, NULL, NULL, NULL, NULL}, LB = {G, P, &VB, bits, NULL, NULL, NULL, NULL};
+    double *work = calloc(P->n_local + 1, sizeof *work); /* the recording's count of the pairs each local heads */
+    const struct neighbour_loop L = {G, P, &V, NULL, NULL, NULL, NULL, NULL, NULL},
+                                LR = {G, P, &VR, bits, &C, NULL, NULL, NULL, work},
+                                LP = {G, P, &VP, bits, NULL, NULL, NULL, NULL, NULL},
+                                LB = {G, P, &VB, bits, NULL, NULL, NULL, NULL, NULL};
     NEIGHBOUR_LOOP(&L, record_pair, 0);
     NEIGHBOUR_LOOP_MODE(&LR, record_pair, NULL, 0, NEIGHBOUR_RECORD);
     NEIGHBOUR_LOOP_MODE(&LP, record_pair, NULL, 0, NEIGHBOUR_REPLAY);
@@ -192,6 +196,15 @@ static void check_replay(const char *what, const struct cell_grid *G, const stru
     char name[160];
     snprintf(name, sizeof name, "%s: %zu pairs; recording, visits or sums that differ from testing", what, pairs);
     check_small(name, visits_differ(&V, &VR, nslots), 0);
+    size_t heads_wrong = 0;
+    for (size_t i = 0; i < P->n_local; i++) {
+        int headed = 0;
+        for (size_t b = 0; b < (size_t)N; b++) headed += V.count[(size_t)P->id[i] * N + b];
+        heads_wrong += work[i] != (double)headed;
+    }
+    snprintf(name, sizeof name, "%s: locals whose recorded work is not the pairs they head", what);
+    check_small(name, (double)heads_wrong, 0.0);
+    free(work);
     snprintf(name, sizeof name, "%s: replay pair by pair, visits or sums that differ", what);
     check_small(name, visits_differ(&V, &VP, nslots), 0);
     snprintf(name, sizeof name, "%s: replay in batches, visits or sums that differ", what);
