@@ -323,14 +323,14 @@ static inline __attribute__((always_inline)) void pair_interact_batch(void *ctx,
     fluid.n = 0;
     for (int k = 0; k < b->n; k++)
         if (!walls_pair_has_wall(P, b->i[k], b->j[k])) {
-            const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
+            const double dx[3] = {b->dx[0][k], b->dx[1][k], pair_batch_dz(b, k)};
             pair_batch_add(&fluid, b->i[k], b->j[k], dx, b->r2[k]);
         }
     if (fluid.n > 0) batch_fluxes(S, &fluid);
     for (int k = 0, m = 0; k < b->n; k++) {
         const size_t i = b->i[k], j = b->j[k];
         if (walls_pair_has_wall(P, i, j)) {
-            const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
+            const double dx[3] = {b->dx[0][k], b->dx[1][k], pair_batch_dz(b, k)};
             struct pair_geom g;
             pair_geom_make_inv(dx, b->r2[k], S->H_inv[i], S->H_inv[j], &g);
             wall_force_pair(S, i, j, &g, both);

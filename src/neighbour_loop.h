@@ -289,6 +289,24 @@ static inline __attribute__((always_inline)) int pair_passes(const struct neighb
 }
 #endif
 
+/* x_i - x_j into dx for a particle i at (xi, yi, zi) and slot j of P, and its square: in 2D the z
+ * component is 0 (every z is, the IC's check) and not read, and r2 = dx^2 + dy^2 (the + 0 of
+ * its third term changes no bit). */
+static inline __attribute__((always_inline)) double pair_separation(const struct particles *P, double xi, double yi,
+                                                                    double zi, size_t j, double dx[3])
+{
+    dx[0] = xi - P->pos[j][0];
+    dx[1] = yi - P->pos[j][1];
+#if DIM == 3
+    dx[2] = zi - P->pos[j][2];
+    return dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+#else
+    (void)zi;
+    dx[2] = 0.0;
+    return dx[0] * dx[0] + dx[1] * dx[1];
+#endif
+}
+
 /* Hand pair (i, j) on: to the pair function, or into batch b (passed on when it is full). */
 static inline __attribute__((always_inline)) void visit_pair(const struct neighbour_loop *L, neighbour_pair_fn pair,
                                                              neighbour_batch_fn batch, int kind, struct pair_batch *b,
@@ -343,8 +361,8 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
         const double Hi = P->H[i];
         if (mode == NEIGHBOUR_TEST) { /* test each candidate: |x_i - x_j| < max(H_i, H_j) */
             for (size_t j = j0; j < b1; j++) {
-                const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
-                const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                double dx[3];
+                const double r2 = pair_separation(P, xi, yi, zi, j, dx);
                 const double Hm = Hi > P->H[j] ? Hi : P->H[j];
                 if (r2 < Hm * Hm) visit_pair(L, pair, batch, kind, b, i, j, dx, r2, both);
             }
@@ -367,8 +385,9 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
 #ifdef INDIVIDUAL_TIMESTEPS
                 if (!pair_passes(L, i, j)) continue;
 #endif
-                const double dx[3] = {xi - P->pos[j][0], yi - P->pos[j][1], zi - P->pos[j][2]};
-                const double r2 = mode == NEIGHBOUR_RECORD ? r2s[j - c0] : dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+                double dx[3];
+                const double r2_own = pair_separation(P, xi, yi, zi, j, dx);
+                const double r2 = mode == NEIGHBOUR_RECORD ? r2s[j - c0] : r2_own;
                 visit_pair(L, pair, batch, kind, b, i, j, dx, r2, both);
             }
         }

@@ -45,7 +45,8 @@ struct pair_batch {
     int flag[PAIR_BATCH_MAX];       /* the method's per-pair state (e.g. no face, redo in scalar) */
 };
 
-/* Append pair (i, j) with separation dx and r2 = |dx|^2 (the caller keeps n < PAIR_BATCH_MAX). */
+/* Append pair (i, j) with separation dx and r2 = |dx|^2 (the caller keeps n < PAIR_BATCH_MAX). In 2D
+ * dx[2] (0) is not kept: b->dx[2] is read only in 3D (pair_batch_dz). */
 static inline void pair_batch_add(struct pair_batch *b, size_t i, size_t j, const double dx[3], double r2)
 {
     const int n = b->n;
@@ -53,7 +54,9 @@ static inline void pair_batch_add(struct pair_batch *b, size_t i, size_t j, cons
     b->j[n] = j;
     b->dx[0][n] = dx[0];
     b->dx[1][n] = dx[1];
+#if DIM == 3
     b->dx[2][n] = dx[2];
+#endif
     b->r2[n] = r2;
     b->n = n + 1;
 }
@@ -66,7 +69,7 @@ static inline void pair_batch_pad(struct pair_batch *b)
     for (int k = b->n; k < b->n_lanes; k++) {
         b->i[k] = b->i[last];
         b->j[k] = b->j[last];
-        for (int d = 0; d < 3; d++) b->dx[d][k] = b->dx[d][last];
+        for (int d = 0; d < DIM; d++) b->dx[d][k] = b->dx[d][last];
         b->r2[k] = b->r2[last];
     }
 }
@@ -119,12 +122,23 @@ static inline __attribute__((always_inline)) void pair_batch_gather_rows(const v
     }
 }
 
+/* The z component of pair k's separation: 0 in 2D, where the batch keeps none. */
+static inline double pair_batch_dz(const struct pair_batch *b, int k)
+{
+#if DIM == 3
+    return b->dx[2][k];
+#else
+    (void)b, (void)k;
+    return 0.0;
+#endif
+}
+
 /* Pair k of the batch as a pair_geom, for the per-pair functions. */
 static inline void pair_batch_get(const struct pair_batch *b, int k, struct pair_geom *g)
 {
     g->dx[0] = b->dx[0][k];
     g->dx[1] = b->dx[1][k];
-    g->dx[2] = b->dx[2][k];
+    g->dx[2] = pair_batch_dz(b, k);
     g->r = b->r[k];
     g->r_inv = b->r_inv[k];
     g->Wi = b->Wi[k];

@@ -159,7 +159,7 @@ static inline void hydro_density_batch(struct particles *P, const struct run_par
     (void)rp;
     struct hydro_part *hp = P->hydro;
     for (int k = 0; k < b->n; k++) {
-        const mfm_v4 dx = {b->dx[0][k], b->dx[1][k], b->dx[2][k], 0.0};
+        const mfm_v4 dx = {b->dx[0][k], b->dx[1][k], pair_batch_dz(b, k), 0.0};
         mfm_sym_add_outer_vec(hp[b->i[k]].B, dx, b->Wi[k]);
         if (both) mfm_sym_add_outer_vec(hp[b->j[k]].B, dx, b->Wj[k]);
     }

@@ -250,7 +250,7 @@ MFM_BATCH_CLONES void mfm_gradient_batch(struct particles *P, const struct run_p
         }
         const mfm_v4 Qo = mfm_state(P, j);
         const mfm_v4 q = Qo - Qa; /* (p_j - p_i, u_j - u_i): one difference serves both sides */
-        const mfm_v4 d = {-b->dx[0][k], -b->dx[1][k], DIM == 3 ? -b->dx[2][k] : 0.0, 0.0};
+        const mfm_v4 d = {-b->dx[0][k], -b->dx[1][k], -pair_batch_dz(b, k), 0.0};
         mfm_gsums_add(&a, q, d, b->Wi[k], 1, Qo, ti[k]);
         if (both) {
             struct mfm_gsums o;

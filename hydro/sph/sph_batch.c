@@ -78,7 +78,7 @@ SPH_BATCH_CLONES void sph_force_batch(const struct particles *P, const struct ru
             struct sph_side sa, so;
             sph_side_gathered(Ta, l, &sa);
             sph_side_gathered(To, l, &so);
-            const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
+            const double dx[3] = {b->dx[0][k], b->dx[1][k], pair_batch_dz(b, k)};
             struct sph_pair_terms t;
             sph_pair_terms(rp, &sa, &so, dx, b->r[k], b->r_inv[k], b->dWi[k], b->dWj[k], &t);
             ai[k] = t.ai;

@@ -65,7 +65,7 @@ static inline __attribute__((always_inline)) void record_pair(void *ctx, int kin
 static inline __attribute__((always_inline)) void record_batch(void *ctx, int kind, struct pair_batch *b, int both)
 {
     for (int k = 0; k < b->n; k++) {
-        const double dx[3] = {b->dx[0][k], b->dx[1][k], b->dx[2][k]};
+        const double dx[3] = {b->dx[0][k], b->dx[1][k], pair_batch_dz(b, k)};
         record_pair(ctx, kind, b->i[k], b->j[k], dx, b->r2[k], both);
     }
     b->n = 0;
