@@ -338,6 +338,7 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
                                                              size_t a1, size_t b0, size_t b1, int both, int same,
                                                              int skip)
 {
+    if (a0 >= a1 || b0 >= b1) return; /* most of a cell's ranges of ghosts are empty: no pass over its locals */
     const struct particles *P = L->P;
     if (mode == NEIGHBOUR_RECORD) pair_bits_reserve(bits, (a1 - a0) * (b1 - b0)); /* all candidates */
     uint64_t *const w = mode == NEIGHBOUR_TEST ? NULL : bits->w;
