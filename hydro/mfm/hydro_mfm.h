@@ -548,11 +548,20 @@ static inline __attribute__((always_inline)) void hydro_force_apply(struct parti
         }
     }
     double *const ai = pair_acc(P, i, j);
+#if DIM == 2
+    /* x and y of an acceleration as one vector: the same addition a lane, half the instructions */
+    mfm_v2_store(ai, mfm_v2_load(ai) + (mfm_v2){ai_F[0], ai_F[1]});
+    if (both) {
+        double *const aj = pair_acc(P, j, i);
+        mfm_v2_store(aj, mfm_v2_load(aj) - (mfm_v2){aj_F[0], aj_F[1]});
+    }
+#else
     for (int c = 0; c < DIM; c++) ai[c] += ai_F[c];
     if (both) {
         double *const aj = pair_acc(P, j, i);
         for (int c = 0; c < DIM; c++) aj[c] -= aj_F[c];
     }
+#endif
 }
 
 static inline void hydro_end_force(struct particles *P, const struct run_params *rp, size_t i)

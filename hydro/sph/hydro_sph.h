@@ -33,6 +33,8 @@
 #ifndef MFMSPH_HYDRO_SPH_H
 #define MFMSPH_HYDRO_SPH_H
 
+#include <string.h>
+
 #include "common.h"
 #include "eos.h"
 #include "kernel.h"
@@ -243,6 +245,18 @@ static inline __attribute__((always_inline)) void sph_pair_terms(const struct ru
     t->div_j = Vi * udotr * gbar;
 }
 
+/* Two doubles as one value (GCC vector extensions), for the 2D sums of sph_pair_add: loaded and
+ * stored through memcpy (any alignment), each operation the scalar one lane by lane. */
+typedef double sph_v2 __attribute__((vector_size(2 * sizeof(double))));
+
+static inline __attribute__((always_inline)) void sph_v2_add_to(double *p, sph_v2 v)
+{
+    sph_v2 a;
+    memcpy(&a, p, sizeof a);
+    a += v;
+    memcpy(p, &a, sizeof a);
+}
+
 /* Add pair (i, j)'s terms t to i's sums, and to j's when both. */
 static inline __attribute__((always_inline)) void sph_pair_add(struct particles *P, const struct run_params *rp,
                                                                size_t i, size_t j, const struct pair_geom *g,
@@ -259,11 +273,21 @@ static inline __attribute__((always_inline)) void sph_pair_add(struct particles 
     (void)rp;
 #endif
     double *const ai = pair_acc(P, i, j);
+#if DIM == 2
+    /* x and y of an acceleration as one vector: the same multiply and add a lane, half the instructions */
+    const sph_v2 d = {g->dx[0], g->dx[1]};
+    sph_v2_add_to(ai, t->ai * d);
+#else
     for (int k = 0; k < DIM; k++) ai[k] += t->ai * g->dx[k];
+#endif
     hp[i].div_v -= t->div_i;
     if (both) {
         double *const aj = pair_acc(P, j, i);
+#if DIM == 2
+        sph_v2_add_to(aj, -(t->aj * d));
+#else
         for (int k = 0; k < DIM; k++) aj[k] -= t->aj * g->dx[k];
+#endif
         hp[j].div_v -= t->div_j;
     }
 }
