@@ -4,6 +4,7 @@
  * the modules' per-particle hooks around each loop, and the check that every value is finite.
  * The one place where the pair functions meet the neighbour loop (src/neighbour_loop.h). */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -366,6 +367,7 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
         sim_reserve_pair_bits(S);
         sim_fill_coords(S);
     }
+    if (kind == LOOP_GRADIENT) hydro_gradient_prepare(&S->P, &S->rp);
     if (kind == LOOP_FORCE) hydro_force_prepare(&S->P, &S->rp);
     struct neighbour_loop L = {&S->G, &S->P, S, S->bits, S->coords, NULL, NULL, NULL, NULL};
     if (kind == LOOP_DENSITY) L.work = sim_start_work(S);
@@ -590,6 +592,29 @@ static int nonfinite_quantity(const struct particles *P, size_t i)
     return N_STEP_QUANTITY;
 }
 
+/* 1 where x is infinite or NaN (every exponent bit set), else 0, without a branch. */
+static inline uint64_t nonfinite_bit(double x)
+{
+    uint64_t u;
+    memcpy(&u, &x, sizeof u);
+    return ((u >> 52) & 0x7ff) == 0x7ff;
+}
+
+/* Whether every quantity nonfinite_quantity looks at is fine for all local particles: one pass
+ * without branches (the common case), before the particle-by-particle search for the first. */
+static int all_quantities_finite(const struct particles *P)
+{
+    uint64_t bad = 0;
+    for (size_t i = 0; i < P->n_local; i++) {
+        uint64_t b = nonfinite_bit(P->H[i]) | nonfinite_bit(P->rho[i]) | nonfinite_bit(P->pressure[i]) |
+                     (uint64_t)!(P->rho[i] > 0.0);
+        for (int k = 0; k < 3; k++)
+            b |= nonfinite_bit(P->pos[i][k]) | nonfinite_bit(P->acc[i][k]) | nonfinite_bit(P->vel[i][k]);
+        bad |= b;
+    }
+    return bad == 0;
+}
+
 /* Any non-finite value among the particles stops the run, naming step, particle and
  * quantity. The particle named is one whose failure comes earliest in the step's chain
  * (an infinite pressure, not the NaN accelerations it gives its neighbours), on any rank. */
@@ -598,7 +623,7 @@ static int check_finite(struct sim *S)
     const struct particles *P = &S->P;
     int first = N_STEP_QUANTITY;
     size_t i = 0;
-    for (size_t j = 0; j < P->n_local && first > 0; j++) {
+    for (size_t j = all_quantities_finite(P) ? P->n_local : 0; j < P->n_local && first > 0; j++) {
         const int q = nonfinite_quantity(P, j);
         if (q < first) first = q, i = j;
     }
