@@ -17,6 +17,8 @@
  *   hydro_init_gradient / hydro_gradient_pair / hydro_end_gradient   (empty without the loop)
  *   HYDRO_GRADIENT_BATCHED                 1 if the gradient loop hands the method batches of
  *                                          pairs (hydro_gradient_batch), 0 for hydro_gradient_pair
+ *   hydro_gradient_prepare(P, rp)          before each gradient loop, once (serial context):
+ *                                          what the method's gradient batches read, from all slots
  *   hydro_gradient_batch(P, rp, b, both)   the gradient sums of every pair of batch b, added
  *                                          as hydro_gradient_pair adds them, in b's order
  *   hydro_init_force(P, rp, i)             zero the force sums

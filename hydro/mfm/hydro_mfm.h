@@ -255,6 +255,15 @@ static inline __attribute__((always_inline)) void hydro_gradient_pair(struct par
  * (mfm_batch.c). */
 void mfm_gradient_batch(struct particles *P, const struct run_params *rp, const struct pair_batch *b, int both);
 
+/* (p, u) of every slot packed for mfm_gradient_batch, before each gradient loop (mfm_batch.c). */
+void mfm_gradient_prepare(const struct particles *P);
+
+static inline void hydro_gradient_prepare(const struct particles *P, const struct run_params *rp)
+{
+    (void)rp;
+    mfm_gradient_prepare(P);
+}
+
 static inline void hydro_gradient_batch(struct particles *P, const struct run_params *rp, const struct pair_batch *b,
                                         int both)
 {

@@ -16,7 +16,10 @@
  * run time: without FMA contraction (ISO C mode) every version gives the same bits. */
 #include <float.h>
 #include <math.h>
+#include <mpi.h>
 #include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include "hydro/hydro.h"
 #include "hydro/mfm/mfm_vec.h"
 
@@ -184,15 +187,34 @@ static inline __attribute__((always_inline)) void mfm_gsums_store(const struct m
     mfm_v4_store(R + DIM + 1, s->hi);
 }
 
-/* (p, u) of particle k as one vector (0 past u). */
-static inline __attribute__((always_inline)) mfm_v4 mfm_state(const struct particles *P, size_t k)
+/* (p, u) of every slot (0 past u), four doubles each, packed before each gradient loop
+ * (mfm_gradient_prepare): process-wide, as the loop that reads them is. One vector load a side
+ * in the batch, where the scattered pressure and velocity took a dozen instructions. */
+static double (*mfm_states)[4];
+static size_t mfm_states_cap;
+
+void mfm_gradient_prepare(const struct particles *P)
 {
-#if DIM == 3
-    return (mfm_v4){P->pressure[k], P->vel_pred[k][0], P->vel_pred[k][1], P->vel_pred[k][2]};
-#else
-    return (mfm_v4){P->pressure[k], P->vel_pred[k][0], P->vel_pred[k][1], 0.0};
-#endif
+    const size_t n = P->n_local + P->n_ghost;
+    if (n > mfm_states_cap) { /* with headroom, as the ghosts vary from step to step */
+        const size_t cap = n + n / 4 + 16;
+        free(mfm_states);
+        mfm_states = malloc(cap * sizeof *mfm_states);
+        if (!mfm_states) {
+            fprintf(stderr, "error: out of memory for the MFM gradients' states of %zu particles\n", cap);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+        mfm_states_cap = cap;
+    }
+PARALLEL_FOR
+    for (size_t k = 0; k < n; k++) {
+        mfm_states[k][0] = P->pressure[k];
+        for (int d = 0; d < 3; d++) mfm_states[k][1 + d] = d < DIM ? P->vel_pred[k][d] : 0.0;
+    }
 }
+
+/* (p, u) of slot k as one vector (0 past u), as mfm_gradient_prepare packed it. */
+static inline __attribute__((always_inline)) mfm_v4 mfm_state(size_t k) { return mfm_v4_load(mfm_states[k]); }
 
 /* Add one pair's terms to s: q = (dp, dv) (the other's state minus this one's), d = x_j - x_i, W this
  * side's kernel value, first = 1 on i's side (pressure term W (dp d)) and 0 on j's ((W dp) d); Q the
@@ -239,16 +261,16 @@ MFM_BATCH_CLONES void mfm_gradient_batch(struct particles *P, const struct run_p
     size_t cur = b->i[0];
     struct mfm_gsums a;
     mfm_gsums_load(&hp[cur], &a);
-    mfm_v4 Qa = mfm_state(P, cur);
+    mfm_v4 Qa = mfm_state(cur);
     for (int k = 0; k < b->n; k++) {
         const size_t i = b->i[k], j = b->j[k];
         if (i != cur) {
             mfm_gsums_store(&a, &hp[cur]);
             cur = i;
             mfm_gsums_load(&hp[cur], &a);
-            Qa = mfm_state(P, cur);
+            Qa = mfm_state(cur);
         }
-        const mfm_v4 Qo = mfm_state(P, j);
+        const mfm_v4 Qo = mfm_state(j);
         const mfm_v4 q = Qo - Qa; /* (p_j - p_i, u_j - u_i): one difference serves both sides */
         const mfm_v4 d = {-b->dx[0][k], -b->dx[1][k], -pair_batch_dz(b, k), 0.0};
         mfm_gsums_add(&a, q, d, b->Wi[k], 1, Qo, ti[k]);

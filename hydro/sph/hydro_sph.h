@@ -126,6 +126,12 @@ static inline void hydro_gradient_pair(struct particles *P, const struct run_par
     (void)P, (void)rp, (void)i, (void)j, (void)g, (void)both;
 }
 
+/* Nothing to prepare: SPH has no gradient sums of its own. */
+static inline void hydro_gradient_prepare(const struct particles *P, const struct run_params *rp)
+{
+    (void)P, (void)rp;
+}
+
 /* No gradient sums of SPH's own (HYDRO_GRADIENT_BATCHED 0: never called). */
 static inline void hydro_gradient_batch(struct particles *P, const struct run_params *rp, const struct pair_batch *b,
                                         int both)

@@ -119,6 +119,7 @@ static void hand_gradient(struct particles *P, const struct run_params *rp, stru
                           int both)
 {
     pair_batch_geom(b, H_inv, batch_H_inv_all);
+    hydro_gradient_prepare(P, rp); /* the states the batch reads (the engine: once before each gradient loop) */
     hydro_gradient_batch(P, rp, b, both);
 }
 
