@@ -13,6 +13,7 @@
 #include "gravity.h"
 #include "hydro/hydro.h"
 #include "kernel.h"
+#include "mpiutil.h"
 #include "neighbour_loop.h"
 #include "pair.h"
 #include "pair_batch.h"
@@ -27,15 +28,7 @@
 static void sim_fill_H_inv(struct sim *S)
 {
     const size_t n = S->P.n_local + S->P.n_ghost;
-    if (S->H_inv_cap < n) {
-        S->H_inv_cap = n + n / 4 + 16;
-        free(S->H_inv);
-        S->H_inv = malloc(S->H_inv_cap * sizeof *S->H_inv);
-        if (!S->H_inv) {
-            fprintf(stderr, "error: out of memory for 1/H of %zu particle slots\n", n);
-            MPI_Abort(MPI_COMM_WORLD, 1);
-        }
-    }
+    S->H_inv = mpi_scratch_grow(S->H_inv, &S->H_inv_cap, (n + 1) * sizeof *S->H_inv, "1/H of the particle slots");
     const double first = n > 0 ? 1.0 / S->P.H[0] : 0.0;
     int differ = 0;
 #ifdef OPENMP
@@ -68,15 +61,7 @@ static double *sim_start_work(struct sim *S)
 {
     if (S->nranks == 1) return NULL;
     const size_t n = S->P.n_local;
-    if (S->work_cap < n + 1) {
-        S->work_cap = n + n / 4 + 16;
-        free(S->work);
-        S->work = malloc(S->work_cap * sizeof *S->work);
-        if (!S->work) {
-            fprintf(stderr, "error: out of memory for the work of %zu particles\n", n);
-            MPI_Abort(MPI_COMM_WORLD, 1);
-        }
-    }
+    S->work = mpi_scratch_grow(S->work, &S->work_cap, (n + 1) * sizeof *S->work, "the particles' work");
     for (size_t i = 0; i < n; i++) S->work[i] = SIM_PARTICLE_WORK;
     return S->work;
 }
@@ -376,7 +361,7 @@ static inline __attribute__((always_inline)) void sim_neighbour_loop(struct sim 
     if (kind == LOOP_FORCE && S->tb_cross) L.cross = S->P.bin;
     if (L.live) { /* which cells have a live particle, so that the replay skips the pairs of those without */
         const size_t ncell = (size_t)S->G.n[0] * S->G.n[1] * S->G.n[2];
-        S->cell_live = timebins_grow(S->cell_live, &S->cell_live_cap, ncell, "the cells' live flags");
+        S->cell_live = mpi_scratch_grow(S->cell_live, &S->cell_live_cap, ncell, "the cells' live flags");
         neighbour_cells_live(&S->G, L.live, S->cell_live);
         L.cell_live = S->cell_live;
     }
@@ -487,7 +472,7 @@ PARALLEL_FOR
 /* Room for the accelerations of the n local particles in S->acc_keep. */
 static void reserve_acc_keep(struct sim *S, size_t n)
 {
-    S->acc_keep = timebins_grow(S->acc_keep, &S->acc_keep_cap, n * sizeof *S->acc_keep, "the kept accelerations");
+    S->acc_keep = mpi_scratch_grow(S->acc_keep, &S->acc_keep_cap, n * sizeof *S->acc_keep, "the kept accelerations");
 }
 #endif
 

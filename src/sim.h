@@ -60,7 +60,7 @@ struct sim {
     struct io_units units;      /* the IC's unit system, stated in every snapshot */
     struct run_failure failure; /* why the run stopped early (kind FAILURE_NONE while it has not) */
     double *H_inv;              /* 1/H of each local and ghost slot, refreshed by every density pass [1/length] */
-    size_t H_inv_cap;           /* slots of H_inv */
+    size_t H_inv_cap;           /* bytes of H_inv */
     double H_inv_all;           /* the one 1/H of every slot where all have the same (fixed smoothing lengths), else 0 */
     struct pair_bits *bits;     /* the density pass's candidate outcomes, one per loop unit (src/forces.c) */
     int nbits;                  /* entries of bits */
@@ -69,7 +69,7 @@ struct sim {
     double *work;               /* with several ranks, each local particle's work in the last density pass, in
                                    pairs: its own (SIM_PARTICLE_WORK) and the pairs it heads (src/forces.c),
                                    the weights of the next decomposition (src/step.c) */
-    size_t work_cap;            /* entries of work */
+    size_t work_cap;            /* bytes of work */
     int work_valid;             /* 1 from a density pass to the next migration (work's slots are the locals') */
 #ifdef INDIVIDUAL_TIMESTEPS
     int tb_partial;             /* 1 while a force computation serves only the active particles (src/timebins.c) */
@@ -146,9 +146,6 @@ int sim_cycle(struct sim *S, double t_stop, double *length);
 /* src/timebins.c: note that the particle with this ID may take at most bin `bin` when the cycle runs
  * again (not thread-safe: callers in a parallel region hold a lock). */
 void timebins_add_cap(struct sim *S, uint64_t id, int bin);
-/* src/timebins.c: buf (cap bytes) grown to at least `bytes`, its contents not kept; exits on failure
- * naming `what`. */
-void *timebins_grow(void *buf, size_t *cap, size_t bytes, const char *what);
 /* src/timebins.c: free the cycle's buffers. */
 void sim_timebins_free(struct sim *S);
 #endif

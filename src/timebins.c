@@ -27,24 +27,12 @@
 
 #include "common.h"
 #include "hydro/hydro.h"
+#include "mpiutil.h"
 #include "sim.h"
 #include "timebins.h"
 #include "timeline.h"
 
 #ifdef INDIVIDUAL_TIMESTEPS
-
-void *timebins_grow(void *buf, size_t *cap, size_t bytes, const char *what)
-{
-    if (*cap >= bytes) return buf;
-    free(buf);
-    *cap = bytes + bytes / 4 + 64;
-    buf = malloc(*cap);
-    if (!buf) {
-        fprintf(stderr, "error: out of memory for %s (%zu bytes)\n", what, *cap);
-        MPI_Abort(MPI_COMM_WORLD, 1);
-    }
-    return buf;
-}
 
 void timebins_add_cap(struct sim *S, uint64_t id, int bin)
 {
@@ -103,7 +91,7 @@ void sim_timebins_free(struct sim *S)
 static void save_particles(struct sim *S, size_t *nsaved)
 {
     struct particles *P = &S->P;
-    S->tb_save = timebins_grow(S->tb_save, &S->tb_save_cap, P->n_local * P->record_size + 1, "the cycle's saved particles");
+    S->tb_save = mpi_scratch_grow(S->tb_save, &S->tb_save_cap, P->n_local * P->record_size + 1, "the cycle's saved particles");
     for (size_t i = 0; i < P->n_local; i++) particles_pack(P, i, S->tb_save + i * P->record_size);
     *nsaved = P->n_local;
 }
@@ -115,6 +103,7 @@ static void restore_particles(struct sim *S, size_t nsaved)
     for (size_t i = 0; i < nsaved; i++) particles_unpack(P, i, S->tb_save + i * P->record_size);
     P->n_local = nsaved;
     P->n_ghost = 0;
+    S->work_valid = 0; /* the last density pass's work is that of the slots the roll-back replaced */
 }
 
 /* Particle i's step in its bin [time]. */
@@ -224,7 +213,7 @@ int sim_cycle(struct sim *S, double t_stop, double *length)
         const long step0 = S->step;
         const size_t n = P->n_local;
         double t_in = MPI_Wtime();
-        dt = timebins_grow(dt, &dt_cap, (n + 1) * sizeof *dt, "the particles' steps");
+        dt = mpi_scratch_grow(dt, &dt_cap, (n + 1) * sizeof *dt, "the particles' steps");
         double dt_loc = S->rp.MaxSizeTimestep, dt_phys;
         for (size_t i = 0; i < n; i++) dt_loc = dmin(dt_loc, dt[i] = sim_particle_step(S, i));
         MPI_Allreduce(&dt_loc, &dt_phys, 1, MPI_DOUBLE, MPI_MIN, S->comm);

@@ -16,12 +16,10 @@
  * run time: without FMA contraction (ISO C mode) every version gives the same bits. */
 #include <float.h>
 #include <math.h>
-#include <mpi.h>
 #include <stddef.h>
-#include <stdio.h>
-#include <stdlib.h>
 #include "hydro/hydro.h"
 #include "hydro/mfm/mfm_vec.h"
+#include "mpiutil.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define MFM_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
@@ -191,21 +189,12 @@ static inline __attribute__((always_inline)) void mfm_gsums_store(const struct m
  * (mfm_gradient_prepare): process-wide, as the loop that reads them is. One vector load a side
  * in the batch, where the scattered pressure and velocity took a dozen instructions. */
 static double (*mfm_states)[4];
-static size_t mfm_states_cap;
+static size_t mfm_states_cap; /* bytes */
 
 void mfm_gradient_prepare(const struct particles *P)
 {
     const size_t n = P->n_local + P->n_ghost;
-    if (n > mfm_states_cap) { /* with headroom, as the ghosts vary from step to step */
-        const size_t cap = n + n / 4 + 16;
-        free(mfm_states);
-        mfm_states = malloc(cap * sizeof *mfm_states);
-        if (!mfm_states) {
-            fprintf(stderr, "error: out of memory for the MFM gradients' states of %zu particles\n", cap);
-            MPI_Abort(MPI_COMM_WORLD, 1);
-        }
-        mfm_states_cap = cap;
-    }
+    mfm_states = mpi_scratch_grow(mfm_states, &mfm_states_cap, (n + 1) * sizeof *mfm_states, "the MFM gradients' states");
 PARALLEL_FOR
     for (size_t k = 0; k < n; k++) {
         mfm_states[k][0] = P->pressure[k];

@@ -10,10 +10,8 @@
  * baseline x86-64 and picked at run time: without FMA contraction (ISO C mode) every version gives
  * the same bits. */
 #include <stddef.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <mpi.h>
 #include "hydro/hydro.h"
+#include "mpiutil.h"
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define SPH_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
@@ -24,21 +22,12 @@
 /* The sides of every slot (local and ghost), packed before each force loop (sph_force_prepare):
  * process-wide, as the loop that reads them is. */
 static struct sph_side *sph_sides;
-static size_t sph_sides_cap;
+static size_t sph_sides_cap; /* bytes */
 
 void sph_force_prepare(const struct particles *P, const struct run_params *rp)
 {
     const size_t n = P->n_local + P->n_ghost;
-    if (n > sph_sides_cap) { /* with headroom, as the ghosts vary from step to step */
-        const size_t cap = n + n / 4 + 16;
-        free(sph_sides);
-        sph_sides = malloc(cap * sizeof *sph_sides);
-        if (!sph_sides) {
-            fprintf(stderr, "error: out of memory for the SPH force's records of %zu particles\n", cap);
-            MPI_Abort(MPI_COMM_WORLD, 1);
-        }
-        sph_sides_cap = cap;
-    }
+    sph_sides = mpi_scratch_grow(sph_sides, &sph_sides_cap, (n + 1) * sizeof *sph_sides, "the SPH force's records");
 PARALLEL_FOR
     for (size_t i = 0; i < n; i++) sph_side_load(P, rp, i, &sph_sides[i]);
 }
