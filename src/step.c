@@ -12,7 +12,7 @@
 
 /* Re-balance the domains when the busiest rank's work is this much over the mean: a new
  * decomposition costs about fifty reductions, a few steps' waiting at 2 % (the KH jet at N = 48 on
- * two ranks re-cuts every ~100 steps); at 1.10 on particle counts its two ranks drifted to 1118
+ * two ranks made 5 cuts in 2376 steps); at 1.10 on particle counts its two ranks drifted to 1118
  * and 1186 particles and stayed there (one cut in 2376 steps). */
 #define REBALANCE_THRESHOLD 1.02
 
