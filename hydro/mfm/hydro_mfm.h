@@ -370,10 +370,13 @@ static inline void mfm_face_area(const struct particles *P, size_t i, size_t j, 
     mfm_side_face_area(&a, &b, g, A);
 }
 
-/* Nothing to prepare: the batched force reads the particles' own records. */
+/* H, p and v of every slot packed for mfm_force_batch, before each force loop (mfm_batch.c). */
+void mfm_force_prepare(const struct particles *P);
+
 static inline void hydro_force_prepare(const struct particles *P, const struct run_params *rp)
 {
-    (void)P, (void)rp;
+    (void)rp;
+    mfm_force_prepare(P);
 }
 
 static inline void hydro_init_force(struct particles *P, const struct run_params *rp, size_t i)
