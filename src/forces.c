@@ -562,21 +562,6 @@ static const char *const STEP_QUANTITY[] = {"position", "smoothing length", "den
                                              "velocity"};
 enum { N_STEP_QUANTITY = sizeof STEP_QUANTITY / sizeof STEP_QUANTITY[0] };
 
-/* Index into STEP_QUANTITY of particle i's first non-finite quantity, or N_STEP_QUANTITY. */
-static int nonfinite_quantity(const struct particles *P, size_t i)
-{
-    for (int k = 0; k < 3; k++)
-        if (!isfinite(P->pos[i][k])) return 0;
-    if (!isfinite(P->H[i])) return 1;
-    if (!isfinite(P->rho[i]) || !(P->rho[i] > 0.0)) return 2;
-    if (!isfinite(P->pressure[i])) return 3;
-    for (int k = 0; k < 3; k++)
-        if (!isfinite(P->acc[i][k])) return 4;
-    for (int k = 0; k < 3; k++)
-        if (!isfinite(P->vel[i][k])) return 5;
-    return N_STEP_QUANTITY;
-}
-
 /* 1 where x is infinite or NaN (every exponent bit set), else 0, without a branch. */
 static inline uint64_t nonfinite_bit(double x)
 {
@@ -585,20 +570,21 @@ static inline uint64_t nonfinite_bit(double x)
     return ((u >> 52) & 0x7ff) == 0x7ff;
 }
 
-/* Whether every quantity nonfinite_quantity looks at is fine for all local particles: one pass
- * without branches (the common case), before the particle-by-particle search for the first. */
-static int all_quantities_finite(const struct particles *P)
+/* Bit q set where particle i's quantity STEP_QUANTITY[q] is not finite (the density: or not
+ * positive), without a branch: OR-ed over all particles it is one vectorised pass for the common
+ * case, and its lowest bit names a particle's first failure. */
+static inline uint64_t nonfinite_quantities(const struct particles *P, size_t i)
 {
-    uint64_t bad = 0;
-    for (size_t i = 0; i < P->n_local; i++) {
-        uint64_t b = nonfinite_bit(P->H[i]) | nonfinite_bit(P->rho[i]) | nonfinite_bit(P->pressure[i]) |
-                     (uint64_t)!(P->rho[i] > 0.0);
-        for (int k = 0; k < 3; k++)
-            b |= nonfinite_bit(P->pos[i][k]) | nonfinite_bit(P->acc[i][k]) | nonfinite_bit(P->vel[i][k]);
-        bad |= b;
+    uint64_t pos = 0, acc = 0, vel = 0;
+    for (int k = 0; k < 3; k++) {
+        pos |= nonfinite_bit(P->pos[i][k]);
+        acc |= nonfinite_bit(P->acc[i][k]);
+        vel |= nonfinite_bit(P->vel[i][k]);
     }
-    return bad == 0;
+    const uint64_t rho = nonfinite_bit(P->rho[i]) | (uint64_t)!(P->rho[i] > 0.0);
+    return pos | nonfinite_bit(P->H[i]) << 1 | rho << 2 | nonfinite_bit(P->pressure[i]) << 3 | acc << 4 | vel << 5;
 }
+_Static_assert(N_STEP_QUANTITY == 6, "nonfinite_quantities has a bit for each quantity");
 
 /* Any non-finite value among the particles stops the run, naming step, particle and
  * quantity. The particle named is one whose failure comes earliest in the step's chain
@@ -608,10 +594,13 @@ static int check_finite(struct sim *S)
     const struct particles *P = &S->P;
     int first = N_STEP_QUANTITY;
     size_t i = 0;
-    for (size_t j = all_quantities_finite(P) ? P->n_local : 0; j < P->n_local && first > 0; j++) {
-        const int q = nonfinite_quantity(P, j);
-        if (q < first) first = q, i = j;
-    }
+    uint64_t any = 0;
+    for (size_t j = 0; j < P->n_local; j++) any |= nonfinite_quantities(P, j);
+    if (any) /* the particle whose failure comes first */
+        for (size_t j = 0; j < P->n_local && first > 0; j++) {
+            const uint64_t bad = nonfinite_quantities(P, j);
+            if (bad && __builtin_ctzll(bad) < first) first = __builtin_ctzll(bad), i = j;
+        }
     int global_first;
     MPI_Allreduce(&first, &global_first, 1, MPI_INT, MPI_MIN, S->comm);
     if (global_first == N_STEP_QUANTITY) return 0;
