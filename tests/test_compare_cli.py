@@ -51,6 +51,9 @@ def test_presets_exist_and_cover_the_paper():
     assert sorted(b300.runs) == [("mfm", 300, 1.5), ("sph", 300, 1.5), ("sph", 300, 2.0), ("sph", 300, 3.0)]
     (b3d,) = preset_blocks("paper_kh3d_N200")
     assert b3d.dims == 3 and {m for m, _, _ in b3d.runs} == {"mfm", "sph"}
+    (bconv,) = preset_blocks("kh2d_N200_2ms")  # the N = 100 / 200 convergence series to the paper's 2 ms
+    assert sorted(bconv.runs) == [("mfm", 100, 1.5), ("mfm", 200, 1.5), ("sph", 100, 1.5), ("sph", 200, 1.5)]
+    assert bconv.tmax == 2e-3 and bconv.dims == 2
 
 
 def test_estimate_matches_the_physics_note(tmp_path):

@@ -49,6 +49,22 @@ def test_verdict_judges_each_claim_by_its_number():
     assert rows[-1][2] == "undecided" and "two N" in rows[-1][3]
 
 
+def test_verdict_compares_both_methods_change_with_N():
+    """MFM and SPH at N = 100 and 200 (h/dx 1.5 only): the interface of MFM changes 1 %, SPH's 10 %:
+    'holds' for the convergence with N; the h/dx half stays undecided, naming what is missing."""
+    runs = [(m["method"], None, m) for m in (
+        jet_metrics("mfm", 100, 1.5, 0.3, 0.04, 1.20, 1e4), jet_metrics("sph", 100, 1.5, 6.0, 0.05, 1.30, 2e4),
+        jet_metrics("mfm", 200, 1.5, 0.2, 0.03, 1.212, 1e4), jet_metrics("sph", 200, 1.5, 5.0, 0.05, 1.43, 2e4))]
+    _, _, rows = kh_jet.verdict(runs)
+    verdicts = {row[0].split(" (")[0]: row for row in rows}
+    row = verdicts["MFM converges faster with N than SPH"]
+    assert row[2] == "holds" and "MFM changes 1.0%, SPH 10.0%" in row[3]
+    assert verdicts["MFM converges with N where SPH depends on h/dx"][2] == "undecided"
+    runs[3][2]["at_times"]["2 ms"]["interface"] = 1.313  # SPH's change 1 % too: a tie
+    _, _, rows = kh_jet.verdict(runs)
+    assert {row[0].split(" (")[0]: row[2] for row in rows}["MFM converges faster with N than SPH"] == "tie"
+
+
 def test_figure_times_are_snapshot_times():
     """A run short of the paper's times: the panels' times are snapshots of the run, so the captions
     (which print these times) say what the panels show."""

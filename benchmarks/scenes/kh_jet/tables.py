@@ -155,8 +155,19 @@ def verdict(runs):
         else:
             rows.append(["SPH's early growth is faster", f"N = {N}", "undecided",
                          "no fitted linear-phase growth rate (too few snapshots with k A <= 0.1)"])
-    # convergence: MFM's change with N against SPH's change with h/dx at the coarser N
+    # convergence: MFM's change with N against SPH's, both at h/dx 1.5 (half of the paper's claim)
     Ns = sorted({N for (meth, N, hdx) in by if meth == "mfm" and hdx == 1.5})
+    both_N = [N for N in Ns if ("sph", N, 1.5) in by]
+    if len(both_N) >= 2:
+        ms = [by[(meth, N, 1.5)] for meth in ("mfm", "sph") for N in (both_N[0], both_N[-1])]
+        when = _latest_common(ms)
+        if when and all(_at(m, when, "interface") for m in ms):
+            change_m = abs(_at(ms[1], when, "interface") / _at(ms[0], when, "interface") - 1)
+            change_s = abs(_at(ms[3], when, "interface") / _at(ms[2], when, "interface") - 1)
+            rows.append(["MFM converges faster with N than SPH (interface length, both at h/dx 1.5)", f"t = {when}",
+                         _judge(True, change_m, change_s),
+                         f"N = {both_N[0]} -> {both_N[-1]}: MFM changes {change_m:.1%}, SPH {change_s:.1%}"])
+    # convergence: MFM's change with N against SPH's change with h/dx at the coarser N
     sph_hdx = sorted({hdx for (meth, N, hdx) in by if meth == "sph" and Ns and N == Ns[0]})
     if len(Ns) >= 2 and len(sph_hdx) >= 2:
         a, b = by[("mfm", Ns[0], 1.5)], by[("mfm", Ns[-1], 1.5)]
