@@ -1,6 +1,10 @@
-"""What a run folder holds of an earlier run, and the refusals that keep it (benchmarks.runner)."""
+"""What a run folder holds of an earlier run, and the refusals that keep it (benchmarks.runner):
+an earlier run is kept unless the tools are told --reuse or --force, and a run folder in use by
+another command (its running.lock names a live process) is not run a second time."""
 
 import os
+import socket
+import time
 
 from analysis.snapshot import read_summary
 
@@ -56,3 +60,64 @@ def refuse_other_run(spec, params):
                        f"({'; '.join(differs[:4]) or 'no parameter file'}); --reuse keeps it and does not run "
                        "this one: run with the parameters it started with to resume it, or pass --force "
                        "(without --reuse) to replace it")
+
+
+LOCK_NAME = "running.lock"
+"""The file a runner holds in a run folder while it runs or analyses that run: "pid host start"."""
+
+
+def _alive(pid):
+    """Whether process pid exists on this host."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _take(path):
+    """Create the lock file for this process; False when it exists."""
+    try:
+        fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+    except FileExistsError:
+        return False
+    with os.fdopen(fd, "w") as f:
+        f.write(f"{os.getpid()} {socket.gethostname()} {time.strftime('%Y-%m-%d %H:%M:%S')}\n")
+    return True
+
+
+def lock_run_folder(run_dir):
+    """Take run_dir's running.lock for this process; return a function that releases it. Raise
+    RuntimeError naming the folder and the holder when another live process holds it (two commands
+    with --reuse on one work folder would otherwise run one run twice, into the same files). A lock
+    whose process is gone on this host is stale and taken over; one of another host is not judged."""
+    os.makedirs(run_dir, exist_ok=True)
+    path = os.path.join(run_dir, LOCK_NAME)
+    for _ in range(2):
+        if _take(path):
+            break
+        held = read_text(path) or ""
+        words = held.split()
+        pid = int(words[0]) if words and words[0].isdigit() else None
+        host = words[1] if len(words) > 1 else "?"
+        since = " ".join(words[2:]) or "?"
+        if pid is not None and pid != os.getpid() and (host != socket.gethostname() or _alive(pid)):
+            where = "" if host == socket.gethostname() else f" on host {host} (if it no longer runs there, remove {path})"
+            raise RuntimeError(f"run folder {run_dir} is in use: process {pid}{where} has held it since {since} "
+                               f"({LOCK_NAME}); wait for that command to finish or stop it")
+        if read_text(path) == held:  # stale (its process is gone): taken over
+            try:
+                os.remove(path)
+            except FileNotFoundError:
+                pass
+    else:
+        raise RuntimeError(f"run folder {run_dir}: could not take {LOCK_NAME}")
+
+    def release():
+        text = read_text(path) or ""
+        if text.split()[:1] == [str(os.getpid())]:
+            os.remove(path)
+
+    return release

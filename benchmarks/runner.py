@@ -29,7 +29,7 @@ from .build import build, config_text
 from .failure import failure_record, read_failure
 from .launch import MPI_ENV, log_tail, mpirun_command, run_watched
 from .params import params_text, same_params
-from .run_folder import read_text as _read, refuse_earlier_run, refuse_other_run, summary_status
+from .run_folder import lock_run_folder, read_text as _read, refuse_earlier_run, refuse_other_run, summary_status
 from .paths import checkout_roots, default_run_dir, portable_json
 from .scenes import scene_module
 from .spec import METHOD_FLAGS, RunSpec
@@ -229,7 +229,20 @@ def run(spec, executable=None, reuse=False, force=True, timeout=None, analyse=Tr
 
     reuse: a finished run of the same parameters is only analysed, an unfinished one with restart
     files resumes; force=False without reuse refuses a run folder holding an earlier run (raises).
-    analyse_failed: analyse what a failed run wrote too (a comparison reports it)."""
+    analyse_failed: analyse what a failed run wrote too (a comparison reports it). A run folder that
+    another live command holds (its running.lock) is not touched: the outcome is "failed", saying so."""
+    try:
+        release = lock_run_folder(spec.run_dir)
+    except RuntimeError as err:
+        return RunOutcome(status="failed", failure={"kind": "error", "message": str(err)}, log_tail=str(err))
+    try:
+        return _run_locked(spec, executable, reuse, force, timeout, analyse, analyse_failed, write_ic)
+    finally:
+        release()
+
+
+def _run_locked(spec, executable, reuse, force, timeout, analyse, analyse_failed, write_ic):
+    """run()'s work, with the run folder's lock held."""
     params = params_text(run_params(spec))
     held = state(spec, params) if reuse else "fresh"
     if held == "fresh" and not (force or reuse):

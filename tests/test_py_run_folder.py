@@ -1,6 +1,7 @@
 """The Python tools refuse a run folder that holds an earlier run unless told --reuse or --force
 (issue 17): `benchmarks run --out DIR` used to delete DIR/output and overwrite DIR/params.txt."""
 
+import socket
 import subprocess
 import sys
 
@@ -80,3 +81,26 @@ def test_reuse_reruns_the_same_run_that_left_no_restart(tmp_path):
     proc = run_tool(*args, "--reuse")
     assert proc.returncode == 0, proc.stderr
     assert (run_dir / "params.done").read_text() == (run_dir / "params.started").read_text()
+
+
+def test_a_run_folder_in_use_is_not_run_twice(tmp_path):
+    """A run folder whose running.lock names a live process (another command running that run, as two
+    `compare --reuse` on one work folder would) is refused, naming the process, with nothing in it
+    touched; a lock whose process is gone is stale: the run goes ahead and leaves no lock behind."""
+    holder = subprocess.Popen(["sleep", "60"])
+    try:
+        lock = tmp_path / "running.lock"
+        lock.write_text(f"{holder.pid} {socket.gethostname()} 2026-12-24 20:00:00\n")
+        proc = run_tool("run", "shear_wave", "--method", "sph", "--N", "8", "--tmax", "0.01", "--out", str(tmp_path),
+                        "--reuse")
+        assert proc.returncode == 1
+        assert "is in use" in proc.stderr and f"process {holder.pid}" in proc.stderr, proc.stderr
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["running.lock"]
+        assert lock.read_text().startswith(str(holder.pid))
+    finally:
+        holder.kill()
+        holder.wait()
+    proc = run_tool("run", "shear_wave", "--method", "sph", "--N", "8", "--tmax", "0.01", "--out", str(tmp_path),
+                    "--reuse")
+    assert proc.returncode == 0, proc.stderr
+    assert not lock.exists() and (tmp_path / "output" / "run_summary.json").exists()
