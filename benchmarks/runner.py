@@ -113,7 +113,11 @@ def state(spec, params=None):
     marker_done, marker_started = _read(os.path.join(folder, "params.done")), _read(os.path.join(folder, "params.started"))
     legacy = marker_done is None and marker_started is None and same_params(_read(os.path.join(folder, "params.txt")), params)
     status = summary_status(spec.output_dir)
-    if status == "ok" and (same_params(marker_done, params) or legacy):
+    # params.done is the runner's record of a run that finished; a run whose engine finished (its
+    # summary says ok) after starting with these parameters, whose runner was stopped before it
+    # wrote that record, finished too (a fresh start would throw hours of it away)
+    ended = marker_done is None and same_params(marker_started, params)
+    if status == "ok" and (same_params(marker_done, params) or legacy or ended):
         return "finished"
     restart = os.path.exists(os.path.join(spec.output_dir, "restartfiles", "restart.0"))
     if restart and status != "ok" and (same_params(marker_started, params) or legacy):
@@ -261,6 +265,10 @@ def _run_locked(spec, executable, reuse, force, timeout, analyse, analyse_failed
         return RunOutcome(status="build failed", failure={"kind": "error", "message": str(err)}, log_tail=str(err))
     if held == "finished":
         print(f"      finished earlier, analysing {spec.output_dir}", flush=True)
+        done_marker = os.path.join(spec.run_dir, "params.done")
+        if not os.path.exists(done_marker):
+            with open(done_marker, "w") as f:
+                f.write(params)
         outcome = RunOutcome(status="ok", exit=0, reused=True, summary=read_summary(spec.output_dir),
                              command=mpirun_command(executable, os.path.join(spec.run_dir, "params.txt"), spec.nranks),
                              log=os.path.join(spec.run_dir, "run.log"))

@@ -77,9 +77,27 @@ def test_reuse_reruns_the_same_run_that_left_no_restart(tmp_path):
     run_dir = tmp_path / "run"
     args = ("run", "shear_wave", "--method", "sph", "--N", "8", "--tmax", "0.01", "--out", str(run_dir))
     assert run_tool(*args).returncode == 0
-    (run_dir / "params.done").unlink()  # as if it had failed: no params.done, no restart files
+    (run_dir / "params.done").unlink()  # as if it had failed early: no params.done, summary or restart files
+    (run_dir / "output" / "run_summary.json").unlink()
     proc = run_tool(*args, "--reuse")
     assert proc.returncode == 0, proc.stderr
+    assert "finished earlier" not in proc.stdout
+    assert (run_dir / "params.done").read_text() == (run_dir / "params.started").read_text()
+
+
+def test_reuse_keeps_a_run_whose_runner_stopped_after_the_engine_finished(tmp_path):
+    """The engine finished (its summary says ok) but the command that ran it was stopped before it
+    recorded params.done: --reuse takes the run as finished and analyses it, its snapshots untouched,
+    instead of starting it again from t = 0."""
+    run_dir = tmp_path / "run"
+    args = ("run", "shear_wave", "--method", "sph", "--N", "8", "--tmax", "0.01", "--out", str(run_dir))
+    assert run_tool(*args).returncode == 0
+    (run_dir / "params.done").unlink()
+    snapshots = {p: p.read_bytes() for p in (run_dir / "output").glob("snapshot_*.hdf5")}
+    proc = run_tool(*args, "--reuse")
+    assert proc.returncode == 0, proc.stderr
+    assert "finished earlier" in proc.stdout
+    assert snapshots and {p: p.read_bytes() for p in (run_dir / "output").glob("snapshot_*.hdf5")} == snapshots
     assert (run_dir / "params.done").read_text() == (run_dir / "params.started").read_text()
 
 
