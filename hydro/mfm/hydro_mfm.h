@@ -370,13 +370,10 @@ static inline void mfm_face_area(const struct particles *P, size_t i, size_t j, 
     mfm_side_face_area(&a, &b, g, A);
 }
 
-/* H, p and v of every slot packed for mfm_force_batch, before each force loop (mfm_batch.c). */
-void mfm_force_prepare(const struct particles *P);
-
+/* Nothing to prepare: the batched force reads the particles' own records. */
 static inline void hydro_force_prepare(const struct particles *P, const struct run_params *rp)
 {
-    (void)rp;
-    mfm_force_prepare(P);
+    (void)P, (void)rp;
 }
 
 static inline void hydro_init_force(struct particles *P, const struct run_params *rp, size_t i)

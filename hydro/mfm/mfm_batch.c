@@ -1,8 +1,8 @@
 /* MFM's force over a batch of pairs (src/pair_batch.h; see hydro_mfm.h for the physics).
  *
  * One pass reads the two sides of four pairs at a time (struct mfm_side: the fields of
- * hydro_part and the packed H, p and v first turned into one array per field, eight lanes at a
- * time, by pair_batch_gather_rows) and computes, lane by lane and
+ * hydro_part first turned into one array per field, eight lanes at a time, by
+ * pair_batch_gather_rows; H, p and v gathered field by field) and computes, lane by lane and
  * without branches, the common
  * path of mfm_pair_force: face, limited reconstruction, the impedances by their series,
  * the weak-wave HLLC, the viscous stress.
@@ -36,44 +36,21 @@ _Static_assert(sizeof(struct hydro_part) % sizeof(double) == 0 && MFM_SIDE_OFF(B
                    MFM_SIDE_FIELDS * sizeof(double) <= sizeof(struct hydro_part),
                "the sides' fields are whole doubles from the start of the record, within it");
 
-/* H, p and the predicted velocity of every slot, one record each (H, p, v, then zeros to a whole
- * number of four-double rows), packed before each force loop (mfm_force_prepare): the force batch
- * gathers them as rows, where reading them from their three arrays took three cache lines and a
- * dozen instructions a side. */
-enum { MFM_STATE_CHUNKS = (2 + DIM + 3) / 4 };
-static double (*mfm_fstates)[4 * MFM_STATE_CHUNKS];
-static size_t mfm_fstates_cap; /* bytes */
-
-void mfm_force_prepare(const struct particles *P)
-{
-    const size_t n = P->n_local + P->n_ghost;
-    mfm_fstates = mpi_scratch_grow(mfm_fstates, &mfm_fstates_cap, (n + 1) * sizeof *mfm_fstates,
-                                   "the MFM force's states");
-PARALLEL_FOR
-    for (size_t k = 0; k < n; k++) {
-        double *r = mfm_fstates[k];
-        r[0] = P->H[k];
-        r[1] = P->pressure[k];
-        for (int d = 0; d < DIM; d++) r[2 + d] = P->vel_pred[k][d];
-        for (int c = 2 + DIM; c < 4 * MFM_STATE_CHUNKS; c++) r[c] = 0.0;
-    }
-}
-
-/* Side l of the gathered fields T and states S (pair_batch_gather_rows) of a pair: mfm_side_load's values. */
-static inline __attribute__((always_inline)) void mfm_side_gathered(const double T[MFM_SIDE_FIELDS][PAIR_BATCH_LANES],
-                                                                    const double S[4 * MFM_STATE_CHUNKS][PAIR_BATCH_LANES],
+/* Side l of the gathered fields T (pair_batch_gather_rows) of particle i: mfm_side_load's values. */
+static inline __attribute__((always_inline)) void mfm_side_gathered(const struct particles *P, size_t i,
+                                                                    const double T[MFM_SIDE_FIELDS][PAIR_BATCH_LANES],
                                                                     int l, struct mfm_side *s)
 {
     for (int c = 0; c < MFM_NSYM; c++) s->B[c] = T[MFM_SIDE_OFF(B) + c][l];
     s->V = T[MFM_SIDE_OFF(V)][l];
     s->sph = T[MFM_SIDE_OFF(sph)][l];
-    s->H = S[0][l];
-    s->p = S[1][l];
+    s->H = P->H[i];
+    s->p = P->pressure[i];
     for (int d = 0; d < DIM; d++) {
         s->grad_p[d] = T[MFM_SIDE_OFF(grad_p) + d][l];
         for (int c = 0; c < DIM; c++) s->grad_v[d][c] = T[MFM_SIDE_OFF(grad_v) + DIM * d + c][l];
         s->alpha_v[d] = T[MFM_SIDE_OFF(alpha_v) + d][l];
-        s->v[d] = S[2 + d][l];
+        s->v[d] = P->vel_pred[i][d];
     }
     s->alpha_p = T[MFM_SIDE_OFF(alpha_p)][l];
     s->Z = T[MFM_SIDE_OFF(Z)][l];
@@ -102,16 +79,11 @@ MFM_BATCH_CLONES void mfm_force_batch(const struct particles *P, const struct ru
                                PAIR_BATCH_LANES);
         pair_batch_gather_rows(P->hydro, sizeof(struct hydro_part), b->j + k0, MFM_SIDE_CHUNKS, &To[0][0],
                                PAIR_BATCH_LANES);
-        double Sa[4 * MFM_STATE_CHUNKS][PAIR_BATCH_LANES], So[4 * MFM_STATE_CHUNKS][PAIR_BATCH_LANES];
-        pair_batch_gather_rows(mfm_fstates, sizeof *mfm_fstates, b->i + k0, MFM_STATE_CHUNKS, &Sa[0][0],
-                               PAIR_BATCH_LANES);
-        pair_batch_gather_rows(mfm_fstates, sizeof *mfm_fstates, b->j + k0, MFM_STATE_CHUNKS, &So[0][0],
-                               PAIR_BATCH_LANES);
         for (int l = 0; l < PAIR_BATCH_LANES; l++) {
             const int k = k0 + l;
             struct mfm_side a, o;
-            mfm_side_gathered(Ta, Sa, l, &a);
-            mfm_side_gathered(To, So, l, &o);
+            mfm_side_gathered(P, b->i[k], Ta, l, &a);
+            mfm_side_gathered(P, b->j[k], To, l, &o);
             struct pair_geom g;
             pair_batch_get(b, k, &g);
             double A[DIM];

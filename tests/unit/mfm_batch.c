@@ -35,7 +35,7 @@ static void compare(struct particles *P, const struct run_params *rp, double *ac
         H_inv[i] = 1.0 / P->H[i];
     }
     for (size_t i = 0; i < n; i++) hydro_init_force(P, rp, i);
-    hydro_force_prepare(P, rp); /* the states the batch reads (the engine: once before each force loop) */
+    hydro_force_prepare(P, rp); /* as the engine does once before each force loop (hydro/hydro.h) */
     static struct pair_batch b;
     b.n = 0;
     *geom_diff = 0.0;
