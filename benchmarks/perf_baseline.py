@@ -145,10 +145,16 @@ def snapshot_difference(setup):
 
 def summarise(runs):
     """Per-case figures from its run records: median CPU s of each side, the ratio
-    baseline/new of each pair with its median and range, the load average range."""
-    cpu = {side: [r["cpu_seconds"] for r in sorted(runs, key=lambda r: r["pair"]) if r["side"] == side]
-           for side in ("baseline", "new")}
+    baseline/new of each pair with its median and range, the load average range; and the ratio of
+    the engines' own wall seconds (from the end of their set-up, run_summary's wall_seconds), which
+    leaves out what a short case's whole-process CPU seconds carry of MPI_Init and the IC."""
+    def per_side(key):
+        return {side: [r[key] for r in sorted(runs, key=lambda r: r["pair"]) if r["side"] == side]
+                for side in ("baseline", "new")}
+
+    cpu, wall = per_side("cpu_seconds"), per_side("wall_seconds")
     ratios = [b / n for b, n in zip(cpu["baseline"], cpu["new"]) if n > 0]
+    loop = [b / n for b, n in zip(wall["baseline"], wall["new"]) if n > 0]
     loads = [v for r in runs for v in (r["load_before"], r["load_after"]) if v is not None]
     steps = {side: sorted({r["steps"] for r in runs if r["side"] == side}) for side in ("baseline", "new")}
     return {"cpu_seconds_baseline": cpu["baseline"], "cpu_seconds_new": cpu["new"],
@@ -157,7 +163,7 @@ def summarise(runs):
             "ratios": ratios, "ratio_median": statistics.median(ratios) if ratios else None,
             "ratio_min": min(ratios) if ratios else None, "ratio_max": max(ratios) if ratios else None,
             "load_min": min(loads) if loads else None, "load_max": max(loads) if loads else None,
-            "steps": steps}
+            "steps": steps, "loop_ratios": loop, "loop_ratio_median": statistics.median(loop) if loop else None}
 
 
 def fmt(x, spec=".2f"):
@@ -196,19 +202,21 @@ def markdown(result):
              f"Instruction sets (-march of the builds): {instruction_sets_text(result)}.",
              f"Command: `{result['command']}`. One rank, one thread; CPU seconds of the whole process to the "
              f"same simulated time; runs alternate baseline, new ({result['pairs']} pairs); ratio = baseline / new "
-             "of each pair. Load: 1-minute load average before and after each run (min-max).", "",
+             "of each pair. Load: 1-minute load average before and after each run (min-max). Engine loop: the "
+             "median ratio of the engines' wall seconds from the end of their set-up (MPI_Init and the IC left "
+             "out).", "",
              "| case | particles | steps | CPU s baseline | CPU s new | ratio (median) | ratio range | target | "
-             "load | final snapshots |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "load | final snapshots | engine loop |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, c in result["cases"].items():
         if "error" in c:
-            lines.append(f"| {name} | failed: {c['error'][:80]} |" + " |" * 8)
+            lines.append(f"| {name} | failed: {c['error'][:80]} |" + " |" * 9)
             continue
         same = difference_text(c.get("difference", {}))
         steps = "/".join(str(s) for s in sorted(set(c["steps"]["baseline"]) | set(c["steps"]["new"])))
         lines.append(f"| {name} | {c['n_particles']} | {steps} | {fmt(c['cpu_seconds_baseline_median'])} | "
                      f"{fmt(c['cpu_seconds_new_median'])} | **{fmt(c['ratio_median'])}** | "
                      f"{fmt(c['ratio_min'])}-{fmt(c['ratio_max'])} | {fmt(TARGETS.get(name), '.1f')} | "
-                     f"{fmt(c['load_min'])}-{fmt(c['load_max'])} | {same} |")
+                     f"{fmt(c['load_min'])}-{fmt(c['load_max'])} | {same} | {fmt(c.get('loop_ratio_median'))} |")
     return "\n".join(lines) + "\n"
 
 

@@ -5,12 +5,13 @@ import json
 from benchmarks import perf_baseline as pb
 
 
-def fake_runs(base, new, loads=(0.5, 0.7)):
-    """Run records of one case: pair k took base[k] CPU s on the baseline and new[k] on the new tree."""
+def fake_runs(base, new, loads=(0.5, 0.7), start=0.0):
+    """Run records of one case: pair k took base[k] CPU s on the baseline and new[k] on the new tree,
+    `start` of them before the engine's own clock started (its wall seconds the rest)."""
     runs = []
     for k, (b, n) in enumerate(zip(base, new)):
         for side, cpu in (("baseline", b), ("new", n)):
-            runs.append({"side": side, "pair": k, "cpu_seconds": cpu, "wall_seconds": cpu, "steps": 74,
+            runs.append({"side": side, "pair": k, "cpu_seconds": cpu, "wall_seconds": cpu - start, "steps": 74,
                          "n_particles": 100, "load_before": loads[0],
                          "load_after": None if loads[1] is None else loads[1] + k})
     return runs
@@ -32,6 +33,12 @@ def test_summary_median_range_ratio():
     assert s["cpu_seconds_baseline_median"] == 5.0 and s["cpu_seconds_new_median"] == 2.0
     assert s["load_min"] == 0.5 and s["load_max"] == 2.7
     assert s["steps"] == {"baseline": [74], "new": [74]}
+
+
+def test_engine_loop_ratio_leaves_the_start_up_out():
+    """0.5 s of start-up in every run: whole-process ratios 5.5 / 3.5, the engines' loops 5 / 3."""
+    s = pb.summarise(fake_runs([5.5, 5.5, 5.5], [3.5, 3.5, 3.5], start=0.5))
+    assert abs(s["ratio_median"] - 5.5 / 3.5) < 1e-12 and abs(s["loop_ratio_median"] - 5.0 / 3.0) < 1e-12
 
 
 def test_summary_even_pairs_and_no_load():
@@ -59,6 +66,7 @@ def test_markdown_and_json_fields(tmp_path):
     row = next(line for line in text.splitlines() if line.startswith("| shear_wave_2d_mfm"))
     cells = [c.strip() for c in row.strip("|").split("|")]
     assert cells[5] == "**2.00**" and cells[6] == "1.25-3.00" and cells[7] == "2.0" and cells[9] == "bitwise equal"
+    assert cells[10] == "2.00"  # the engine-loop ratio (wall seconds = CPU seconds in these runs)
     assert "failed: build failed" in text
     path = tmp_path / "r.json"
     path.write_text(json.dumps(result))
