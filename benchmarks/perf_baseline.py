@@ -239,7 +239,8 @@ def command(args):
     march = getattr(args, "march", None)
     result = {"quick": args.quick, "pairs": pairs, "machine": machine(), "revisions": revs, "march": march,
               "command": f"python -m benchmarks perf --baseline {args.baseline}" + (" --quick" if args.quick else "")
-              + (f" --pairs {args.pairs}" if args.pairs != 3 else "") + (f" --march {march}" if march else ""),
+              + (f" --pairs {args.pairs}" if args.pairs != 3 else "") + (f" --march {march}" if march else "")
+              + (f" --cases {args.cases}" if args.cases else ""),
               "cases": {}}
     for name in names:
         full, quick = CASES[name]
