@@ -7,6 +7,8 @@ write 1 as a placeholder and say "code units". The engine is unit-agnostic: it r
 these attributes from the IC and states the same units in every snapshot.
 """
 
+import os
+
 import h5py
 import numpy as np
 
@@ -126,7 +128,9 @@ def write_ic(path, pos, vel, mass, phase, H, box_size, time=0.0, ids=None, units
     IDs >= 1 (default 1..N); units: (cm, g, cm/s) of the code's length, mass and
     velocity (SI_UNITS for metres and kilograms) or CODE_UNITS; wall: (N,) 0 (fluid) or 1
     (wall particle), written as PartType0/WallFlag (only a BOX_BND_PARTICLES build reads it),
-    or None to write no such dataset. Raises ValueError naming the offending array.
+    or None to write no such dataset. Raises ValueError naming the offending array. The file is
+    written beside `path` and moved onto it when complete: an engine reading the old file (another
+    command's run starting) never sees a half-written one.
     """
     data = _validated(pos, vel, mass, phase, H, box_size, time, ids)
     if wall is not None:
@@ -136,11 +140,17 @@ def write_ic(path, pos, vel, mass, phase, H, box_size, time=0.0, ids=None, units
         data["WallFlag"] = flags
     if units is not None:
         _checked_units(units)
-    with h5py.File(path, "w") as f:
-        _write_header(f.create_group("Header"), len(data["Masses"]), box_size, time, units)
-        part = f.create_group("PartType0")
-        for name, arr in data.items():
-            part.create_dataset(name, data=arr)
+    tmp = f"{path}.tmp{os.getpid()}"
+    try:
+        with h5py.File(tmp, "w") as f:
+            _write_header(f.create_group("Header"), len(data["Masses"]), box_size, time, units)
+            part = f.create_group("PartType0")
+            for name, arr in data.items():
+                part.create_dataset(name, data=arr)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
 
 
 def write_particles(path, particles, time=0.0):

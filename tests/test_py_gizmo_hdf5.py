@@ -89,3 +89,21 @@ def test_duplicate_ids_rejected(tmp_path):
     """Repeated ParticleIDs are an error naming ids."""
     with pytest.raises(ValueError, match=r"^ids \("):
         write_ic(tmp_path / "ic.hdf5", *random_particles(n=5), 2.0, ids=[1, 2, 2, 3, 4])
+
+
+def test_rewriting_an_ic_never_shows_a_half_written_file(tmp_path):
+    """An IC rewritten while a reader has the old one open (another command's run starting): the reader
+    reads the old file whole, the path then holds the new one, and no temporary file is left."""
+    import h5py
+
+    path = tmp_path / "ic.hdf5"
+    pos, vel, mass, phase, H = random_particles()
+    write_ic(path, pos, vel, mass, phase, H, 2.0)
+    with h5py.File(path, "r") as reader:
+        write_ic(path, pos, vel, 2.0 * mass, phase, H, 2.0)
+        assert np.array_equal(np.sort(reader["PartType0/Masses"][:]), np.sort(mass))
+    assert np.array_equal(np.sort(read_snapshot(path)["Masses"]), np.sort(2.0 * mass))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ic.hdf5"]
+    with pytest.raises(ValueError):  # bad input: nothing written, nothing left
+        write_ic(path, pos, vel, -mass, phase, H, 2.0)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ic.hdf5"]
