@@ -4,23 +4,14 @@
 #ifdef BOX_BND_PARTICLES
 
 #include <math.h>
-#include <mpi.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "eos.h"
+#include "mpiutil.h"
 
 void walls_init_extrapolation(struct walls *Wl, struct particles *P, const double g[3])
 {
-    if (Wl->cap < P->n_local) {
-        Wl->cap = P->n_local + P->n_local / 4 + 16;
-        free(Wl->sum);
-        Wl->sum = malloc(Wl->cap * sizeof *Wl->sum);
-        if (!Wl->sum) {
-            fprintf(stderr, "error: out of memory for the wall sums of %zu particles\n", P->n_local);
-            MPI_Abort(MPI_COMM_WORLD, 1);
-        }
-    }
+    Wl->sum = mpi_scratch_grow(Wl->sum, &Wl->cap, (P->n_local + 1) * sizeof *Wl->sum, "the wall sums");
     memset(Wl->sum, 0, P->n_local * sizeof *Wl->sum);
     for (size_t i = 0; i < P->n_local; i++) P->wall_gap[i] = INFINITY;
     for (int k = 0; k < 3; k++) Wl->g[k] = g[k];

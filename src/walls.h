@@ -41,7 +41,7 @@
 struct walls {
     double (*sum)[WALLS_NSUM]; /* per local slot: sum W [1/length^d], sum p W, sum rho (x_w - x_f) W, sum u W,
                                   sum W of each phase */
-    size_t cap;                /* slots of sum */
+    size_t cap;                /* bytes of sum */
     double g[3];               /* body force the wall pressure carries [length/time^2] (0 without gravity) */
 };
 
