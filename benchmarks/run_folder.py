@@ -2,6 +2,7 @@
 an earlier run is kept unless the tools are told --reuse or --force, and a run folder in use by
 another command (its running.lock names a live process) is not run a second time."""
 
+import contextlib
 import os
 import socket
 import time
@@ -72,8 +73,8 @@ def _alive(pid):
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except PermissionError:
-        return True
+    except PermissionError:  # another user's
+        pass
     return True
 
 
@@ -88,6 +89,12 @@ def _take(path):
     return True
 
 
+def _release(path):
+    """Remove the lock file if this process holds it."""
+    if (read_text(path) or "").split()[:1] == [str(os.getpid())]:
+        os.remove(path)
+
+
 def lock_run_folder(run_dir):
     """Take run_dir's running.lock for this process; return a function that releases it. Raise
     RuntimeError naming the folder and the holder when another live process holds it (two commands
@@ -95,9 +102,9 @@ def lock_run_folder(run_dir):
     whose process is gone on this host is stale and taken over; one of another host is not judged."""
     os.makedirs(run_dir, exist_ok=True)
     path = os.path.join(run_dir, LOCK_NAME)
-    for _ in range(2):
+    for _ in range(2):  # the second try after a stale lock was removed
         if _take(path):
-            break
+            return lambda: _release(path)
         held = read_text(path) or ""
         words = held.split()
         pid = int(words[0]) if words and words[0].isdigit() else None
@@ -108,16 +115,6 @@ def lock_run_folder(run_dir):
             raise RuntimeError(f"run folder {run_dir} is in use: process {pid}{where} has held it since {since} "
                                f"({LOCK_NAME}); wait for that command to finish or stop it")
         if read_text(path) == held:  # stale (its process is gone): taken over
-            try:
+            with contextlib.suppress(FileNotFoundError):
                 os.remove(path)
-            except FileNotFoundError:
-                pass
-    else:
-        raise RuntimeError(f"run folder {run_dir}: could not take {LOCK_NAME}")
-
-    def release():
-        text = read_text(path) or ""
-        if text.split()[:1] == [str(os.getpid())]:
-            os.remove(path)
-
-    return release
+    raise RuntimeError(f"run folder {run_dir}: could not take {LOCK_NAME}")

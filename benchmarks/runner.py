@@ -145,6 +145,12 @@ class RunOutcome:
     analysis_error: str = ""
 
 
+def _mark_done(spec, params):
+    """Record in params.done that the run of parameter text `params` finished."""
+    with open(os.path.join(spec.run_dir, "params.done"), "w") as f:
+        f.write(params)
+
+
 def launch(spec, executable, resume=False, timeout=None, params=None):
     """Run the binary under mpirun (resume: from the restart files, keeping the OutputDir; else a
     fresh OutputDir); return the RunOutcome. `params`: the parameter-file text, recorded in
@@ -177,8 +183,7 @@ def launch(spec, executable, resume=False, timeout=None, params=None):
     if rc is None:
         outcome.failure["message"] = f"killed after {timeout} s\n" + outcome.failure["message"]
     if ok and outcome.failure is None:
-        with open(done_marker, "w") as f:
-            f.write(params)
+        _mark_done(spec, params)
     else:
         stopped = rc is None or (outcome.failure or {}).get("kind") == "stopped"
         outcome.status = "timeout" if stopped else "failed"
@@ -265,10 +270,7 @@ def _run_locked(spec, executable, reuse, force, timeout, analyse, analyse_failed
         return RunOutcome(status="build failed", failure={"kind": "error", "message": str(err)}, log_tail=str(err))
     if held == "finished":
         print(f"      finished earlier, analysing {spec.output_dir}", flush=True)
-        done_marker = os.path.join(spec.run_dir, "params.done")
-        if not os.path.exists(done_marker):
-            with open(done_marker, "w") as f:
-                f.write(params)
+        _mark_done(spec, params)  # where its command stopped before recording it
         outcome = RunOutcome(status="ok", exit=0, reused=True, summary=read_summary(spec.output_dir),
                              command=mpirun_command(executable, os.path.join(spec.run_dir, "params.txt"), spec.nranks),
                              log=os.path.join(spec.run_dir, "run.log"))

@@ -93,6 +93,11 @@ def _at(m, when, key):
     return m.get("at_times", {}).get(when, {}).get(key)
 
 
+def _change(a, b, when, key):
+    """|f_b / f_a - 1| of metric `key` at paper time `when`."""
+    return abs(_at(b, when, key) / _at(a, when, key) - 1)
+
+
 def _fastest_mode(m):
     """(k, rate) of the fastest-growing seeded mode with a fitted rate, or (None, None)."""
     rates = [(k, m.get(f"growth_rate_mode{k}")) for k in range(3)]
@@ -162,8 +167,7 @@ def verdict(runs):
         ms = [by[(meth, N, 1.5)] for meth in ("mfm", "sph") for N in (both_N[0], both_N[-1])]
         when = _latest_common(ms)
         if when and all(_at(m, when, "interface") for m in ms):
-            change_m = abs(_at(ms[1], when, "interface") / _at(ms[0], when, "interface") - 1)
-            change_s = abs(_at(ms[3], when, "interface") / _at(ms[2], when, "interface") - 1)
+            change_m, change_s = _change(ms[0], ms[1], when, "interface"), _change(ms[2], ms[3], when, "interface")
             rows.append(["MFM converges faster with N than SPH (interface length, both at h/dx 1.5)", f"t = {when}",
                          _judge(True, change_m, change_s),
                          f"N = {both_N[0]} -> {both_N[-1]}: MFM changes {change_m:.1%}, SPH {change_s:.1%}"])
@@ -175,8 +179,7 @@ def verdict(runs):
         when = _latest_common([a, b, c, d])
         key = "interface"
         if when and all(_at(m, when, key) for m in (a, b, c, d)):
-            change_n = abs(_at(b, when, key) / _at(a, when, key) - 1)
-            change_h = abs(_at(d, when, key) / _at(c, when, key) - 1)
+            change_n, change_h = _change(a, b, when, key), _change(c, d, when, key)
             rows.append(["MFM converges with N where SPH depends on h/dx", f"t = {when}",
                          _judge(True, change_n, change_h),
                          f"interface length: MFM N = {Ns[0]} -> {Ns[-1]} changes {change_n:.1%}; SPH at N = {Ns[0]}, "
