@@ -152,6 +152,9 @@ void sim_timebins_free(struct sim *S);
 
 /* src/step.c: the largest step particle i allows (the engine's limits, every module's, MaxSizeTimestep). */
 double sim_particle_step(const struct sim *S, size_t i);
+/* src/step.c: the smallest step of the local particles (walls left out), each particle's step into
+ * each[0 .. n_local - 1] where each is not NULL (walls' too). */
+double sim_local_steps(const struct sim *S, double *each);
 /* src/step.c: global time step, the smallest limit of all particles [time] (collective). */
 double sim_global_timestep(struct sim *S);
 /* src/step.c: periodic wrap, re-balance where needed, and migration of the particles that left

@@ -16,11 +16,52 @@
  * and 1186 particles and stayed there (one cut in 2376 steps). */
 #define REBALANCE_THRESHOLD 1.02
 
+/* The modules with a step limit of their own, into ts[]; returns how many. */
+static int timestep_modules(int ts[MODULE_COUNT])
+{
+    int n = 0;
+    for (int m = 0; m < MODULE_COUNT; m++)
+        if (modules[m]->timestep) ts[n++] = m;
+    return n;
+}
+
+/* Step of particle i from its limits lim (timestep_limits): MaxSizeTimestep and the limits of the nts
+ * modules ts[] applied. */
+static inline double particle_step_of(const struct sim *S, size_t i, const double *lim, const int *ts, int nts)
+{
+    double dt = dmin(S->rp.MaxSizeTimestep, timestep_of_limits(lim));
+    for (int k = 0; k < nts; k++) dt = dmin(dt, modules[ts[k]]->timestep(&S->P, &S->rp, S->mparams[ts[k]], i));
+    return dt;
+}
+
 double sim_particle_step(const struct sim *S, size_t i)
 {
-    double dt = dmin(S->rp.MaxSizeTimestep, timestep_particle(&S->P, &S->rp, i));
-    for (int m = 0; m < MODULE_COUNT; m++)
-        if (modules[m]->timestep) dt = dmin(dt, modules[m]->timestep(&S->P, &S->rp, S->mparams[m], i));
+    double lim[TIMESTEP_NLIMITS];
+    int ts[MODULE_COUNT];
+    const int nts = timestep_modules(ts);
+    timestep_limits(&S->P, &S->rp, i, lim);
+    return particle_step_of(S, i, lim, ts, nts);
+}
+
+double sim_local_steps(const struct sim *S, double *each)
+{
+    const size_t n = S->P.n_local;
+    int ts[MODULE_COUNT];
+    const int nts = timestep_modules(ts);
+    double dt = S->rp.MaxSizeTimestep;
+#ifdef OPENMP
+#pragma omp parallel for reduction(min : dt)
+#endif
+    for (size_t b = 0; b < n; b += TIMESTEP_BLOCK) {
+        double lim[TIMESTEP_BLOCK][TIMESTEP_NLIMITS];
+        const size_t nb = n - b < TIMESTEP_BLOCK ? n - b : TIMESTEP_BLOCK;
+        timestep_limits_block(&S->P, &S->rp, b, nb, lim);
+        for (size_t j = 0; j < nb; j++) {
+            const double dti = particle_step_of(S, b + j, lim[j], ts, nts);
+            if (each) each[b + j] = dti;
+            if (!walls_is_wall(&S->P, b + j)) dt = dmin(dt, dti); /* walls move as prescribed */
+        }
+    }
     return dt;
 }
 
@@ -28,14 +69,7 @@ double sim_particle_step(const struct sim *S, size_t i)
 double sim_global_timestep(struct sim *S)
 {
     const double t0 = MPI_Wtime();
-    double dt = S->rp.MaxSizeTimestep, dtg;
-#ifdef OPENMP
-#pragma omp parallel for reduction(min : dt)
-#endif
-    for (size_t i = 0; i < S->P.n_local; i++) {
-        if (walls_is_wall(&S->P, i)) continue; /* walls move as prescribed */
-        dt = dmin(dt, sim_particle_step(S, i));
-    }
+    double dt = sim_local_steps(S, NULL), dtg;
     MPI_Allreduce(&dt, &dtg, 1, MPI_DOUBLE, MPI_MIN, S->comm);
     timer_add(S, T_TIMESTEP, t0);
     return dtg;

@@ -214,8 +214,7 @@ int sim_cycle(struct sim *S, double t_stop, double *length)
         const size_t n = P->n_local;
         double t_in = MPI_Wtime();
         dt = mpi_scratch_grow(dt, &dt_cap, (n + 1) * sizeof *dt, "the particles' steps");
-        double dt_loc = S->rp.MaxSizeTimestep, dt_phys;
-        for (size_t i = 0; i < n; i++) dt_loc = dmin(dt_loc, dt[i] = sim_particle_step(S, i));
+        double dt_loc = sim_local_steps(S, dt), dt_phys;
         MPI_Allreduce(&dt_loc, &dt_phys, 1, MPI_DOUBLE, MPI_MIN, S->comm);
         timer_add(S, T_TIMESTEP, t_in);
         const double left = t_stop - t0;

@@ -41,7 +41,7 @@ static inline void timestep_limits(const struct particles *P, const struct run_p
     const double dx = timestep_spacing(P, i), h = TIMESTEP_H_OVER_DX * dx;
     const double u = sqrt(vec_dot(P->vel[i], P->vel[i]));
     lim[TIMESTEP_ACOUSTIC] = rp->CourantFac * h / (P->csound[i] + u);
-    const double nu = rp->nu[P->phase[i]];
+    const double *nu_of_phase = rp->nu, nu = nu_of_phase[P->phase[i]]; /* (rp->nu[...] blocks the vector gather) */
     lim[TIMESTEP_VISCOUS] = nu > 0.0 ? 0.125 * h * h / nu : INFINITY;
 #ifdef BOX_BND_PARTICLES
     /* a viscous stress that takes a wall's velocity at the gap delta < dx from the particle (MFM's wall
@@ -53,12 +53,27 @@ static inline void timestep_limits(const struct particles *P, const struct run_p
     lim[TIMESTEP_ACCELERATION] = a > 0.0 ? 0.25 * sqrt(h / a) : INFINITY;
 }
 
+/* Largest step the limits lim[TIMESTEP_NLIMITS] of a particle allow. */
+static inline double timestep_of_limits(const double *lim)
+{
+    return dmin(lim[TIMESTEP_ACOUSTIC], dmin(lim[TIMESTEP_VISCOUS], lim[TIMESTEP_ACCELERATION]));
+}
+
 /* Largest step particle i allows (acoustic, viscous, acceleration). */
 static inline double timestep_particle(const struct particles *P, const struct run_params *rp, size_t i)
 {
     double lim[TIMESTEP_NLIMITS];
     timestep_limits(P, rp, i, lim);
-    return dmin(lim[TIMESTEP_ACOUSTIC], dmin(lim[TIMESTEP_VISCOUS], lim[TIMESTEP_ACCELERATION]));
+    return timestep_of_limits(lim);
 }
+
+/* Particles a call of timestep_limits_block takes at most (its limits live on the caller's stack). */
+#define TIMESTEP_BLOCK 256
+
+/* timestep_limits of particles first .. first + n - 1 into lim[0 .. n - 1], n <= TIMESTEP_BLOCK: the
+ * same values, in one pass the compiler vectorises (src/timestep.c; in 2D: the cube root of 3D is
+ * a library call). */
+void timestep_limits_block(const struct particles *restrict P, const struct run_params *restrict rp, size_t first,
+                           size_t n, double (*restrict lim)[TIMESTEP_NLIMITS]);
 
 #endif
