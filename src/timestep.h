@@ -59,14 +59,6 @@ static inline double timestep_of_limits(const double *lim)
     return dmin(lim[TIMESTEP_ACOUSTIC], dmin(lim[TIMESTEP_VISCOUS], lim[TIMESTEP_ACCELERATION]));
 }
 
-/* Largest step particle i allows (acoustic, viscous, acceleration). */
-static inline double timestep_particle(const struct particles *P, const struct run_params *rp, size_t i)
-{
-    double lim[TIMESTEP_NLIMITS];
-    timestep_limits(P, rp, i, lim);
-    return timestep_of_limits(lim);
-}
-
 /* Particles a call of timestep_limits_block takes at most (its limits live on the caller's stack). */
 #define TIMESTEP_BLOCK 256
 
