@@ -79,9 +79,10 @@ $(BUILD)/config.h: $(CONFIG) src/make_config.sh | check-config
 
 # The batched pair passes (src/pair_batch.c, hydro/mfm/mfm_batch.c, hydro/sph/sph_batch.c) and the
 # time-step criterion over a block (src/timestep.c) vectorise only with sqrt free of errno and
-# selects that may evaluate both sides; no value changes (nothing is reordered or contracted). The rest of the program keeps the default floating-point options
-# (the whole program with -fno-math-errno measured no faster: the error branch after each
-# square root is never taken). Objects depend on this Makefile, so a change of flags rebuilds.
+# selects that may evaluate both sides; no value changes (nothing is reordered or contracted).
+# The rest of the program keeps the default floating-point options (the whole program with
+# -fno-math-errno measured no faster: the error branch after each square root is never taken).
+# Objects depend on this Makefile, so a change of flags rebuilds.
 $(BUILD)/src/pair_batch.o $(BUILD)/src/timestep.o $(BUILD)/hydro/mfm/mfm_batch.o $(BUILD)/hydro/sph/sph_batch.o: CFLAGS += -fno-math-errno -fno-trapping-math
 
 $(BUILD)/%.o: %.c $(BUILD)/config.h Makefile
