@@ -1,7 +1,8 @@
 /* The time-step criterion over a block (timestep_limits_block, compiled for vectors) against the
  * one-particle criterion (timestep_limits) bit for bit, for particles that exercise each limit's
- * branch (a phase without viscosity, particles at rest with no acceleration), over blocks of every
- * length up to TIMESTEP_BLOCK and a last one cut short; and the acoustic limit against its formula
+ * branch (a phase without viscosity, particles at rest with no acceleration), over blocks of 1 to 8
+ * particles (shorter than a vector, and its remainders) and of 69 to 252, each pass ending in a block
+ * cut short; and the acoustic limit against its formula
  * C 1.5 dx / (c + |u|), dx = (m / rho)^(1/d). */
 #include <math.h>
 #include <stdlib.h>
