@@ -95,6 +95,7 @@ static void restart_state_of(const struct sim *S, struct restart_state *rs)
 #ifdef INDIVIDUAL_TIMESTEPS
     rs->bins_depth = S->tb_kcap;
 #endif
+    rs->work_valid = S->nranks > 1 && S->work_valid;
 }
 
 static int write_restart(struct sim *S)
@@ -103,7 +104,7 @@ static int write_restart(struct sim *S)
     struct restart_state rs;
     char err[ERRLEN];
     restart_state_of(S, &rs);
-    const int e = restart_write(S->rp.OutputDir, S->comm, &S->ident, &rs, &S->D, &S->P, err, sizeof err);
+    const int e = restart_write(S->rp.OutputDir, S->comm, &S->ident, &rs, &S->D, &S->P, S->work, err, sizeof err);
     if (e && S->rank == 0) fprintf(stderr, "error: %s\n", err);
     if (e) record_failure(S, FAILURE_ERROR, err);
     S->last_restart = MPI_Wtime();

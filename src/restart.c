@@ -1,7 +1,8 @@
 /* Restart files; see restart.h.
  *
  * Layout of restart.<rank>: struct restart_header, the ORB tree (nnodes struct orb_node),
- * n_local packed particles, and a 64-bit FNV-1a checksum of everything before it. */
+ * n_local packed particles, where the header's state.work_valid is 1 n_local doubles (the
+ * particles' decomposition weights), and a 64-bit FNV-1a checksum of everything before it. */
 #include "restart.h"
 
 #include <errno.h>
@@ -15,8 +16,9 @@
 #include "timeline.h"
 
 /* Format 3: checksum, run identity, range checks; 4: MFM's block is 40 B (3D) shorter, its
- * limiter factors sharing their bytes with the gradient loop's scratch. */
-#define RESTART_MAGIC "MFMSPH-RESTART-4"
+ * limiter factors sharing their bytes with the gradient loop's scratch; 5: the decomposition
+ * weights. */
+#define RESTART_MAGIC "MFMSPH-RESTART-5"
 enum { FORMAT_AT = sizeof RESTART_MAGIC - 2 }; /* index of the format digit, the magic's last character */
 #define PATHLEN 4200
 #define FNV_OFFSET 1469598103934665603ull
@@ -101,8 +103,8 @@ static int write_sum(FILE *f, const void *p, size_t n, uint64_t *sum)
 }
 
 int restart_write(const char *outdir, MPI_Comm comm, const struct restart_identity *id,
-                  const struct restart_state *rs, const struct domain *D, const struct particles *P, char *err,
-                  size_t errlen)
+                  const struct restart_state *rs, const struct domain *D, const struct particles *P,
+                  const double *work, char *err, size_t errlen)
 {
     char dir[PATHLEN], path[PATHLEN], tmp[PATHLEN + 8];
     snprintf(dir, sizeof dir, "%s/restartfiles", outdir);
@@ -135,6 +137,7 @@ int restart_write(const char *outdir, MPI_Comm comm, const struct restart_identi
             failed |= write_sum(f, rec, P->record_size, &sum) != 0;
         }
         free(rec);
+        if (rs->work_valid && !failed) failed |= write_sum(f, work, sizeof *work * P->n_local, &sum) != 0;
         failed |= fwrite(&sum, sizeof sum, 1, f) != 1;
         failed |= fclose(f) != 0;
         if (failed) {
@@ -203,6 +206,7 @@ static const char *check_state(const struct restart_state *s, const struct run_p
         if (!(s->phase_seconds[p] >= 0.0) || !isfinite(s->phase_seconds[p])) return "a phase time is bad";
     if (s->updates < 0) return "the particle-update count is negative";
     if (s->bins_depth < 0 || s->bins_depth > 16) return "the time-bin depth is out of range";
+    if (s->work_valid != 0 && s->work_valid != 1) return "the decomposition-weights flag is neither 0 nor 1";
     return NULL;
 }
 
@@ -271,7 +275,7 @@ static const char *check_particles(const struct particles *P, const struct run_p
 /* Read, check and unpack this rank's file; 0 or -1 with err (this rank's view only). */
 static int read_local(const char *path, const struct domain *D, const struct restart_identity *id,
                       const struct run_params *rp, struct restart_header *h, struct orb_node *nodes,
-                      struct particles *P, char *err, size_t errlen)
+                      struct particles *P, double **work, size_t *work_cap, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");
     if (!f) {
@@ -284,6 +288,10 @@ static int read_local(const char *path, const struct domain *D, const struct res
     const size_t nread = fread(h, 1, sizeof *h, f);
     int failed = 1;
     const long long fixed_part = (long long)sizeof *h + (long long)sizeof(uint64_t);
+    /* bytes of each particle: its record, and its weight where the file has them */
+    const long long per_particle = nread == sizeof *h ? (long long)h->record_size +
+                                                            (h->state.work_valid == 1 ? (long long)sizeof **work : 0)
+                                                      : 1;
     if (nread >= sizeof h->magic && memcmp(h->magic, RESTART_MAGIC, FORMAT_AT) == 0 &&
         h->magic[FORMAT_AT] != RESTART_MAGIC[FORMAT_AT]) {
         snprintf(err, errlen, "restart file '%s' has format %c, this build reads format %c: resume it with the build "
@@ -299,9 +307,8 @@ static int read_local(const char *path, const struct domain *D, const struct res
     } else if (h->nnodes != 2 * D->nranks - 1) {
         snprintf(err, errlen, "restart file '%s' is damaged (domain tree of %d nodes, %d ranks)", path, h->nnodes,
                  D->nranks);
-    } else if (size < fixed_part || h->n_local > (size_t)(size - fixed_part) / h->record_size ||
-               (long long)h->n_local * (long long)h->record_size + (long long)sizeof *nodes * h->nnodes + fixed_part !=
-                   size) {
+    } else if (size < fixed_part || h->n_local > (size_t)((size - fixed_part) / per_particle) ||
+               (long long)h->n_local * per_particle + (long long)sizeof *nodes * h->nnodes + fixed_part != size) {
         snprintf(err, errlen, "restart file '%s' is damaged or truncated: %lld bytes, but its header says %zu "
                  "particles of %zu bytes", path, size, h->n_local, h->record_size);
     } else {
@@ -324,6 +331,12 @@ static int read_local(const char *path, const struct domain *D, const struct res
         }
     }
     free(rec);
+    if (h->state.work_valid == 1 && !failed) {
+        const size_t bytes = sizeof **work * h->n_local;
+        *work = mpi_scratch_grow(*work, work_cap, bytes + sizeof **work, "the particles' work");
+        failed |= h->n_local > 0 && fread(*work, bytes, 1, f) != 1;
+        if (!failed) sum = checksum_add(sum, *work, bytes);
+    }
     failed |= fread(&stored, sizeof stored, 1, f) != 1;
     fclose(f);
     P->n_local = failed ? 0 : h->n_local;
@@ -353,6 +366,14 @@ static int read_local(const char *path, const struct domain *D, const struct res
         snprintf(err, errlen, "restart file '%s' is damaged: %s (particle %zu of the file, ID %llu)", path, what, row,
                  (unsigned long long)P->id[row]);
         failed = 1;
+    } else if (h->state.work_valid == 1) {
+        for (size_t i = 0; i < h->n_local && !failed; i++)
+            if (!(isfinite((*work)[i]) && (*work)[i] > 0.0)) {
+                snprintf(err, errlen, "restart file '%s' is damaged: the decomposition weight of particle %zu of the "
+                         "file (ID %llu) is %g, not positive and finite", path, i, (unsigned long long)P->id[i],
+                         (*work)[i]);
+                failed = 1;
+            }
     }
     return failed ? -1 : 0;
 }
@@ -404,13 +425,14 @@ static int check_across_ranks(MPI_Comm comm, const char *outdir, const struct re
 }
 
 int restart_read(const char *outdir, MPI_Comm comm, const struct restart_identity *id, const struct run_params *rp,
-                 struct restart_state *rs, struct domain *D, struct particles *P, char *err, size_t errlen)
+                 struct restart_state *rs, struct domain *D, struct particles *P, double **work, size_t *work_cap,
+                 char *err, size_t errlen)
 {
     char path[PATHLEN];
     file_name(path, sizeof path, outdir, D->rank);
     struct restart_header *h = restart_alloc(sizeof *h);
     struct orb_node *nodes = restart_alloc(sizeof *nodes * (size_t)(2 * D->nranks));
-    int failed = read_local(path, D, id, rp, h, nodes, P, err, errlen) != 0;
+    int failed = read_local(path, D, id, rp, h, nodes, P, work, work_cap, err, errlen) != 0;
     int status = mpi_agree_on_error(comm, failed, err, errlen);
     if (status == 0) status = check_across_ranks(comm, outdir, h, nodes, err, errlen);
     if (status == 0) {

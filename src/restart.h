@@ -35,6 +35,8 @@ struct restart_state {
     double phase_seconds[T_NPHASES];       /* rank 0's wall seconds per loop */
     long long updates;                     /* particle updates so far (all ranks) */
     int bins_depth;                        /* INDIVIDUAL_TIMESTEPS: the deepest bin the next cycle may use (else 0) */
+    int work_valid;                        /* 1: the file holds each particle's work of the last density pass, the
+                                              weights of the next decomposition (several ranks) */
 };
 
 /* One parameter that a resumed run must keep: its tag and its value as text. */
@@ -60,12 +62,16 @@ void restart_identity_params(struct restart_identity *id, const struct param_def
                              const struct run_params *rp);
 
 /* Write the restart files of all ranks; 0 or -1 with err set (same on all ranks). A
- * failed write removes its temporary files. */
+ * failed write removes its temporary files. work: each local particle's decomposition weight,
+ * written where rs->work_valid (a resumed run that balanced on particle counts instead could
+ * cut the domains elsewhere than the uninterrupted run, and sum in another order). */
 int restart_write(const char *outdir, MPI_Comm comm, const struct restart_identity *id,
-                  const struct restart_state *rs, const struct domain *D, const struct particles *P, char *err,
-                  size_t errlen);
+                  const struct restart_state *rs, const struct domain *D, const struct particles *P,
+                  const double *work, char *err, size_t errlen);
 
-/* Read this rank's restart file into rs, D's ORB tree and P's local particles. id is the
+/* Read this rank's restart file into rs, D's ORB tree, P's local particles and, where
+ * rs->work_valid, the particles' decomposition weights into *work (grown to *work_cap bytes
+ * as needed). id is the
  * identity the resumed run expects (its run_id from OutputDir/run_id; ntot is not checked
  * when 0), rp its parameters (for the range checks: phases, box, time line). Refuses, naming
  * the file and the field or parameter: files of another format, build, rank count or run,
@@ -73,6 +79,7 @@ int restart_write(const char *outdir, MPI_Comm comm, const struct restart_identi
  * run whose parameters changed or whose TimeMax is not beyond the restart time.
  * 0 or -1 with err set (the same on all ranks). */
 int restart_read(const char *outdir, MPI_Comm comm, const struct restart_identity *id, const struct run_params *rp,
-                 struct restart_state *rs, struct domain *D, struct particles *P, char *err, size_t errlen);
+                 struct restart_state *rs, struct domain *D, struct particles *P, double **work, size_t *work_cap,
+                 char *err, size_t errlen);
 
 #endif

@@ -134,7 +134,8 @@ static int resume_setup(struct sim *S, int periodic)
     char err[ERRLEN];
     domain_init(&S->D, S->comm, periodic, S->rp.BoxSize, &S->P);
     struct restart_state rs;
-    if (restart_read(S->rp.OutputDir, S->comm, &S->ident, &S->rp, &rs, &S->D, &S->P, err, sizeof err)) {
+    if (restart_read(S->rp.OutputDir, S->comm, &S->ident, &S->rp, &rs, &S->D, &S->P, &S->work, &S->work_cap, err,
+                     sizeof err)) {
         if (S->rank == 0) fprintf(stderr, "error: %s\n", err);
         return 1;
     }
@@ -143,6 +144,7 @@ static int resume_setup(struct sim *S, int periodic)
     S->next_out = rs.next_out;
     S->snap = rs.snap;
     S->width = rs.width;
+    S->work_valid = rs.work_valid; /* the next decomposition weighs as the uninterrupted run's would */
     long long n = (long long)S->P.n_local;
     MPI_Allreduce(&n, &S->ntot, 1, MPI_LONG_LONG, MPI_SUM, S->comm);
     S->ident.ntot = S->ntot;

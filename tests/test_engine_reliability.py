@@ -125,11 +125,14 @@ def fnv1a(data):
 
 
 def layout(data):
-    """Offsets in a format-3 restart file: (header size, node size, record size, n_local)."""
+    """Offsets in a format-5 restart file: (header size, node size, node count, record size,
+    n_local); the particles' decomposition weights (n_local doubles) follow the records."""
     record, n_local = struct.unpack_from("<QQ", data, 24)
     nnodes = struct.unpack_from("<i", data, 40)[0]
     node = 80
-    header = len(data) - 8 - n_local * record - nnodes * node
+    work_valid = struct.unpack_from("<i", data, WORK_VALID)[0]
+    assert work_valid == 1  # two ranks: the weights are there (and WORK_VALID is the flag's offset)
+    header = len(data) - 8 - n_local * (record + 8) - nnodes * node
     return header, node, nnodes, record, n_local
 
 
@@ -142,6 +145,7 @@ def edit(path, offset, fmt, value, fix_checksum=True):
 
 
 STATE = 1072  # the state's offset in the header (after magic, counts and the 1024-byte config)
+WORK_VALID = STATE + 140  # the state's weights flag: after 7 scalars, 9 phase times, updates, bins_depth
 
 
 def test_resume_of_intact_restart_works(restarted, tmp_path):
@@ -159,6 +163,8 @@ def test_resume_of_intact_restart_works(restarted, tmp_path):
     ("bad domain child", ["bad child index"]),
     ("undefined phase", ["phase is not one of"]),
     ("wrong local count", ["damaged or truncated"]),
+    ("negative decomposition weight", ["decomposition weight of particle 2"]),
+    ("weights flag off", ["damaged or truncated"]),
     ("random bytes", ["not an mfmsph restart file"]),
 ])
 def test_damaged_restart_is_refused(restarted, tmp_path, case, words):
@@ -183,6 +189,10 @@ def test_damaged_restart_is_refused(restarted, tmp_path, case, words):
         edit(path, header + nnodes * node + 160, "<i", 6)  # first particle's phase
     elif case == "wrong local count":
         edit(path, 32, "<Q", n_local - 1)
+    elif case == "negative decomposition weight":
+        edit(path, header + nnodes * node + record * n_local + 2 * 8, "<d", -1.0)
+    elif case == "weights flag off":  # the weights would be read as particles
+        edit(path, WORK_VALID, "<i", 0)
     elif case == "random bytes":
         path.write_bytes(np.random.default_rng(3).integers(0, 256, len(data), dtype=np.uint8).tobytes())
     proc = resume(tmp)

@@ -124,6 +124,31 @@ def test_sigterm_then_resume_is_bitwise(tmp_path):
     assert_same(final_state(ref_out)[1], final_state(out)[1])
 
 
+def test_resume_cuts_the_domains_on_the_measured_work(tmp_path):
+    """The decomposition weighs each particle by its work in the last density pass (its pairs), and
+    the restart files carry those weights: here the particles left of x = 0.5 have 1.5 times the
+    smoothing length (2.25 times the pairs), so a resumed run that balanced particle counts instead
+    would cut the domains elsewhere at its first step and sum in another order (a SIGTERM test
+    failed so about one stop in twelve on the even flow, where the two measures rarely disagree).
+    The first part writes a restart file after every step and ends at a snapshot time, t = 0.04;
+    the resumed part redoes the last step and goes on to 0.06, ending bit for bit where one
+    uninterrupted run ends."""
+    pos, vel, mass, phase, H = disordered_flow(n_side=40)
+    H = np.where((pos[:, 0] < 0.5) & (pos[:, 1] < 0.5), 1.5 * H, H)
+    kw = dict(nranks=2, dt_snap=0.02, phases=PHASES, BackgroundPressure=10.0)
+    proc, ref_out = run_case(tmp_path / "ref", "sph2d", pos, vel, mass, phase, H, tmax=TMAX, **kw)
+    assert proc.returncode == 0, proc.stderr
+    proc, out = run_case(tmp_path / "run", "sph2d", pos, vel, mass, phase, H, tmax=0.04,
+                         CpuTimeBetRestartFile=1e-9, **kw)
+    assert proc.returncode == 0, proc.stderr
+    par = tmp_path / "run" / "params.txt"
+    par.write_text(par.read_text().replace("TimeMax 0.04", f"TimeMax {TMAX}"))
+    summary = json.loads((ref_out / "run_summary.json").read_text())
+    assert summary["decompositions"] > 1 and summary["work_imbalance"]["max"] > 1.02  # the work is uneven
+    resume(tmp_path / "run", 2)
+    assert_same(final_state(ref_out)[1], final_state(out)[1])
+
+
 def test_kill_after_periodic_restart_then_resume_is_bitwise(tmp_path, reference):
     # restart files a sixth of the reference run's wall time apart, so that some are written before
     # the end on any machine (a fixed 0.05 s was longer than the whole run on a Zen 5 VM)
@@ -165,4 +190,4 @@ def test_restart_of_another_format_is_refused(tmp_path):
         path.write_bytes(bytes(data))
     proc = mpirun(2, binary("sph2d"), tmp_path / "params.txt", 1, timeout=600)
     assert proc.returncode == 1
-    assert "has format 1, this build reads format 4" in proc.stderr, proc.stderr
+    assert "has format 1, this build reads format 5" in proc.stderr, proc.stderr

@@ -1,5 +1,5 @@
-/* libFuzzer harness for the restart reader. A valid one-rank restart file of 8 particles is
- * written once with restart_write; each input then spoils a copy of it: byte edits (with or
+/* libFuzzer harness for the restart reader. A valid one-rank restart file of 8 particles and
+ * their decomposition weights is written once with restart_write; each input then spoils a copy of it: byte edits (with or
  * without the checksum recomputed, so that the range checks behind the checksum are reached),
  * a truncation, or the input itself as the file. Every file must be read or refused with a
  * message (never a crash, an overrun or a hang), and a file that is read holds sane values. */
@@ -55,8 +55,10 @@ static void make_template(void)
     domain_init(&D, MPI_COMM_WORLD, 1, 1.0, &P);
     D.nnodes = 1;
     D.node[0] = (struct orb_node){{0, 0, 0}, {1, 1, 1}, 0, 1, 0, 0.0, -1, -1};
-    const struct restart_state rs = {5, 0.25, 0.3, 3, 0.25, 1.0, 1.0, {0}};
-    if (restart_write(dir, MPI_COMM_WORLD, &id, &rs, &D, &P, err, sizeof err)) {
+    struct restart_state rs = {5, 0.25, 0.3, 3, 0.25, 1.0, 1.0, {0}};
+    rs.work_valid = 1;
+    const double work[8] = {3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0};
+    if (restart_write(dir, MPI_COMM_WORLD, &id, &rs, &D, &P, work, err, sizeof err)) {
         fprintf(stderr, "fuzz_restart: cannot write the template: %s\n", err);
         abort();
     }
@@ -111,15 +113,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     domain_init(&D, MPI_COMM_WORLD, 1, 1.0, &P);
     struct restart_state rs;
     char err[2048] = "";
-    if (restart_read(dir, MPI_COMM_WORLD, &id, &rp, &rs, &D, &P, err, sizeof err) == 0) {
+    double *work = NULL;
+    size_t work_cap = 0;
+    if (restart_read(dir, MPI_COMM_WORLD, &id, &rp, &rs, &D, &P, &work, &work_cap, err, sizeof err) == 0) {
         /* accepted: what the checks promise holds */
         if (P.n_local != 8 || !isfinite(rs.t) || rs.snap < 1 || D.nnodes != 1) abort();
+        if (rs.work_valid != 0 && rs.work_valid != 1) abort();
         for (size_t i = 0; i < P.n_local; i++)
-            if (!(P.mass[i] > 0.0) || !(P.H[i] > 0.0) || P.phase[i] < 0 || P.phase[i] >= rp.nphases) abort();
+            if (!(P.mass[i] > 0.0) || !(P.H[i] > 0.0) || P.phase[i] < 0 || P.phase[i] >= rp.nphases ||
+                (rs.work_valid && !(work[i] > 0.0 && isfinite(work[i]))))
+                abort();
     } else if (err[0] == '\0') {
         abort(); /* every refusal says why */
     }
     if (getenv("FUZZ_RESTART_VERBOSE")) printf("%s\n", err[0] ? err : "accepted");
+    free(work);
     domain_free(&D);
     particles_free(&P);
     return 0;
