@@ -90,7 +90,7 @@ static void restart_state_of(const struct sim *S, struct restart_state *rs)
     double cpu, rss;
     resource_totals(S, &cpu, &rss);
     *rs = (struct restart_state){S->step, S->t, S->next_out, S->snap, S->width, S->L.cpu_before + cpu,
-                                 S->L.wall_before + MPI_Wtime() - S->L.wall_start, {0}, S->updates, 0};
+                                 S->L.wall_before + MPI_Wtime() - S->L.wall_start, {0}, S->updates, 0, 0};
     memcpy(rs->phase_seconds, S->L.t_total, sizeof rs->phase_seconds);
 #ifdef INDIVIDUAL_TIMESTEPS
     rs->bins_depth = S->tb_kcap;
