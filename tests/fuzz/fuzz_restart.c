@@ -1,7 +1,7 @@
 /* libFuzzer harness for the restart reader. A valid one-rank restart file of 8 particles and
- * their decomposition weights is written once with restart_write; each input then spoils a copy of it: byte edits (with or
- * without the checksum recomputed, so that the range checks behind the checksum are reached),
- * a truncation, or the input itself as the file. Every file must be read or refused with a
+ * their decomposition weights is written once with restart_write; each input then spoils a
+ * copy of it: byte edits (with or without the checksum recomputed, so that the range checks
+ * behind the checksum are reached), a truncation, or the input itself as the file. Every file must be read or refused with a
  * message (never a crash, an overrun or a hang), and a file that is read holds sane values. */
 #include <math.h>
 #include <mpi.h>
