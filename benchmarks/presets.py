@@ -4,7 +4,9 @@
     python -m benchmarks.presets [NAME ...] [--np k]        print the estimates only
 
 Presets: `small` (what `make compare` runs), `kh2d_N100` (the 2D comparison of the issue),
-`kh2d_N100_2ms` and `kh2d_N200_2ms` (to the paper's 2 ms at h/dx 1.5: N = 100, and N = 200 with 100), `kh3d_N40_short` (a short 3D run on 2 ranks), and the paper-scale `paper_kh2d_N200`,
+`kh2d_N100_2ms` and `kh2d_N200_2ms` (to the paper's 2 ms at h/dx 1.5: N = 100, and N = 200 with 100),
+`kh2d_early_budget` (the first 0.2 ms of both, snapshots every 4 us), `kh3d_N40_short` (a short
+3D run on 2 ranks), and the paper-scale `paper_kh2d_N200`,
 `paper_kh2d_N300` (MFM h/dx 1.5; SPH h/dx 1.5, 2, 3; to 2 ms) and `paper_kh3d_N200`
 (both methods, h/dx 1.5, to 2 ms; cluster-sized).
 
@@ -85,6 +87,12 @@ PRESETS = {
         "doc": "2D kh_jet to the paper's 2.0 ms at N = 200 and 100: MFM and SPH at h/dx 1.5 (the paper's Figs. "
                "4a/4c and 5a/5c, and the two-resolution convergence series), 1 rank each, one after the other",
         "blocks": [dict(scene="kh_jet", dims=2, tmax=2e-3, nranks=1,
+                        runs=[("mfm", 200, 1.5), ("sph", 200, 1.5), ("mfm", 100, 1.5), ("sph", 100, 1.5)])],
+    },
+    "kh2d_early_budget": {
+        "doc": "2D kh_jet's first 0.2 ms at N = 200 and 100, MFM and SPH at h/dx 1.5, snapshots every 4 us (the "
+               "energy budget of the IC's relaxing shear layer, which 0.05 ms snapshots leave unresolved), 1 rank each",
+        "blocks": [dict(scene="kh_jet", dims=2, tmax=2e-4, nranks=1, options={"snapshot_interval": 4e-6},
                         runs=[("mfm", 200, 1.5), ("sph", 200, 1.5), ("mfm", 100, 1.5), ("sph", 100, 1.5)])],
     },
     "kh3d_N40_short": {

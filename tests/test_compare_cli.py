@@ -54,6 +54,11 @@ def test_presets_exist_and_cover_the_paper():
     (bconv,) = preset_blocks("kh2d_N200_2ms")  # the N = 100 / 200 convergence series to the paper's 2 ms
     assert sorted(bconv.runs) == [("mfm", 100, 1.5), ("mfm", 200, 1.5), ("sph", 100, 1.5), ("sph", 200, 1.5)]
     assert bconv.tmax == 2e-3 and bconv.dims == 2
+    (bearly,) = preset_blocks("kh2d_early_budget")  # the same runs' first 0.2 ms, snapshots every 4 us
+    assert sorted(bearly.runs) == sorted(bconv.runs) and bearly.tmax == 2e-4 and bearly.dims == 2
+    from benchmarks.scenes import kh_jet
+    setup = make_setup(bearly, "mfm", 200, 1.5, "/nonexistent")
+    assert kh_jet.params(setup)["TimeBetSnapshot"] == 4e-6  # 50 intervals, a quarter of the ~15 us relaxation
 
 
 def test_estimate_matches_the_physics_note(tmp_path):
