@@ -126,8 +126,9 @@ def test_sigterm_then_resume_is_bitwise(tmp_path):
 
 def test_resume_cuts_the_domains_on_the_measured_work(tmp_path):
     """The decomposition weighs each particle by its work in the last density pass (its pairs), and
-    the restart files carry those weights: here the particles left of x = 0.5 have 1.5 times the
-    smoothing length (2.25 times the pairs), so a resumed run that balanced particle counts instead
+    the restart files carry those weights: here the particles of the quadrant x, y < 0.5 have 1.5
+    times the smoothing length (2.25 times the pairs; a quadrant, so that a cut along either axis
+    splits the work unevenly), so a resumed run that balanced particle counts instead
     would cut the domains elsewhere at its first step and sum in another order (a SIGTERM test
     failed so about one stop in twelve on the even flow, where the two measures rarely disagree).
     The first part writes a restart file after every step and ends at a snapshot time, t = 0.04;
@@ -142,7 +143,9 @@ def test_resume_cuts_the_domains_on_the_measured_work(tmp_path):
                          CpuTimeBetRestartFile=1e-9, **kw)
     assert proc.returncode == 0, proc.stderr
     par = tmp_path / "run" / "params.txt"
-    par.write_text(par.read_text().replace("TimeMax 0.04", f"TimeMax {TMAX}"))
+    text = par.read_text()
+    assert "TimeMax 0.04\n" in text
+    par.write_text(text.replace("TimeMax 0.04\n", f"TimeMax {TMAX}\n"))
     summary = json.loads((ref_out / "run_summary.json").read_text())
     assert summary["decompositions"] > 1 and summary["work_imbalance"]["max"] > 1.02  # the work is uneven
     resume(tmp_path / "run", 2)
