@@ -64,12 +64,18 @@ def time_limit(reference, tmp_path_factory):
 
 
 def test_time_limit_then_resume_is_bitwise(tmp_path, reference, time_limit):
-    proc, out = setup_case(tmp_path, 2, TimeLimitCPU=time_limit)
-    assert proc.returncode == 0, proc.stderr
+    # a limit a quarter as long again where the run ended first (the reference slowed by a load
+    # that this run did not meet)
+    for attempt in range(4):
+        tmp = tmp_path / f"limit{attempt}"
+        proc, out = setup_case(tmp, 2, TimeLimitCPU=max(1e-3, time_limit / 4**attempt))
+        assert proc.returncode == 0, proc.stderr
+        if "stopped at step" in proc.stdout:
+            break
     assert "stopped at step" in proc.stdout and "TimeLimitCPU" in proc.stdout
     assert (out / "restartfiles" / "restart.0").exists() and (out / "restartfiles" / "restart.1").exists()
     first = json.loads((out / "run_summary.json").read_text())
-    resume(tmp_path, 2)
+    resume(tmp, 2)
     snaps, state = final_state(out)
     assert [s.name for s in snaps] == [s.name for s in reference[0]]
     assert_same(reference[1], state)

@@ -11,7 +11,6 @@ transport velocity for the uniform p0), each against the paper's SPH.
 The drop's period with the transport velocity is tested in tests/test_st_droplets.py.
 """
 
-import json
 import shutil
 import subprocess
 
@@ -77,24 +76,27 @@ def test_flag_refused_for_mfm(tmp_path, flag):
 
 
 def test_transport_velocity_restart_is_bitwise(tmp_path):
-    """The shift is recomputed with the forces, so a run stopped by TimeLimitCPU and resumed
-    ends bit for bit where the uninterrupted one ends (2 ranks, disordered two-phase flow)."""
-    def case(tmp, **extra):
+    """The shift is recomputed with the forces, so a run resumed from its restart files part-way
+    ends bit for bit where the uninterrupted one ends (2 ranks, disordered two-phase flow). The
+    cut run writes a restart file after every step and ends at a snapshot time, t = 0.04; resumed
+    to 0.06 it redoes its last step and goes on (a stop by TimeLimitCPU, a third of the reference's
+    wall time, came too late on a loaded machine: the run had ended)."""
+    def case(tmp, tmax, **extra):
         pos, vel, mass, phase, H = disordered_flow(n_side=40)
-        proc, out = run_case(tmp, "sph2d_tv", pos, vel, mass, phase, H, nranks=2, tmax=0.06, dt_snap=0.02,
+        proc, out = run_case(tmp, "sph2d_tv", pos, vel, mass, phase, H, nranks=2, tmax=tmax, dt_snap=0.02,
                              phases=PHASES, BackgroundPressure=10.0, **extra)
         assert proc.returncode == 0, proc.stderr
         return proc, out
 
-    _, ref = case(tmp_path / "ref")
-    wall = json.loads((ref / "run_summary.json").read_text())["wall_seconds"]
-    proc, out = case(tmp_path / "cut", TimeLimitCPU=max(0.02, wall / 3.0))
-    assert "stopped at step" in proc.stdout
-    for _ in range(200):
-        proc = mpirun(2, binary("sph2d_tv"), tmp_path / "cut" / "params.txt", 1, timeout=600)
-        assert proc.returncode == 0 and "resumed" in proc.stdout, proc.stderr + proc.stdout
-        if "stopped at step" not in proc.stdout:
-            break
+    _, ref = case(tmp_path / "ref", 0.06)
+    _, out = case(tmp_path / "cut", 0.04, CpuTimeBetRestartFile=1e-9)
+    par = tmp_path / "cut" / "params.txt"
+    text = par.read_text()
+    assert "TimeMax 0.04\n" in text
+    par.write_text(text.replace("TimeMax 0.04\n", "TimeMax 0.06\n"))
+    proc = mpirun(2, binary("sph2d_tv"), par, 1, timeout=600)
+    assert proc.returncode == 0 and "resumed" in proc.stdout and "stopped at step" not in proc.stdout, \
+        proc.stderr + proc.stdout
     a = read_sorted(sorted(ref.glob("snapshot_0*.hdf5"))[-1])
     b = read_sorted(sorted(out.glob("snapshot_0*.hdf5"))[-1])
     moved = np.abs(a["Coordinates"] - read_sorted(sorted(ref.glob("snapshot_0*.hdf5"))[0])["Coordinates"]).max()
