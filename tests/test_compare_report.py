@@ -105,9 +105,9 @@ def test_tiny_kh_jet_comparison(tmp_path):
 
 def test_cut_short_comparison_run_resumes_bitwise(tmp_path):
     """With reuse, the runner resumes a run of the same parameters from its restart files
-    (here cut short again and again by TimeLimitCPU) and ends where an uninterrupted run ends."""
-    import json
-
+    (here cut short again and again by TimeLimitCPU, after every step: a limit of a quarter of the
+    whole run's wall time could come after the end on a loaded machine) and ends where an
+    uninterrupted run ends."""
     import numpy as np
 
     from analysis.snapshot import read_snapshot
@@ -122,8 +122,7 @@ def test_cut_short_comparison_run_resumes_bitwise(tmp_path):
     for name in ("whole", "cut"):
         setup = make_setup(block, "sph", 24, 1.5, tmp_path / name, ic_file=ic)
         if name == "cut":
-            wall = json.loads((tmp_path / "whole" / "output" / "run_summary.json").read_text())["wall_seconds"]
-            setup = setup.replace(restart_every=1e-6, set_params={"TimeLimitCPU": max(0.01, wall / 4)})
+            setup = setup.replace(restart_every=1e-6, set_params={"TimeLimitCPU": 1e-6})
         else:
             setup = setup.replace(restart_every=0.0)
             write_particles(ic, make_ic(setup))

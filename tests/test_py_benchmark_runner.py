@@ -57,9 +57,10 @@ def test_failed_command_raises_with_log_tail(tmp_path):
 
 
 def test_cut_short_run_resumes_to_the_same_state(tmp_path):
-    """A run stopped part-way (here by TimeLimitCPU, as a session end or kill would) is
-    resumed by run_scene(resume=True) from its restart files and ends bit for bit where
-    the uninterrupted run ends."""
+    """A run stopped part-way (here by TimeLimitCPU after its first step, as a session end or
+    kill would; a limit of a third of the whole run's wall time could come after the end on a
+    loaded machine) is resumed by run_scene(resume=True) from its restart files and ends bit for
+    bit where the uninterrupted run ends."""
     import json
     import re
 
@@ -73,9 +74,8 @@ def test_cut_short_run_resumes_to_the_same_state(tmp_path):
     run_scene(whole)
     cut = make_setup("shear_wave", "sph", N=24, dims=2, tmax=0.05, run_dir=tmp_path / "cut", restart_every=1e-6)
     exe, params = prepare(cut)
-    wall = json.loads((tmp_path / "whole" / "output" / "run_summary.json").read_text())["wall_seconds"]
     text = open(params).read()
-    limited, n = re.subn(r"(?m)^TimeLimitCPU\s+0$", f"TimeLimitCPU {max(0.01, wall / 3)}", text)
+    limited, n = re.subn(r"(?m)^TimeLimitCPU\s+0$", "TimeLimitCPU 1e-6", text)
     assert n == 1
     open(params, "w").write(limited)
     run_logged(mpirun_command(exe, params, 1), str(tmp_path / "cut" / "run.log"), cwd=str(tmp_path / "cut"))

@@ -166,17 +166,22 @@ def test_two_ranks_agree_with_one(tmp_path):
 
 @pytest.mark.parametrize("config", ["mfm2d_tb", "sph2d_tb"])
 def test_stopped_and_resumed_run_ends_bitwise(tmp_path, config):
-    """SIGTERM-free stop: TimeLimitCPU ends the first part with a restart at a synchronisation;
-    the resumed parts end where the uninterrupted run ends, to the bit."""
+    """SIGTERM-free stop: TimeLimitCPU ends the first part with a restart at a synchronisation
+    (a limit of 1e-6 s: after its first cycle, whatever the machine's load; a fraction of the
+    reference's wall time could come after the end on a loaded machine); the resumed part, the
+    limit lifted, ends where the uninterrupted run ends, to the bit."""
     ref = run(tmp_path / "ref", config)
     part = run_case(tmp_path / "part", config, *band_flow(), tmax=TMAX, dt_snap=TMAX / 2, phases=FAST_GAS,
-                    BackgroundPressure=10.0, TimeLimitCPU=max(0.3 * ref[3]["wall_seconds"], 0.05))[0]
+                    BackgroundPressure=10.0, TimeLimitCPU=1e-6)[0]
     assert part.returncode == 0, part.stderr
-    for _ in range(100):
-        if "stopped at step" not in part.stdout:
-            break
-        part = mpirun(1, binary(config), tmp_path / "part" / "params.txt", 1, timeout=600)
-        assert part.returncode == 0 and "resumed" in part.stdout, part.stderr + part.stdout
+    assert "stopped at step" in part.stdout
+    par = tmp_path / "part" / "params.txt"
+    text = par.read_text()
+    assert "TimeLimitCPU 1e-06\n" in text
+    par.write_text(text.replace("TimeLimitCPU 1e-06\n", "TimeLimitCPU 0\n"))
+    part = mpirun(1, binary(config), par, 1, timeout=600)
+    assert part.returncode == 0 and "resumed" in part.stdout and "stopped at step" not in part.stdout, \
+        part.stderr + part.stdout
     final = read_sorted(tmp_path / "part" / "out" / "snapshot_002.hdf5")
     for key in ref[1]:
         assert np.array_equal(ref[1][key], final[key]), key
