@@ -95,7 +95,7 @@ static void restart_state_of(const struct sim *S, struct restart_state *rs)
 #ifdef INDIVIDUAL_TIMESTEPS
     rs->bins_depth = S->tb_kcap;
 #endif
-    rs->work_valid = S->nranks > 1 && S->work_valid;
+    rs->work_valid = S->work_valid; /* set by density passes with several ranks only (sim_start_work) */
 }
 
 static int write_restart(struct sim *S)

@@ -2,6 +2,7 @@
 
 import hashlib
 import pathlib
+import re
 
 import h5py
 import numpy as np
@@ -34,6 +35,14 @@ def params_text(outdir, ic, tmax, dt_snap, phases, **extra):
         tags["PhaseDynamicViscosity"] = ",".join(str(p[3]) for p in phases)
     tags.update(extra)
     return "".join(f"{k} {v}\n" for k, v in tags.items())
+
+
+def set_param(par, tag, value):
+    """Give tag the value `value` in parameter file par, whose line `tag ...` must be there once
+    (a resumed run may change TimeMax, TimeLimitCPU and a few others)."""
+    text, n = re.subn(rf"(?m)^{tag}[ \t].*$", f"{tag} {value}", par.read_text())
+    assert n == 1, f"{par}: {n} lines of {tag}"
+    par.write_text(text)
 
 
 def run_case(tmp, config_name, pos, vel, mass, phase, H, nranks=1, tmax=1e-9, dt_snap=None, phases=None,

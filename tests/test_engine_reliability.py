@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from tests.cbuild import mpirun
-from tests.engine_run import binary, params_text, run_case
+from tests.engine_run import binary, params_text, run_case, set_param
 from tests.test_engine_neighbours import random_particles
 from tests.test_engine_ranks import PHASES, disordered_flow
 from ics.gizmo_hdf5 import write_ic
@@ -208,7 +208,7 @@ def test_restart_files_of_different_steps_are_refused(restarted, tmp_path):
     earlier = tmp_path / "earlier"
     shutil.copytree(tmp / "out" / "restartfiles", earlier)
     par = tmp / "params.txt"
-    par.write_text(par.read_text().replace("TimeMax 0.02", "TimeMax 0.03"))
+    set_param(par, "TimeMax", 0.03)
     proc = resume(tmp)  # a longer run writes later restart files
     assert proc.returncode == 0, proc.stderr
     shutil.copy(earlier / "restart.0", tmp / "out" / "restartfiles" / "restart.0")
@@ -268,7 +268,7 @@ def test_fresh_run_refuses_earlier_output_and_sets_it_aside_when_told(tmp_path):
     assert len(before) == 5 and (out / "restartfiles").is_dir()
     # a shorter run into the same folder: refused, and the earlier snapshots are untouched
     par = tmp_path / "params.txt"
-    par.write_text(par.read_text().replace("TimeMax 0.02", "TimeMax 0.01"))
+    set_param(par, "TimeMax", 0.01)
     proc = mpirun(1, binary("sph2d"), par, timeout=TIMEOUT)
     assert proc.returncode == 1
     assert "holds the output of an earlier run" in proc.stderr and "--set-aside" in proc.stderr
@@ -287,8 +287,8 @@ def test_second_run_in_one_output_dir_is_refused(tmp_path):
     """Two runs in one OutputDir at once: the second is refused naming the first's PID and host."""
     proc, out = small_run(tmp_path / "first", tmax=1e-9)
     par = tmp_path / "first" / "params.txt"
-    par.write_text(par.read_text().replace("TimeMax 1e-09", "TimeMax 100.0").replace("TimeBetSnapshot 0.01",
-                                                                                      "TimeBetSnapshot 10.0"))
+    set_param(par, "TimeMax", 100.0)
+    set_param(par, "TimeBetSnapshot", 10.0)
     shutil.rmtree(out)
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     first = subprocess.Popen(["mpirun", "--oversubscribe", "--bind-to", "none", "-np", "1", str(binary("sph2d")),

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from tests.cbuild import mpirun
-from tests.engine_run import binary, read_sorted, run_case
+from tests.engine_run import binary, read_sorted, run_case, set_param
 from tests.test_engine_ranks import PHASES, disordered_flow
 
 TMAX = 0.06  # about 100 steps of the disordered two-phase flow
@@ -108,7 +108,7 @@ def test_sigterm_then_resume_is_bitwise(tmp_path):
     # the same case again, in the background, interrupted once it is under way
     setup_case(tmp_path / "run", 2, TimeMax=1e-9)  # writes ic.hdf5 and params.txt
     par = tmp_path / "run" / "params.txt"
-    par.write_text(par.read_text().replace("TimeMax 1e-09", f"TimeMax {SIGTERM_TMAX}"))
+    set_param(par, "TimeMax", SIGTERM_TMAX)
     out = tmp_path / "run" / "out"
     for f in out.glob("*.*"):
         f.unlink()
@@ -148,10 +148,7 @@ def test_resume_cuts_the_domains_on_the_measured_work(tmp_path):
     proc, out = run_case(tmp_path / "run", "sph2d", pos, vel, mass, phase, H, tmax=0.04,
                          CpuTimeBetRestartFile=1e-9, **kw)
     assert proc.returncode == 0, proc.stderr
-    par = tmp_path / "run" / "params.txt"
-    text = par.read_text()
-    assert "TimeMax 0.04\n" in text
-    par.write_text(text.replace("TimeMax 0.04\n", f"TimeMax {TMAX}\n"))
+    set_param(tmp_path / "run" / "params.txt", "TimeMax", TMAX)
     summary = json.loads((ref_out / "run_summary.json").read_text())
     assert summary["decompositions"] > 1 and summary["work_imbalance"]["max"] > 1.02  # the work is uneven
     resume(tmp_path / "run", 2)

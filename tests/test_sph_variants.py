@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from tests.cbuild import REPO, mpirun
-from tests.engine_run import binary, read_sorted, run_case
+from tests.engine_run import binary, read_sorted, run_case, set_param
 from tests.test_engine_ranks import PHASES, disordered_flow
 from tests.test_mfm_runs import DROP_PHASES, P0, conservation, drop_ic, last_snapshot
 
@@ -91,9 +91,7 @@ def test_transport_velocity_restart_is_bitwise(tmp_path):
     _, ref = case(tmp_path / "ref", 0.06)
     _, out = case(tmp_path / "cut", 0.04, CpuTimeBetRestartFile=1e-9)
     par = tmp_path / "cut" / "params.txt"
-    text = par.read_text()
-    assert "TimeMax 0.04\n" in text
-    par.write_text(text.replace("TimeMax 0.04\n", "TimeMax 0.06\n"))
+    set_param(par, "TimeMax", 0.06)
     proc = mpirun(2, binary("sph2d_tv"), par, 1, timeout=600)
     assert proc.returncode == 0 and "resumed" in proc.stdout and "stopped at step" not in proc.stdout, \
         proc.stderr + proc.stdout

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from tests.cbuild import mpirun
-from tests.engine_run import binary, read_sorted, run_case
+from tests.engine_run import binary, read_sorted, run_case, set_param
 from tests.test_engine_ranks import PHASES, disordered_flow
 
 # dense phase 0 (inside r < 0.25) and a light phase 1 with 8x its sound speed (density ratio 100)
@@ -176,9 +176,7 @@ def test_stopped_and_resumed_run_ends_bitwise(tmp_path, config):
     assert part.returncode == 0, part.stderr
     assert "stopped at step" in part.stdout
     par = tmp_path / "part" / "params.txt"
-    text = par.read_text()
-    assert "TimeLimitCPU 1e-06\n" in text
-    par.write_text(text.replace("TimeLimitCPU 1e-06\n", "TimeLimitCPU 0\n"))
+    set_param(par, "TimeLimitCPU", 0)
     part = mpirun(1, binary(config), par, 1, timeout=600)
     assert part.returncode == 0 and "resumed" in part.stdout and "stopped at step" not in part.stdout, \
         part.stderr + part.stdout

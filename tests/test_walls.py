@@ -13,7 +13,7 @@ import pytest
 from benchmarks.scenes import poiseuille
 from ics.gizmo_hdf5 import write_ic, write_particles
 from tests.cbuild import mpirun
-from tests.engine_run import binary, params_text, read_sorted, wall_momentum_error
+from tests.engine_run import binary, params_text, read_sorted, set_param, wall_momentum_error
 
 CONFIGS = {"sph": "sph2d_walls", "mfm": "mfm2d_walls"}
 SOUND_SPEED = 10.0
@@ -252,7 +252,7 @@ def test_restart_with_walls_is_bitwise(tmp_path, method):
     proc, out, _ = channel_case(tmp_path / "run", method, 12, 0.1, TimeLimitCPU=1e-6, **kw)
     assert "stopped at step" in proc.stdout
     par = tmp_path / "run" / "params.txt"  # TimeLimitCPU may change on a resume: none for the rest
-    par.write_text(par.read_text().replace("TimeLimitCPU 1e-06", "TimeLimitCPU 0"))
+    set_param(par, "TimeLimitCPU", 0)
     resume_until_done(par, CONFIGS[method])
     a, b = read_sorted(ref_out / "snapshot_002.hdf5"), read_sorted(out / "snapshot_002.hdf5")
     for key in a:
