@@ -53,16 +53,13 @@ void cells_setup(struct cell_grid *G, const double lo[3], const double hi[3], do
         G->gstart = cells_realloc(G->gstart, (ncells + 1) * sizeof(size_t));
         G->ncells = ncells;
     }
-    G->nstencil = 0;
-    for (int dz = (DIM == 3 ? -1 : 0); dz <= (DIM == 3 ? 1 : 0); dz++)
-        for (int dy = -1; dy <= 1; dy++)
-            for (int dx = -1; dx <= 1; dx++)
-                if (dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)))) {
-                    G->stencil[G->nstencil][0] = dx;
-                    G->stencil[G->nstencil][1] = dy;
-                    G->stencil[G->nstencil][2] = dz;
-                    G->nstencil++;
-                }
+    G->nrows = 0; /* the rows of three cells after the cell's own, in cell order */
+    for (int dz = 0; dz <= (DIM == 3 ? 1 : 0); dz++)
+        for (int dy = dz > 0 ? -1 : 1; dy <= 1; dy++) {
+            G->row[G->nrows][0] = dy;
+            G->row[G->nrows][1] = dz;
+            G->nrows++;
+        }
 }
 
 /* Counting sort of slots [first, first + n) by cell; fills start[] and returns the order. */

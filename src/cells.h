@@ -4,7 +4,9 @@
  * particle lies in its own cell or in one of the 3^d - 1 cells around it. Local
  * particles and ghosts are each sorted by cell in memory; a cell holds one range
  * of each. Visiting a cell with itself and with half of its neighbours (the
- * "half stencil") meets every pair exactly once. */
+ * "half stencil") meets every pair exactly once. Cells are numbered x fastest, so the half
+ * stencil is contiguous ranges of slots: the cell with the next one along x, then rows of three
+ * cells (x - 1 .. x + 1) above it (one row in 2D, four in 3D). */
 #ifndef MFMSPH_CELLS_H
 #define MFMSPH_CELLS_H
 
@@ -18,8 +20,8 @@ struct cell_grid {
     size_t ncells;       /* n[0] n[1] n[2] */
     size_t *lstart;      /* first local slot of each cell (ncells + 1 entries) */
     size_t *gstart;      /* first ghost slot of each cell (ncells + 1 entries) */
-    int nstencil;        /* half-stencil size: 4 (2D) or 13 (3D) */
-    int stencil[13][3];  /* half-stencil offsets */
+    int nrows;           /* rows of three cells in the half stencil: 1 (2D) or 4 (3D) */
+    int row[4][2];       /* their offsets (dy, dz) from the cell */
     size_t *cell_of;     /* scratch: cell of each slot */
     size_t cap;          /* slots of cell_of */
 };

@@ -322,7 +322,8 @@ static inline __attribute__((always_inline)) void visit_pair(const struct neighb
 }
 
 /* Pairs between local slots [a0, a1) and slots [b0, b1); `both` updates the second too.
- * With same = 1 the ranges are one cell's locals and each pair is met once. `mode` (enum
+ * With same = 1 both start at a0 (a cell's locals, b1 past them or past the next cell's) and each
+ * pair among [a0, a1) is met once. `mode` (enum
  * neighbour_mode) says how the candidates [same ? i + 1 : b0, b1) of each i are found: tested,
  * tested with the outcomes appended to bits 64 at a time, or taken from bits; the pairs are
  * visited in order, to the pair function or into batch b (the caller's: what it holds is
@@ -345,8 +346,8 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
     size_t pos = mode == NEIGHBOUR_TEST ? 0 : bits->pos;
 #ifdef INDIVIDUAL_TIMESTEPS
     if (mode == NEIGHBOUR_REPLAY && skip) { /* no live particle on either side: past their candidates */
-        const size_t na = a1 - a0;
-        bits->pos = pos + (same ? na * (na - 1) / 2 : na * (b1 - b0));
+        const size_t na = a1 - a0; /* with same, i's candidates are i + 1 .. b1 - 1 */
+        bits->pos = pos + (same ? na * (b1 - a0) - na * (na + 1) / 2 : na * (b1 - b0));
         return;
     }
 #else
@@ -396,9 +397,12 @@ static inline __attribute__((always_inline)) void cell_pairs(const struct neighb
     if (mode != NEIGHBOUR_TEST) bits->pos = pos;
 }
 
-/* All pairs that cell (cx, cy, cz) owns: with itself and with its half stencil.
- * Local-local pairs update both particles; local-ghost pairs only the local one.
- * The particles it touches all lie in the cell and its 3^d - 1 neighbours. */
+/* All pairs that cell (cx, cy, cz) owns: with itself and with its half stencil, taken as contiguous
+ * ranges of slots (src/cells.h): the cell with itself and the next cell along x as one range of
+ * candidates (from i + 1 on), then each row of three cells above it as one. Local-local pairs update
+ * both particles; local-ghost pairs only the local one. The particles it touches all lie in the cell
+ * and its 3^d - 1 neighbours. Ranges rather than cell by cell: a particle's candidates come in two
+ * runs in 2D (five in 3D) instead of five (fourteen), each run's loops started and left once. */
 static inline __attribute__((always_inline)) void cell_work(const struct neighbour_loop *L, neighbour_pair_fn pair,
                                                             neighbour_batch_fn batch, int kind, int mode,
                                                             struct pair_bits *bits, struct pair_batch *b, int cx,
@@ -408,23 +412,29 @@ static inline __attribute__((always_inline)) void cell_work(const struct neighbo
     const size_t c = ((size_t)cz * G->n[1] + cy) * G->n[0] + cx;
     const size_t l0 = G->lstart[c], l1 = G->lstart[c + 1];
     const size_t g0 = G->gstart[c], g1 = G->gstart[c + 1];
-    /* a replay with a live filter skips the cell pairs without a live particle (cf: the flags of a cell) */
+    const size_t e = cx + 1 < G->n[0] ? c + 2 : c + 1; /* past the cell and the next along x */
+    /* a replay with a live filter skips the ranges without a live particle (the cells' flags OR-ed) */
 #ifdef INDIVIDUAL_TIMESTEPS
     const unsigned char *const cf = L->cell_live;
 #else
     const unsigned char *const cf = NULL;
 #endif
-    const int fc = cf ? cf[c] : 3;
-    cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, l0, l1, 1, 1, !(fc & 1));
-    cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, g0, g1, 0, 0, !fc);
-    for (int s = 0; s < G->nstencil; s++) {
-        const int nx = cx + G->stencil[s][0], ny = cy + G->stencil[s][1], nz = cz + G->stencil[s][2];
-        if (nx < 0 || ny < 0 || nz < 0 || nx >= G->n[0] || ny >= G->n[1] || nz >= G->n[2]) continue;
-        const size_t d = ((size_t)nz * G->n[1] + ny) * G->n[0] + nx;
-        const size_t m0 = G->lstart[d], m1 = G->lstart[d + 1];
-        const int fd = cf ? cf[d] : 3;
+    const int fc = cf ? cf[c] : 3, fr = cf && e > c + 1 ? cf[c + 1] : 0;
+    cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, l0, G->lstart[e], 1, 1, !((fc | fr) & 1));
+    cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, g0, G->gstart[e], 0, 0, !(fc & 1) && !((fc | fr) & 2));
+    if (e > c + 1)
+        cell_pairs(L, pair, batch, kind, mode, bits, b, l1, G->lstart[e], g0, g1, 0, 0, !(fr & 1) && !(fc & 2));
+    const int x0 = cx > 0 ? cx - 1 : 0, x1 = cx + 1 < G->n[0] ? cx + 1 : cx; /* a row's cells */
+    for (int s = 0; s < G->nrows; s++) {
+        const int ny = cy + G->row[s][0], nz = cz + G->row[s][1];
+        if (ny < 0 || ny >= G->n[1] || nz >= G->n[2]) continue;
+        const size_t d0 = ((size_t)nz * G->n[1] + ny) * G->n[0] + x0, d1 = d0 + (size_t)(x1 - x0) + 1;
+        const size_t m0 = G->lstart[d0], m1 = G->lstart[d1];
+        int fd = 0;
+        for (size_t d = d0; cf && d < d1; d++) fd |= cf[d];
+        if (!cf) fd = 3;
         cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, m0, m1, 1, 0, !((fc | fd) & 1));
-        cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, G->gstart[d], G->gstart[d + 1], 0, 0,
+        cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, G->gstart[d0], G->gstart[d1], 0, 0,
                    !(fc & 1) && !(fd & 2));
         cell_pairs(L, pair, batch, kind, mode, bits, b, m0, m1, g0, g1, 0, 0, !(fd & 1) && !(fc & 2));
     }

@@ -177,7 +177,8 @@ static void check_filters(const char *what, const struct cell_grid *G, const str
 static void check_replay(const char *what, const struct cell_grid *G, const struct particles *P)
 {
     const size_t nslots = P->n_local + P->n_ghost;
-    struct visits V = visits_new(P), VR = visits_new(P), VP = visits_new(P), VB = visits_new(P);
+    struct visits V = visits_new(P), VR = visits_new(P), VP = visits_new(P), VB = visits_new(P),
+                  VRB = visits_new(P);
     const int units = neighbour_loop_units(G);
     struct pair_bits *bits = calloc((size_t)units, sizeof *bits);
     struct neighbour_coords C = {{NULL, NULL, NULL, NULL}, 0};
@@ -186,11 +187,13 @@ static void check_replay(const char *what, const struct cell_grid *G, const stru
     const struct neighbour_loop L = {G, P, &V, NULL, NULL, NULL, NULL, NULL, NULL},
                                 LR = {G, P, &VR, bits, &C, NULL, NULL, NULL, work},
                                 LP = {G, P, &VP, bits, NULL, NULL, NULL, NULL, NULL},
-                                LB = {G, P, &VB, bits, NULL, NULL, NULL, NULL, NULL};
+                                LB = {G, P, &VB, bits, NULL, NULL, NULL, NULL, NULL},
+                                LRB = {G, P, &VRB, bits, &C, NULL, NULL, NULL, NULL};
     NEIGHBOUR_LOOP(&L, record_pair, 0);
     NEIGHBOUR_LOOP_MODE(&LR, record_pair, NULL, 0, NEIGHBOUR_RECORD);
     NEIGHBOUR_LOOP_MODE(&LP, record_pair, NULL, 0, NEIGHBOUR_REPLAY);
     NEIGHBOUR_LOOP_MODE(&LB, record_pair, record_batch, 0, NEIGHBOUR_REPLAY);
+    NEIGHBOUR_LOOP_MODE(&LRB, record_pair, record_batch, 0, NEIGHBOUR_RECORD); /* the same bits again */
     size_t pairs = 0;
     for (size_t k = 0; k < (size_t)N * N; k++) pairs += (size_t)V.count[k];
     char name[160];
@@ -209,13 +212,15 @@ static void check_replay(const char *what, const struct cell_grid *G, const stru
     check_small(name, visits_differ(&V, &VP, nslots), 0);
     snprintf(name, sizeof name, "%s: replay in batches, visits or sums that differ", what);
     check_small(name, visits_differ(&V, &VB, nslots), 0);
+    snprintf(name, sizeof name, "%s: recording in batches, visits or sums that differ", what);
+    check_small(name, visits_differ(&V, &VRB, nslots), 0);
 #ifdef INDIVIDUAL_TIMESTEPS
     check_filters(what, G, P, bits, &V);
 #endif
     for (int u = 0; u < units; u++) free(bits[u].w);
     free(bits);
     neighbour_coords_free(&C);
-    visits_free(&V), visits_free(&VR), visits_free(&VP), visits_free(&VB);
+    visits_free(&V), visits_free(&VR), visits_free(&VP), visits_free(&VB), visits_free(&VRB);
 }
 
 /* The recording's candidate test (neighbour_mask, two candidates per instruction) against the
