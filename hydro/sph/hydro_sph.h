@@ -251,17 +251,14 @@ static inline __attribute__((always_inline)) void sph_pair_terms(const struct ru
     t->div_j = Vi * udotr * gbar;
 }
 
-/* Two doubles as one value (GCC vector extensions), for the 2D sums of sph_pair_add: loaded and
- * stored through memcpy (any alignment), each operation the scalar one lane by lane. */
+/* Two doubles as one value (GCC vector extensions), for the 2D sums of sph_pair_add, each operation
+ * the scalar one lane by lane; sph_v2_at reads and writes them where they lie (8-byte alignment). Not
+ * through memcpy: a byte copy may alias anything, so the particle arrays' pointers were loaded again
+ * after every pair's store; a vector of doubles aliases only doubles. */
 typedef double sph_v2 __attribute__((vector_size(2 * sizeof(double))));
+typedef double sph_v2_at __attribute__((vector_size(2 * sizeof(double)), aligned(sizeof(double))));
 
-static inline __attribute__((always_inline)) void sph_v2_add_to(double *p, sph_v2 v)
-{
-    sph_v2 a;
-    memcpy(&a, p, sizeof a);
-    a += v;
-    memcpy(p, &a, sizeof a);
-}
+static inline __attribute__((always_inline)) void sph_v2_add_to(double *p, sph_v2 v) { *(sph_v2_at *)p += v; }
 
 /* Add pair (i, j)'s terms t to i's sums, and to j's when both. */
 static inline __attribute__((always_inline)) void sph_pair_add(struct particles *P, const struct run_params *rp,
