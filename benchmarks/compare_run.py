@@ -89,6 +89,19 @@ def keep_run_files(spec, report_run_dir, roots, log_lines=30):
     return kept + ["run.log.tail"]
 
 
+def kept_binary(specs, states, method, exe):
+    """Why the block's pinned binary of `method` at `exe` is used again instead of a new build, or
+    "" to build: where every run of the method has finished or resumes from its restart files (a
+    resumed run goes on with the code it started with, not with whatever the checkout holds now,
+    which may not even read its restart files). A fresh run among them builds the current code."""
+    mine = [states[s.slug] for s in specs if s.method == method]
+    if not os.access(exe, os.X_OK) or any(st == "fresh" for st in mine):
+        return ""
+    if "resumable" in mine:
+        return f"resuming with the binary its runs started with ({os.path.dirname(exe)}; remove it to rebuild)"
+    return "reusing its binary"
+
+
 def compare_block(block, out_dir, work_dir, timeout=None, reuse=False, estimate=True):
     """Run one Block; return its record for the report (ICs, builds, runs, figures, tables)."""
     from .compare_plan import block_specs
@@ -99,15 +112,17 @@ def compare_block(block, out_dir, work_dir, timeout=None, reuse=False, estimate=
     print(f"== {block.scene} ({block.dims}D): {len(specs)} runs, t_max = {specs[0].tmax:g}", flush=True)
     if estimate:
         print_estimate(block.scene, specs)
-    done = {s.slug for s in specs if reuse and state(s) == "finished"}
+    states = {s.slug: state(s) if reuse else "fresh" for s in specs}
+    done = {slug for slug, st in states.items() if st == "finished"}
     ics = write_ics(specs, keep={(s.N, s.hdx) for s in specs if s.slug in done})
     builds = {}
     for spec in specs:
         if spec.method not in builds:
-            keep = all(s.slug in done for s in specs if s.method == spec.method)
-            print(f"  building {spec.method} ..." if not keep else f"  {spec.method}: reusing its binary", flush=True)
             exe = os.path.join(work_dir, block.name, "bin", spec.method, "mfmsph")
-            builds[spec.method] = dict(build_pinned(config_text(run_flags(spec)), exe, keep=keep), method=spec.method)
+            keep = kept_binary(specs, states, spec.method, exe)
+            print(f"  building {spec.method} ..." if not keep else f"  {spec.method}: {keep}", flush=True)
+            builds[spec.method] = dict(build_pinned(config_text(run_flags(spec)), exe, keep=bool(keep)),
+                                       method=spec.method)
     runs = []
     for k, spec in enumerate(specs, 1):
         doing = "finished before: reusing it" if spec.slug in done else f"running on {spec.nranks} rank(s) ..."

@@ -140,3 +140,25 @@ def test_cut_short_comparison_run_resumes_bitwise(tmp_path):
         finals[name] = read_snapshot(sorted((tmp_path / name / "output").glob("snapshot_*.hdf5"))[-1])
     for key in ("Coordinates", "Velocities"):
         assert np.array_equal(finals["whole"][key], finals["cut"][key]), key
+
+
+def test_resumed_runs_keep_the_binary_they_started_with(tmp_path):
+    """With reuse, a block whose runs of a method are all finished or resumable uses the pinned
+    binary again (a resumed run goes on with its own code, whose restart files the checkout's new
+    code may not even read); one fresh run among them, or no pinned binary, builds anew."""
+    from types import SimpleNamespace
+
+    from benchmarks.compare_run import kept_binary
+
+    exe = tmp_path / "bin" / "sph" / "mfmsph"
+    specs = [SimpleNamespace(slug=f"sph_{k}", method="sph") for k in range(2)] + \
+        [SimpleNamespace(slug="mfm_0", method="mfm")]
+    states = {"sph_0": "finished", "sph_1": "resumable", "mfm_0": "fresh"}
+    assert kept_binary(specs, states, "sph", str(exe)) == ""  # nothing pinned yet
+    exe.parent.mkdir(parents=True)
+    exe.write_text("#!/bin/sh\n")
+    exe.chmod(0o755)
+    assert "resuming with the binary its runs started with" in kept_binary(specs, states, "sph", str(exe))
+    assert kept_binary(specs, dict(states, sph_1="finished"), "sph", str(exe)) == "reusing its binary"
+    assert kept_binary(specs, dict(states, sph_0="fresh"), "sph", str(exe)) == ""
+    assert kept_binary(specs, states, "mfm", str(exe)) == ""
