@@ -17,8 +17,8 @@
 
 /* Format 3: checksum, run identity, range checks; 4: MFM's block is 40 B (3D) shorter, its
  * limiter factors sharing their bytes with the gradient loop's scratch; 5: the decomposition
- * weights. */
-#define RESTART_MAGIC "MFMSPH-RESTART-5"
+ * weights; 6: SPH's block is 8 B shorter (no velocity-divergence diagnostic). */
+#define RESTART_MAGIC "MFMSPH-RESTART-6"
 enum { FORMAT_AT = sizeof RESTART_MAGIC - 2 }; /* index of the format digit, the magic's last character */
 #define PATHLEN 4200
 #define FNV_OFFSET 1469598103934665603ull

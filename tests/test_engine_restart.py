@@ -196,4 +196,4 @@ def test_restart_of_another_format_is_refused(tmp_path):
         path.write_bytes(bytes(data))
     proc = mpirun(2, binary("sph2d"), tmp_path / "params.txt", 1, timeout=600)
     assert proc.returncode == 1
-    assert "has format 1, this build reads format 5" in proc.stderr, proc.stderr
+    assert "has format 1, this build reads format 6" in proc.stderr, proc.stderr

@@ -33,7 +33,6 @@
 #ifndef MFMSPH_HYDRO_SPH_H
 #define MFMSPH_HYDRO_SPH_H
 
-#include <string.h>
 
 #include "common.h"
 #include "eos.h"
@@ -61,7 +60,6 @@
 struct hydro_part {
     double V;     /* volume m / rho [length^d], from the density loop */
     double m_inv; /* 1 / m [1/mass] */
-    double div_v; /* SPH estimate of the velocity divergence [1/time] (a diagnostic) */
 #ifdef VISCOSITY
     double visc_eps; /* 0.01 h_i^2, h_i = H_i / gamma_K: eq. (17)'s regulariser where H_j = H_i [length^2] */
 #endif
@@ -148,19 +146,16 @@ static inline void hydro_init_force(struct particles *P, const struct run_params
 {
     (void)rp;
     P->acc[i][0] = P->acc[i][1] = P->acc[i][2] = 0.0;
-    struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
-    hp->div_v = 0.0;
 #ifdef SPH_TRANSPORT_VELOCITY
+    struct hydro_part *hp = (struct hydro_part *)P->hydro + i;
     hp->shift[0] = hp->shift[1] = hp->shift[2] = 0.0;
 #endif
 }
 
 /* What pair (i, j) adds to both particles' sums, before it is added: the accelerations of
- * i and j per unit dx (ai, aj), the divergence terms V udotr gbar (udotr = (u_i - u_j) . dx,
- * gbar grad_i W_ij's factor), and with SPH_TRANSPORT_VELOCITY the shift's factor vv. */
+ * i and j per unit dx (ai, aj), and with SPH_TRANSPORT_VELOCITY the shift's factor vv. */
 struct sph_pair_terms {
     double ai, aj;       /* accelerations of i and j per unit dx */
-    double div_i, div_j; /* the divergence terms V_j udotr gbar and V_i udotr gbar */
 #ifdef SPH_TRANSPORT_VELOCITY
     double vv;
 #endif
@@ -232,9 +227,9 @@ static inline __attribute__((always_inline)) void sph_pair_terms(const struct ru
     const double fp = -Vi * Vj * (a->p + b->p) * gbar;
 #endif
     double ai = fp * a->m_inv, aj = fp * b->m_inv;
-    double udotr = 0.0;
-    for (int k = 0; k < DIM; k++) udotr += (a->v[k] - b->v[k]) * dx[k];
 #ifdef VISCOSITY
+    double udotr = 0.0; /* (u_i - u_j) . dx */
+    for (int k = 0; k < DIM; k++) udotr += (a->v[k] - b->v[k]) * dx[k];
     /* eq. (17): acceleration of i per unit m_j and dx, h_ij = (H_i + H_j) / (2 gamma_K); for
      * H_j = H_i that is i's own h ((H + H) / 2 = H exactly), whose regulariser is kept */
     const double nu_sum = a->nu + b->nu;
@@ -243,12 +238,10 @@ static inline __attribute__((always_inline)) void sph_pair_terms(const struct ru
     ai += b->mass * visc;
     aj += a->mass * visc;
 #else
-    (void)r;
+    (void)r, (void)dx;
 #endif
     t->ai = ai;
     t->aj = aj;
-    t->div_i = Vj * udotr * gbar;
-    t->div_j = Vi * udotr * gbar;
 }
 
 /* Two doubles as one value (GCC vector extensions), for the 2D sums of sph_pair_add, each operation
@@ -265,8 +258,8 @@ static inline __attribute__((always_inline)) void sph_pair_add(struct particles 
                                                                size_t i, size_t j, const struct pair_geom *g,
                                                                const struct sph_pair_terms *t, int both)
 {
-    struct hydro_part *hp = P->hydro;
 #ifdef SPH_TRANSPORT_VELOCITY
+    struct hydro_part *hp = P->hydro;
     const double p0 = rp->BackgroundPressure;
     for (int k = 0; k < DIM; k++) {
         hp[i].shift[k] -= p0 * t->vv * hp[i].m_inv * g->dx[k];
@@ -283,7 +276,6 @@ static inline __attribute__((always_inline)) void sph_pair_add(struct particles 
 #else
     for (int k = 0; k < DIM; k++) ai[k] += t->ai * g->dx[k];
 #endif
-    hp[i].div_v -= t->div_i;
     if (both) {
         double *const aj = pair_acc(P, j, i);
 #if DIM == 2
@@ -291,7 +283,6 @@ static inline __attribute__((always_inline)) void sph_pair_add(struct particles 
 #else
         for (int k = 0; k < DIM; k++) aj[k] -= t->aj * g->dx[k];
 #endif
-        hp[j].div_v -= t->div_j;
     }
 }
 
@@ -333,10 +324,8 @@ static inline void hydro_force_apply(struct particles *P, const struct run_param
     struct sph_pair_terms t;
     t.ai = b->term[0][k];
     t.aj = b->term[1][k];
-    t.div_i = b->term[2][k];
-    t.div_j = b->term[3][k];
 #ifdef SPH_TRANSPORT_VELOCITY
-    t.vv = b->term[4][k];
+    t.vv = b->term[2][k];
 #endif
     sph_pair_add(P, rp, b->i[k], b->j[k], g, &t, both);
 }

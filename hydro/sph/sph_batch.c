@@ -2,7 +2,7 @@
  *
  * One pass runs sph_pair_terms lane by lane: both sides read from records packed before the
  * loop (struct sph_side, turned into one array per field eight lanes at a time by
- * pair_batch_gather_rows), the pressure, viscous and divergence factors computed four pairs
+ * pair_batch_gather_rows), the pressure and viscous factors computed four pairs
  * per instruction with AVX2.
  * It is sph_pair_terms's arithmetic, operation for operation, and the terms are added to the
  * particles afterwards pair by pair in the batch's order (hydro_force_apply), so every sum is
@@ -54,7 +54,7 @@ SPH_BATCH_CLONES void sph_force_batch(const struct particles *P, const struct ru
     (void)P; /* the sides come from sph_sides */
     const int n = b->n_lanes; /* the spare lanes repeat the last pair */
     /* results go to local arrays first: stores that cannot alias what the pass reads */
-    double ai[PAIR_BATCH_MAX], aj[PAIR_BATCH_MAX], div_i[PAIR_BATCH_MAX], div_j[PAIR_BATCH_MAX];
+    double ai[PAIR_BATCH_MAX], aj[PAIR_BATCH_MAX];
 #ifdef SPH_TRANSPORT_VELOCITY
     double vv[PAIR_BATCH_MAX];
 #endif
@@ -72,8 +72,6 @@ SPH_BATCH_CLONES void sph_force_batch(const struct particles *P, const struct ru
             sph_pair_terms(rp, &sa, &so, dx, b->r[k], b->r_inv[k], b->dWi[k], b->dWj[k], &t);
             ai[k] = t.ai;
             aj[k] = t.aj;
-            div_i[k] = t.div_i;
-            div_j[k] = t.div_j;
 #ifdef SPH_TRANSPORT_VELOCITY
             vv[k] = t.vv;
 #endif
@@ -82,10 +80,8 @@ SPH_BATCH_CLONES void sph_force_batch(const struct particles *P, const struct ru
     for (int k = 0; k < n; k++) {
         b->term[0][k] = ai[k];
         b->term[1][k] = aj[k];
-        b->term[2][k] = div_i[k];
-        b->term[3][k] = div_j[k];
 #ifdef SPH_TRANSPORT_VELOCITY
-        b->term[4][k] = vv[k];
+        b->term[2][k] = vv[k];
 #endif
     }
 }
