@@ -387,6 +387,9 @@ void sim_prepare_neighbours(struct sim *S)
     double t0 = MPI_Wtime();
     P->n_ghost = 0;
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+#ifdef OPENMP /* min and max: the same at any thread count */
+#pragma omp parallel for reduction(min : lo[:3]) reduction(max : hi[:3])
+#endif
     for (size_t i = 0; i < P->n_local; i++)
         for (int k = 0; k < 3; k++) {
             lo[k] = dmin(lo[k], P->pos[i][k]);
@@ -595,6 +598,9 @@ static int check_finite(struct sim *S)
     int first = N_STEP_QUANTITY;
     size_t i = 0;
     uint64_t any = 0;
+#ifdef OPENMP
+#pragma omp parallel for reduction(| : any)
+#endif
     for (size_t j = 0; j < P->n_local; j++) any |= nonfinite_quantities(P, j);
     if (any) /* the particle whose failure comes first */
         for (size_t j = 0; j < P->n_local && first > 0; j++) {
