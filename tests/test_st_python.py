@@ -15,6 +15,7 @@ from benchmarks.scenes import oscillating_droplet as osc_scene
 from benchmarks.scenes.oscillating_droplet import ic as oscillating_droplet
 from benchmarks.scenes.oscillating_droplet.metrics import drop_theory
 from benchmarks.scenes.square_droplet import ic as square_droplet
+from benchmarks.scenes.square_droplet.metrics import block_means
 from ics import kernels, lattice
 from ics.kernels import support_radius
 
@@ -163,6 +164,21 @@ def test_pressure_jump_and_radius_spread():
     assert jump == pytest.approx(3.0) and n_in > 50 and margin == 1.5
     assert 0.08 < interface.radius_spread(snap, 2) < 0.12
     assert interface.equal_area_radius_of(snap, 2) == pytest.approx(0.6 / np.sqrt(np.pi), rel=1e-12)
+
+
+def test_block_means_do_not_move_with_round_off_in_the_snapshot_times():
+    """Snapshot k at t = 0.4 + 0.01 k, blocks of 0.2 from 0.4: block b holds k = 20 b ... 20 b + 19
+    (brute force over the integer k); the means are the same when every time is off by +-1e-13, as
+    a run's output times are, and the last snapshot, alone in its block, counts in none."""
+    k = np.arange(261)  # t = 0.4 ... 3.0
+    values = np.sin(0.37 * k) + 0.01 * k
+    exact = [values[k // 20 == b].mean() for b in range(13)]
+    t = 0.4 + 0.01 * k
+    for shift in (0.0, 1e-13, -1e-13):
+        wobble = shift * np.where(k % 2 == 0, 1.0, -1.0)
+        means = block_means(t + wobble, values, 0.4, 0.2)
+        assert np.allclose(means, exact, rtol=0.0, atol=1e-14), shift
+    assert len(block_means(t[:-1], values[:-1], 0.4, 0.2)) == 13  # t = 3.0 made no block of its own
 
 
 def test_scene_parameters():

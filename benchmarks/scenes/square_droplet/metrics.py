@@ -11,6 +11,19 @@ T_EQUILIBRIUM = 0.4
 """Time from which the square droplet counts as relaxed (paper III-A)."""
 
 
+def block_means(times, values, start, block):
+    """Means of `values` over consecutive blocks of `block` time units from `start` (the times at
+    or after it), each block with at least two snapshots. A snapshot belongs to the block its time
+    falls in, times within 1e-6 of a block of an edge counting as on the edge: the output times
+    of a run land on the edges only to round-off, and a snapshot at 0.6 - 1e-15 belongs with the
+    one at 0.6 + 1e-15."""
+    times, values = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    index = np.floor((times - start) / block + 1e-6).astype(int)
+    keep = index >= 0
+    blocks = [values[keep & (index == k)] for k in np.unique(index[keep])]
+    return [float(b.mean()) for b in blocks if len(b) > 1]
+
+
 def analyse_square(outdir, sigma, dims, radius=None, t_eq=T_EQUILIBRIUM, margin=PRESSURE_MARGIN, block=0.2):
     """Square-droplet metrics of a run's OutputDir.
 
@@ -42,16 +55,14 @@ def analyse_square(outdir, sigma, dims, radius=None, t_eq=T_EQUILIBRIUM, margin=
     if not window.any():
         raise ValueError(f"{outdir}: no snapshot at t >= {t_eq} (last at t = {times[-1]:.4g})")
     jump_mean = float(jumps[window].mean())
-    edges = np.arange(t_eq, times[-1] + 1e-12, block)
-    blocks = [jumps[window & (times >= a) & (times < a + block)] for a in edges]
-    block_means = [b.mean() for b in blocks if len(b) > 1]
+    means = block_means(times[window], jumps[window], t_eq, block)
     return {
         "pressure_jump": jump_mean,
         "pressure_jump_final": float(jumps[-1]),
         "pressure_jump_laplace": laplace,
         "pressure_jump_rel_error": (jump_mean - laplace) / laplace,
         "pressure_jump_final_rel_error": (float(jumps[-1]) - laplace) / laplace,
-        "pressure_jump_block_std": float(np.std(block_means) / laplace) if len(block_means) > 1 else None,
+        "pressure_jump_block_std": float(np.std(means) / laplace) if len(means) > 1 else None,
         "radius_equal_area": R,
         "max_spurious_speed": speeds[-1],
         "max_spurious_speed_window": float(np.max(np.array(speeds)[window])),
