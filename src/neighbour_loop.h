@@ -430,9 +430,8 @@ static inline __attribute__((always_inline)) void cell_work(const struct neighbo
         if (ny < 0 || ny >= G->n[1] || nz >= G->n[2]) continue;
         const size_t d0 = ((size_t)nz * G->n[1] + ny) * G->n[0] + x0, d1 = d0 + (size_t)(x1 - x0) + 1;
         const size_t m0 = G->lstart[d0], m1 = G->lstart[d1];
-        int fd = 0;
+        int fd = cf ? 0 : 3; /* the row's flags OR-ed */
         for (size_t d = d0; cf && d < d1; d++) fd |= cf[d];
-        if (!cf) fd = 3;
         cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, m0, m1, 1, 0, !((fc | fd) & 1));
         cell_pairs(L, pair, batch, kind, mode, bits, b, l0, l1, G->gstart[d0], G->gstart[d1], 0, 0,
                    !(fc & 1) && !(fd & 2));

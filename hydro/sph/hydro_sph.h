@@ -33,7 +33,6 @@
 #ifndef MFMSPH_HYDRO_SPH_H
 #define MFMSPH_HYDRO_SPH_H
 
-
 #include "common.h"
 #include "eos.h"
 #include "kernel.h"
