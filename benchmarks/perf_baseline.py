@@ -44,6 +44,8 @@ CASES = {
     "shear_wave_3d_mfm": (("shear_wave", "mfm", 3, 48, 0.02), (12, 0.01)),
     "shear_wave_3d_sph": (("shear_wave", "sph", 3, 48, 0.02), (12, 0.01)),
 }
+CASES_2D = {name: sizes for name, sizes in CASES.items() if sizes[0][2] == 2}
+"""The 2D cases, those of `perf --scaling` and benchmarks/rank_pairs.py."""
 TARGETS = {"shear_wave_2d_mfm": 2.0, "shear_wave_2d_sph": 1.6, "kh_jet_2d_mfm": 2.0, "kh_jet_2d_sph": 1.6,
            "shear_wave_3d_mfm": 2.0, "shear_wave_3d_sph": 1.6}
 """Speed-up targets of issue #15 (CPU seconds of REV over the working tree's)."""

@@ -12,6 +12,11 @@ one-core run, and their median and range. Wall time is what the speed-up is abou
 time is what other jobs disturb: the load average before and after every run is recorded,
 and a figure taken with the load above one says nothing about the code.
 
+Beside the measured 2-rank speed-up, what the decomposition allows before any message
+(benchmarks/scaling_model.py): the one-core runs' phase times scaled by the work the busier
+rank keeps of each phase (its pair work from benchmarks/rank_pairs.py, its ghosts as the 2-rank
+runs counted them).
+
 The answers: the final snapshot of 2 threads must be bitwise that of 1 thread (the cell
 colouring keeps every particle's sums in one order); that of 2 ranks is compared by the
 largest position and velocity difference (a rank boundary changes the order of sums).
@@ -31,14 +36,14 @@ from .build import build, config_text
 from .launch import mpirun_command, run_logged
 from .params import write_params
 from .paths import REPO_ROOT
-from .perf_baseline import CASES as BASELINE_CASES, compare_snapshots, fmt, loadavg, revisions
+from .perf_baseline import CASES_2D as CASES, compare_snapshots, fmt, loadavg, revisions
 from .provenance import machine
+from .rank_pairs import case_pair_work
 from .records import save_report
 from .runner import make_setup, run_flags, run_params
+from .scaling_model import case_bound
 from .scenes import scene_module
 
-CASES = {name: sizes for name, sizes in BASELINE_CASES.items() if sizes[0][2] == 2}
-"""The 2D cases of the baseline comparison: (scene, method, dims, N, tmax), (N, tmax) quick."""
 LAYOUTS = {"1x1": (1, 1), "1x2": (1, 2), "2x1": (2, 1), "2jobs": (1, 1)}
 """name: (ranks, threads per rank). "2jobs" is the machine's ceiling: two independent one-core runs
 at once, whose throughput over one run alone (2 x wall 1x1 / wall of the pair) is what 2 cores
@@ -95,7 +100,8 @@ def run_once(setup, exe, params, layout, k):
     s = [finished(setup, name) for name in names]
     return {"layout": layout, "round": k, "wall_seconds": max(x["wall_seconds"] for x in s),
             "cpu_seconds": sum(x["cpu_seconds"] for x in s), "steps": s[0]["steps"],
-            "n_particles": s[0]["n_particles"], "load_before": before, "load_after": after}
+            "n_particles": s[0]["n_particles"], "load_before": before, "load_after": after,
+            "phase_seconds": s[0].get("phase_seconds"), "ghosts_per_step": s[0].get("ghosts_per_step")}
 
 
 def final_snapshot(setup, layout):
@@ -139,11 +145,12 @@ def markdown(result):
              f"{result['pairs']} rounds; speed-up = wall seconds of the round's 1 x 1 run over the layout's "
              "(for the two runs: twice that over the slower one's; median, range). Load: 1-minute load average "
              "before and after each run (min-max).", "",
-             "| case | particles | steps | wall s 1x1 | 2 threads | target | 2 ranks | target | 2 runs at once | load | "
-             "2 threads = 1 thread | 2 ranks vs 1 (dx/dx, du/u) |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| case | particles | steps | wall s 1x1 | 2 threads | target | 2 ranks | target | 2-rank bound | "
+             "2 runs at once | load | 2 threads = 1 thread | 2 ranks vs 1 (dx/dx, du/u) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, c in result["cases"].items():
         if "error" in c:
-            lines.append(f"| {name} | failed: {c['error'][:80]} |" + " |" * 10)
+            lines.append(f"| {name} | failed: {c['error'][:80]} |" + " |" * 11)
             continue
         a = c["answers"]
 
@@ -152,7 +159,8 @@ def markdown(result):
             return f"**{fmt(c[f'speedup_{layout}_median'])}** ({fmt(min(s))}-{fmt(max(s))})" if s else "–"
 
         lines.append(f"| {name} | {c['n_particles']} | {c['steps']} | {fmt(c['wall_seconds_median']['1x1'])} | "
-                     f"{spread('1x2')} | {TARGETS['1x2']} | {spread('2x1')} | {TARGETS['2x1']} | {spread('2jobs')} | "
+                     f"{spread('1x2')} | {TARGETS['1x2']} | {spread('2x1')} | {TARGETS['2x1']} | "
+                     f"{fmt((c.get('rank_bound') or {}).get('speedup_bound_2_ranks'))} | {spread('2jobs')} | "
                      f"{fmt(c['load_min'])}-{fmt(c['load_max'])} | "
                      f"{'bitwise' if a['threads_bitwise_equal'] else 'DIFFERENT'} | "
                      f"{a['ranks_max_position_difference_over_dx']:.1e}, "
@@ -180,7 +188,8 @@ def command(args):
             runs = [run_once(setup, exe, params, layout, k) for k in range(pairs) for layout in LAYOUTS]
             case = {"scene": spec[0], "method": spec[1], "N": spec[3], "tmax": spec[4],
                     "n_particles": runs[0]["n_particles"], "steps": runs[0]["steps"], "runs": runs,
-                    **summarise(runs), "answers": answers(setup)}
+                    **summarise(runs), "answers": answers(setup),
+                    "rank_bound": case_bound(runs, case_pair_work(setup))}
         except (RuntimeError, ValueError, OSError, IndexError) as err:
             case = {"error": str(err).splitlines()[0]}
         result["cases"][name] = case

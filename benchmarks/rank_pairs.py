@@ -13,7 +13,7 @@ across the box's edge. A pair interacts where |x_i - x_j| < max(H_i, H_j), dista
 nearest periodic image, as in the engine.
 
 Written as DIR/rank_pairs.json and .md (default DIR: benchmarks/results/perf_scaling); `perf
---scaling` adds the bound to its table (perf_scaling.py).
+--scaling` makes the pair share part of its 2-rank bound (benchmarks/scaling_model.py).
 """
 
 import argparse
@@ -22,13 +22,12 @@ import os
 import numpy as np
 
 from .paths import REPO_ROOT
-from .perf_baseline import fmt
-from .perf_scaling import CASES as SCALING_CASES
+from .perf_baseline import CASES_2D, fmt
 from .records import save_report
 from .runner import make_setup, run_flags
 from .scenes import scene_module
 
-CASES = {name: sizes[0] for name, sizes in SCALING_CASES.items()}
+CASES = {name: sizes[0] for name, sizes in CASES_2D.items()}
 """The cases of `perf --scaling` (the 2D perf cases), full size: (scene, method, dims, N, tmax)."""
 
 
