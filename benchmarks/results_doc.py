@@ -93,17 +93,22 @@ def scaling_section(paths):
         lines += [f"### Two cores against one, {str(d.get('revision', {}).get('new', '?'))[:7]} (`{rel(path)}`)", "",
                   f"Command: `{d.get('command', '')}`; machine: {machine.get('cpu', '?')}, {machine.get('cores', '?')} "
                   f"cores; wall-time speed-up over one core, medians of {d.get('pairs', '?')} rounds (range); "
-                  "two independent one-core runs at once are the machine's ceiling.", ""]
+                  "two independent one-core runs at once are the machine's ceiling; the 2-rank bound is what "
+                  "the decomposition allows before any message (benchmarks/scaling_model.py).", ""]
 
         def speedup(c, layout):
             s = c.get(f"speedup_{layout}") or []
             return f"{c[f'speedup_{layout}_median']:.2f} ({min(s):.2f}–{max(s):.2f})" if s else "–"
 
-        rows = [[name, c.get("n_particles"), speedup(c, "1x2"), speedup(c, "2x1"), speedup(c, "2jobs"),
+        def bound(c):
+            b = (c.get("rank_bound") or {}).get("speedup_bound_2_ranks")
+            return f"{b:.2f}" if b else "–"
+
+        rows = [[name, c.get("n_particles"), speedup(c, "1x2"), speedup(c, "2x1"), bound(c), speedup(c, "2jobs"),
                  cell("", c.get("answers", {}).get("threads_bitwise_equal"))]
                 for name, c in d.get("cases", {}).items() if "error" not in c]
-        lines += [markdown_table(["case", "particles", "2 threads", "2 ranks", "2 runs at once", "threads bitwise"],
-                                 rows), ""]
+        lines += [markdown_table(["case", "particles", "2 threads", "2 ranks", "2-rank bound", "2 runs at once",
+                                  "threads bitwise"], rows), ""]
     return lines
 
 

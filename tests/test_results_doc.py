@@ -58,11 +58,14 @@ def test_scaling_section_shows_both_layouts_and_the_ceiling(tmp_path):
     case = {"n_particles": 64, "speedup_1x2": [1.5, 1.7], "speedup_1x2_median": 1.6, "speedup_2x1": [1.8],
             "speedup_2x1_median": 1.8, "speedup_2jobs": [1.9, 2.1], "speedup_2jobs_median": 2.0,
             "answers": {"threads_bitwise_equal": True}}
+    older = {**case, "n_particles": 32}  # a record made before the bound
+    case = {**case, "rank_bound": {"speedup_bound_2_ranks": 1.912}}
     (folder / "perf_scaling.json").write_text(json.dumps(
         {"command": "c", "pairs": 2, "machine": {"cpu": "CPU", "cores": 2}, "revision": {"new": "abcdef0123"},
-         "cases": {"a": case, "b": {"error": "failed"}}}))
+         "cases": {"a": case, "b": {"error": "failed"}, "c": older}}))
     page = results_doc.render(str(tmp_path))
-    assert "| a | 64 | 1.60 (1.50–1.70) | 1.80 (1.80–1.80) | 2.00 (1.90–2.10) | yes |" in page
+    assert "| a | 64 | 1.60 (1.50–1.70) | 1.80 (1.80–1.80) | 1.91 | 2.00 (1.90–2.10) | yes |" in page
+    assert "| c | 32 | 1.60 (1.50–1.70) | 1.80 (1.80–1.80) | – | 2.00 (1.90–2.10) | yes |" in page
     assert "| b |" not in page and "Two cores against one, abcdef0" in page
 
 
