@@ -62,8 +62,7 @@ void cells_setup(struct cell_grid *G, const double lo[3], const double hi[3], do
         }
 }
 
-/* Counting sort of slots [first, first + n) by cell; fills start[] and returns the order. */
-static size_t *sort_range(struct cell_grid *G, struct particles *P, size_t first, size_t n, size_t *start)
+size_t *cells_order(struct cell_grid *G, const double (*x)[3], size_t n, size_t first, size_t *start)
 {
     if (G->cap < n + 1) {
         G->cap = n + 1;
@@ -71,7 +70,7 @@ static size_t *sort_range(struct cell_grid *G, struct particles *P, size_t first
     }
     memset(start, 0, (G->ncells + 1) * sizeof(size_t));
 PARALLEL_FOR
-    for (size_t k = 0; k < n; k++) G->cell_of[k] = cells_index(G, P->pos[first + k]);
+    for (size_t k = 0; k < n; k++) G->cell_of[k] = cells_index(G, x[k]);
     for (size_t k = 0; k < n; k++) start[G->cell_of[k] + 1]++;
     for (size_t c = 0; c < G->ncells; c++) start[c + 1] += start[c];
     size_t *order = cells_realloc(NULL, (n + 1) * sizeof(size_t));
@@ -79,23 +78,14 @@ PARALLEL_FOR
     memcpy(fill, start, (G->ncells + 1) * sizeof(size_t));
     for (size_t k = 0; k < n; k++) order[fill[G->cell_of[k]]++] = k;
     free(fill);
-    particles_permute(P, first, n, order);
     for (size_t c = 0; c <= G->ncells; c++) start[c] += first;
     return order;
 }
 
 void cells_sort_local(struct cell_grid *G, struct particles *P)
 {
-    free(sort_range(G, P, 0, P->n_local, G->lstart));
-}
-
-void cells_sort_ghosts(struct cell_grid *G, struct particles *P, size_t *ghost_order)
-{
-    size_t *order = sort_range(G, P, P->n_local, P->n_ghost, G->gstart);
-    size_t *tmp = cells_realloc(NULL, (P->n_ghost + 1) * sizeof(size_t));
-    for (size_t k = 0; k < P->n_ghost; k++) tmp[k] = ghost_order[order[k]];
-    memcpy(ghost_order, tmp, P->n_ghost * sizeof(size_t));
-    free(tmp);
+    size_t *order = cells_order(G, (const double(*)[3])P->pos, P->n_local, 0, G->lstart);
+    particles_permute(P, 0, P->n_local, order);
     free(order);
 }
 

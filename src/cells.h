@@ -34,12 +34,14 @@ struct cell_grid {
  * CELLS_PER_PARTICLE cells per particle of the nparts local ones. */
 void cells_setup(struct cell_grid *G, const double lo[3], const double hi[3], double min_size, size_t nparts);
 
-/* Sort the local particles by cell (all fields move). */
-void cells_sort_local(struct cell_grid *G, struct particles *P);
+/* The order of the n points x[] by cell, stable: order[j] is the point in sorted place j (a
+ * malloc'd array of n + 1), and start[c] (ncells + 1 entries) the first place of cell c plus
+ * `first`, the slot of place 0. */
+size_t *cells_order(struct cell_grid *G, const double (*x)[3], size_t n, size_t first, size_t *start);
 
-/* Sort the ghosts by cell; ghost_order (one entry per ghost) is permuted alike so that
- * it still names each slot's received record. */
-void cells_sort_ghosts(struct cell_grid *G, struct particles *P, size_t *ghost_order);
+/* Sort the local particles by cell (all fields move). The ghosts are placed in cell order as
+ * they arrive (domain_build_ghosts). */
+void cells_sort_local(struct cell_grid *G, struct particles *P);
 
 /* Release the grid's memory. */
 void cells_free(struct cell_grid *G);

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "cells.h"
 #include "common.h"
 
 /* Bisection steps per ORB cut: the cut is placed to 2^-48 of the region. */
@@ -418,7 +419,17 @@ static void fill_ghost(const struct domain *D, struct particles *P, size_t slot,
     }
 }
 
-void domain_build_ghosts(struct domain *D, struct particles *P, double width)
+/* The position of record k in received order, as fill_ghost gives it to its slot. */
+static void ghost_position(const struct domain *D, const struct particles *P, size_t k, double x[3])
+{
+    size_t at;
+    if (ghost_source(D, k, &at))
+        for (int c = 0; c < 3; c++) x[c] = P->pos[D->send_idx[at]][c] + image_shift(D, D->send_image[at][c]);
+    else
+        memcpy(x, D->recvbuf + at * record_bytes(D, PARTICLES_BUILT), 3 * sizeof(double)); /* the first field */
+}
+
+void domain_build_ghosts(struct domain *D, struct particles *P, double width, struct cell_grid *G)
 {
     if (D->periodic && 2.0 * width > D->box) {
         if (D->rank == 0)
@@ -483,11 +494,20 @@ void domain_build_ghosts(struct domain *D, struct particles *P, double width)
     for (int r = 0; r < D->rank; r++) D->self_recv += (size_t)D->recv_count[r];
     particles_reserve(P, P->n_local + nrecv);
     D->ghost_order = xrealloc(D->ghost_order, (nrecv + 1) * sizeof *D->ghost_order);
+    size_t *order = NULL;
+    if (G) { /* the records sorted by the cells of their positions, and the slots filled in that order */
+        double(*x)[3] = xrealloc(NULL, (nrecv + 1) * sizeof *x);
 PARALLEL_FOR
-    for (size_t k = 0; k < nrecv; k++) {
-        fill_ghost(D, P, P->n_local + k, k, PARTICLES_BUILT);
-        D->ghost_order[k] = k;
+        for (size_t k = 0; k < nrecv; k++) ghost_position(D, P, k, x[k]);
+        order = cells_order(G, (const double(*)[3])x, nrecv, P->n_local, G->gstart);
+        free(x);
     }
+PARALLEL_FOR
+    for (size_t j = 0; j < nrecv; j++) {
+        D->ghost_order[j] = order ? order[j] : j;
+        fill_ghost(D, P, P->n_local + j, D->ghost_order[j], PARTICLES_BUILT);
+    }
+    free(order);
     P->n_ghost = nrecv;
 }
 

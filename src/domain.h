@@ -13,6 +13,8 @@
 #include <stddef.h>
 #include "particles.h"
 
+struct cell_grid; /* cells.h */
+
 /* One node of the ORB tree: a region and the ranks [r0, r1) that share it. */
 struct orb_node {
     double lo[3], hi[3]; /* region */
@@ -85,10 +87,12 @@ void domain_migrate(struct domain *D, struct particles *P);
 double domain_imbalance(const struct domain *D, double work);
 
 /* Create ghosts of all particles within `width` of this rank's region (appended after
- * the local particles, in received order), with the fields PARTICLES_BUILT names (the fixed ones
- * and H: what the density pass reads of a ghost); the others hold whatever the slot held until the
- * refresh after that pass sends them. Requires box >= 2 width when periodic. */
-void domain_build_ghosts(struct domain *D, struct particles *P, double width);
+ * the local particles), with the fields PARTICLES_BUILT names (the fixed ones and H: what the
+ * density pass reads of a ghost); the others hold whatever the slot held until the refresh after
+ * that pass sends them. With a grid G the ghosts are placed sorted by its cells (stable: in
+ * received order within a cell), each cell's first ghost slot in G->gstart; with G NULL in
+ * received order. Requires box >= 2 width when periodic. */
+void domain_build_ghosts(struct domain *D, struct particles *P, double width, struct cell_grid *G);
 
 /* Copy the current fields `which` (enum particle_fields) of every ghost's original into the ghost
  * again: PARTICLES_REFRESHED after a loop that changed none of the others since the ghosts were

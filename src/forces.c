@@ -405,11 +405,8 @@ void sim_prepare_neighbours(struct sim *S)
     cells_sort_local(&S->G, P);
     timer_add(S, T_CELLS, t0);
     t0 = MPI_Wtime();
-    domain_build_ghosts(&S->D, P, S->width);
+    domain_build_ghosts(&S->D, P, S->width, &S->G); /* sorted by cell as they are placed */
     timer_add(S, T_GHOSTS, t0);
-    t0 = MPI_Wtime();
-    cells_sort_ghosts(&S->G, P, S->D.ghost_order);
-    timer_add(S, T_CELLS, t0);
 }
 
 /* One density pass: kernel sums of every local particle. */

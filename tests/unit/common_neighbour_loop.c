@@ -328,8 +328,7 @@ static void check_clump(void)
     for (int k = 0; k < DIM; k++) lo[k] -= width, hi[k] += width;
     cells_setup(&G, lo, hi, width, P.n_local);
     cells_sort_local(&G, &P);
-    domain_build_ghosts(&D, &P, width);
-    cells_sort_ghosts(&G, &P, D.ghost_order);
+    domain_build_ghosts(&D, &P, width, &G);
     size_t most = 0;
     for (size_t c = 0; c < G.ncells; c++)
         if (G.lstart[c + 1] - G.lstart[c] > most) most = G.lstart[c + 1] - G.lstart[c];
@@ -387,8 +386,7 @@ static void check_box(int periodic)
     for (int k = 0; k < DIM; k++) lo[k] -= width, hi[k] += width;
     cells_setup(&G, lo, hi, width, P.n_local);
     cells_sort_local(&G, &P);
-    domain_build_ghosts(&D, &P, width);
-    cells_sort_ghosts(&G, &P, D.ghost_order);
+    domain_build_ghosts(&D, &P, width, &G);
     char name[128];
     snprintf(name, sizeof name, "%s box: ghosts only when periodic (%zu)", box, P.n_ghost);
     check_true(name, periodic ? P.n_ghost > 0 : P.n_ghost == 0);
