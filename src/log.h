@@ -9,8 +9,8 @@
 /* Phases of a step whose wall time is recorded. */
 enum timer_phase {
     T_DOMAIN,    /* wrapping, migration, re-balancing */
-    T_GHOSTS,    /* ghost creation and refreshes */
-    T_CELLS,     /* cell sorting */
+    T_GHOSTS,    /* ghost creation (placed in cell order) and refreshes */
+    T_CELLS,     /* the cell grid and the local particles' sort */
     T_DENSITY,   /* density loop (and smoothing-length iteration) */
     T_GRADIENT,  /* gradient loop */
     T_FORCE,     /* force loop */
