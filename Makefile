@@ -134,7 +134,7 @@ compare: venv
 # builds the three harnesses (the test suite builds them and replays the corpora).
 FUZZ_SECONDS ?= 600
 FUZZ_BUILD := build/fuzz
-FUZZ_SRC := src/params.c src/runparams.c src/io.c src/particles.c src/mpiutil.c src/timeline.c src/restart.c src/domain.c
+FUZZ_SRC := src/params.c src/runparams.c src/io.c src/particles.c src/mpiutil.c src/timeline.c src/restart.c src/domain.c src/cells.c
 FUZZ_COMMON = -g -O1 -D_DEFAULT_SOURCE -Isrc -I. $(shell pkg-config --cflags $(PKGS))
 FUZZ_CC = OMPI_CC=clang mpicc -fsanitize=fuzzer,address,undefined -I$(FUZZ_BUILD) $(FUZZ_COMMON)
 fuzz-build: deps
