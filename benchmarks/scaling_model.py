@@ -19,6 +19,8 @@ Every other choice errs towards a higher bound (the ghosts' mean, not the busier
 particles split evenly), so a measured speed-up above it means the model is wrong.
 """
 
+import statistics
+
 PAIR_PHASES = ("density", "gradient", "force")
 LOCAL_PHASES = ("domain", "timestep", "integrate")
 PHASES = PAIR_PHASES + LOCAL_PHASES + ("ghosts", "cells", "io")
@@ -52,27 +54,20 @@ def rank_bound(phases, n, ghosts_1, ghosts_2, pair_share):
 def median_phases(runs, layout="1x1"):
     """Per phase, the median seconds over a layout's run records (perf_scaling.run_once)."""
     recs = [r["phase_seconds"] for r in runs if r["layout"] == layout and r.get("phase_seconds")]
-    if not recs:
-        return None
-    out = {}
-    for p in recs[0]:
-        v = sorted(r[p] for r in recs)
-        k = len(v) // 2
-        out[p] = v[k] if len(v) % 2 else 0.5 * (v[k - 1] + v[k])
-    return out
+    return {p: statistics.median(r[p] for r in recs) for p in recs[0]} if recs else None
 
 
 def case_bound(runs, pairs):
     """The bound and what it is made of, from a case's run records and its rank_pairs.pair_work
     record; None where the runs did not record their phases."""
     phases = median_phases(runs)
-    ghosts = {layout: [r["ghosts_per_step"] for r in runs if r["layout"] == layout and "ghosts_per_step" in r]
-              for layout in ("1x1", "2x1")}
+    ghosts = {layout: [r["ghosts_per_step"] for r in runs
+                       if r["layout"] == layout and r.get("ghosts_per_step") is not None] for layout in ("1x1", "2x1")}
     if phases is None or not ghosts["1x1"] or not ghosts["2x1"]:
         return None
     n = next(r["n_particles"] for r in runs)
     ghosts_1 = ghosts["1x1"][0]  # the same positions and H at any rank count of a round: the same ghosts
-    ghosts_2 = 0.5 * sorted(ghosts["2x1"])[len(ghosts["2x1"]) // 2]  # the sum over both ranks, halved
+    ghosts_2 = 0.5 * statistics.median(ghosts["2x1"])  # the sum over both ranks, halved
     pair_share = max(pairs["work_2_ranks"]) / pairs["work_1_rank"]
     return {"speedup_bound_2_ranks": rank_bound(phases, n, ghosts_1, ghosts_2, pair_share),
             "pair_bound_2_ranks": 1.0 / pair_share, "ghosts_1_rank": ghosts_1, "ghosts_per_rank_2_ranks": ghosts_2,
